@@ -1,13 +1,13 @@
 //! Fixed-step stick/slip integration per step: the report's 1-DOF forced oscillator with a
 //! slider, and the four-state benchmark wheelset with one lateral slider (see
-//! `freightdyn_core::studies::wheelset`), through the generic `Integrator`; and, for scale, the
+//! `freightdyn_core::testsystems::wheelset`), through the generic `Integrator`; and, for scale, the
 //! same wheelset hand-written for this one system (RK4, and semi-implicit Euler switching at step
 //! ends without event location), which is what the generic code is measured against.
 
 use criterion::{criterion_group, Criterion, Throughput};
 use freightdyn_core::integrate::{Discard, FixedStep, Integrator, Method, SwitchedSystem};
-use freightdyn_core::studies::oscillator::{Case, FrictionModel, DIM};
-use freightdyn_core::studies::wheelset::{BenchWheelset, Forcing, WheelsetParams};
+use freightdyn_core::testsystems::oscillator::{Case, FrictionModel, DIM};
+use freightdyn_core::testsystems::wheelset::{BenchWheelset, Forcing, WheelsetParams};
 use freightdyn_core::CancelToken;
 use std::hint::black_box;
 

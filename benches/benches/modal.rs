@@ -6,11 +6,11 @@
 //! `benches/data/ln_hopper_6_23dof.toml` so that the benchmark needs no Python.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use freightdyn_core::model::linear::Linearization;
+use freightdyn_core::analysis::linear::Linearization;
 use freightdyn_core::model::Model;
 use std::hint::black_box;
 
-fn model() -> freightdyn_core::model::CompiledModel {
+fn model() -> freightdyn_core::model::compile::CompiledModel {
     let text = include_str!("../data/ln_hopper_6_23dof.toml");
     Model::from_toml(text)
         .and_then(|m| m.compile())

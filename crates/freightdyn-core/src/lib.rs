@@ -1,15 +1,23 @@
-//! Vehicle dynamics core of freightdyn: force elements, vehicle models, integrators and
-//! linearisation. Pure Rust; SI units throughout.
+//! Vehicle dynamics core of freightdyn: the model description, the element library, the analyses
+//! and the numerics they share. Pure Rust; SI units throughout.
 //!
-//! This crate starts with the shared error type and the cancellation token that long runs poll;
-//! the models arrive with their issues.
+//! * [`model`]: the description of a vehicle (bodies with DOFs, elements), its validation and its
+//!   compilation into a [`model::compile::CompiledModel`];
+//! * [`elements`]: each element's force law, linear gains and describing functions;
+//! * [`analysis`]: linearisation and modal analysis;
+//! * [`linalg`]: the real eigensolver, balancing, LU and assignment;
+//! * [`integrate`]: fixed-step integrators with exact stick/slip switching;
+//! * [`testsystems`]: small reference systems for tests and benchmarks (the forced friction
+//!   oscillator, Den Hartog's solution, the benchmark wheelset), apart from the model path.
 
+pub mod analysis;
 pub mod cancel;
+pub mod elements;
 pub mod error;
-pub mod friction;
 pub mod integrate;
+pub mod linalg;
 pub mod model;
-pub mod studies;
+pub mod testsystems;
 
 pub use cancel::CancelToken;
 pub use error::{CoreError, Result};

@@ -3,8 +3,8 @@
 //! with and without located events).
 
 use freightdyn_core::integrate::{Discard, FixedStep, Integrator, Method, SwitchedSystem};
-use freightdyn_core::studies::oscillator::{Case, FrictionModel, DIM};
-use freightdyn_core::studies::wheelset::BenchWheelset;
+use freightdyn_core::testsystems::oscillator::{Case, FrictionModel, DIM};
+use freightdyn_core::testsystems::wheelset::BenchWheelset;
 use freightdyn_core::CancelToken;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -39,7 +39,7 @@ static GLOBAL: Counting = Counting;
 /// A twelve-state system (heap work arrays): three uncoupled copies of a forced oscillator with
 /// a slider each, as the oscillator test system provides, stacked.
 #[derive(Clone)]
-struct Stacked([freightdyn_core::studies::oscillator::ForcedOscillator; 3]);
+struct Stacked([freightdyn_core::testsystems::oscillator::ForcedOscillator; 3]);
 
 impl SwitchedSystem for Stacked {
     fn dim(&self) -> usize {

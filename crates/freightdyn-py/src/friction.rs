@@ -1,13 +1,13 @@
 //! Bindings of the friction elements' equivalent gains and the friction study
-//! (`freightdyn_core::friction`, `freightdyn_core::studies`).
+//! (`freightdyn_core::elements::friction`, `freightdyn_core::testsystems`).
 
 use crate::errors::{cancelled_with, run_detached, run_interruptible, to_pyerr};
-use freightdyn_core::friction::{
-    linearise, BreakOut, Comparator, Slider, SlipState, SpringSlider, ViscousBand,
+use freightdyn_core::elements::friction::{
+    describing, BreakOut, Comparator, Slider, SlipState, SpringSlider, ViscousBand,
 };
 use freightdyn_core::integrate::{FixedStep, Method};
-use freightdyn_core::studies::den_hartog::den_hartog;
-use freightdyn_core::studies::oscillator::{
+use freightdyn_core::testsystems::den_hartog::den_hartog;
+use freightdyn_core::testsystems::oscillator::{
     simulate, steady_response, Case, Element, ForcedOscillator, FrictionModel, History,
     ResponseSettings, Start,
 };
@@ -125,7 +125,7 @@ fn friction_steady_response<'py>(
     });
     let (responses, stopped) = outcome?;
     let out = PyDict::new(py);
-    let column = |f: &dyn Fn(&freightdyn_core::studies::oscillator::Response) -> f64| {
+    let column = |f: &dyn Fn(&freightdyn_core::testsystems::oscillator::Response) -> f64| {
         responses.iter().map(f).collect::<Vec<f64>>()
     };
     out.set_item(
@@ -278,7 +278,7 @@ fn coulomb_harmonic_damping(
     angular_frequency: f64,
 ) -> PyResult<f64> {
     run_detached(py, || {
-        linearise::coulomb_harmonic_damping(breakout_force, amplitude, angular_frequency)
+        describing::coulomb_harmonic_damping(breakout_force, amplitude, angular_frequency)
     })
 }
 
@@ -291,7 +291,7 @@ fn coulomb_gaussian_damping(
     velocity_rms: f64,
 ) -> PyResult<f64> {
     run_detached(py, || {
-        linearise::coulomb_gaussian_damping(breakout_force, velocity_rms)
+        describing::coulomb_gaussian_damping(breakout_force, velocity_rms)
     })
 }
 
@@ -305,7 +305,7 @@ fn viscous_band_harmonic_damping(
     velocity_amplitude: f64,
 ) -> PyResult<f64> {
     run_detached(py, || {
-        linearise::viscous_band_harmonic_damping(breakout_force, band_velocity, velocity_amplitude)
+        describing::viscous_band_harmonic_damping(breakout_force, band_velocity, velocity_amplitude)
     })
 }
 
@@ -319,7 +319,7 @@ fn spring_slider_complex_stiffness(
     amplitude: f64,
 ) -> PyResult<(f64, f64)> {
     let k = run_detached(py, || {
-        linearise::spring_slider_complex_stiffness(stiffness, breakout_force, amplitude)
+        describing::spring_slider_complex_stiffness(stiffness, breakout_force, amplitude)
     })?;
     Ok((k.storage, k.loss))
 }

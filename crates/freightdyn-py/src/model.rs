@@ -2,8 +2,8 @@
 //! its linearised matrices.
 
 use crate::errors::run_detached;
-use freightdyn_core::model::linear::Linearization;
-use freightdyn_core::model::modal::{track, Modes, C64};
+use freightdyn_core::analysis::linear::Linearization;
+use freightdyn_core::analysis::modal::{track, Modes, C64};
 use freightdyn_core::model::Model;
 use freightdyn_core::CoreError;
 use numpy::{

@@ -2,7 +2,7 @@
 //! and the linear critical speed.
 //!
 //! The eigenproblem of the real state matrix A(V) (see [`super::linear`]) is solved after
-//! diagonal balancing B = D⁻¹AD (Parlett & Reinsch) by [`real_eigen`]: Hessenberg reduction,
+//! diagonal balancing B = D⁻¹AD (Parlett & Reinsch) by [`crate::linalg::real_eigen`]: Hessenberg reduction,
 //! Francis double-shift QR to the real Schur form with its Schur vectors, and eigenvectors by back
 //! substitution on the quasi-triangular factor, all in real arithmetic and in per-thread
 //! workspaces ([`ModalWork`]). It returns the eigenvalues λ = σ ± iω and right eigenvectors of A,
@@ -21,13 +21,14 @@
 //! eigenvalues turns positive, then the bracket is bisected to the tolerance.
 
 use super::linear::{LinearModel, Linearization};
-use super::CompiledModel;
 use crate::cancel::CancelToken;
 use crate::error::{CoreError, Result};
+use crate::linalg::assignment::assignment;
+use crate::linalg::balance::balance;
+use crate::linalg::lu::{lu_factor, lu_solve};
+use crate::linalg::real_eigen::RealEigen;
+use crate::model::compile::CompiledModel;
 use faer::complex::Complex;
-use real_eigen::RealEigen;
-
-pub mod real_eigen;
 
 /// A complex number [1/s] for eigenvalues, [-] for eigenvector entries.
 pub type C64 = Complex<f64>;
@@ -289,178 +290,6 @@ fn residual(a: &[f64], m: usize, lambda: C64, vecs: &[C64], j: usize) -> f64 {
         acc += (av - lambda * vecs[row * m + j]).norm_sqr();
     }
     acc.sqrt()
-}
-
-/// LU factorisation with partial pivoting of A − σI (row-major); false if exactly singular.
-fn lu_factor(a: &[f64], m: usize, sigma: C64, lu: &mut [C64], piv: &mut [usize]) -> bool {
-    for i in 0..m {
-        for j in 0..m {
-            lu[i * m + j] = C64::new(a[i * m + j], 0.0);
-        }
-        lu[i * m + i] -= sigma;
-    }
-    for k in 0..m {
-        let p = (k..m)
-            .max_by(|&x, &y| lu[x * m + k].norm().total_cmp(&lu[y * m + k].norm()))
-            .unwrap_or(k);
-        piv[k] = p;
-        if lu[p * m + k].norm() == 0.0 {
-            return false;
-        }
-        if p != k {
-            for j in 0..m {
-                lu.swap(k * m + j, p * m + j);
-            }
-        }
-        let inv = C64::new(1.0, 0.0) / lu[k * m + k];
-        for i in k + 1..m {
-            let f = lu[i * m + k] * inv;
-            lu[i * m + k] = f;
-            for j in k + 1..m {
-                let t = lu[k * m + j];
-                lu[i * m + j] -= f * t;
-            }
-        }
-    }
-    true
-}
-
-/// Solve (LU) x = b in place, with the pivots of [`lu_factor`].
-fn lu_solve(lu: &[C64], piv: &[usize], m: usize, x: &mut [C64]) {
-    for (k, &p) in piv.iter().enumerate().take(m) {
-        x.swap(k, p);
-    }
-    for i in 0..m {
-        let mut s = x[i];
-        for j in 0..i {
-            s -= lu[i * m + j] * x[j];
-        }
-        x[i] = s;
-    }
-    for i in (0..m).rev() {
-        let mut s = x[i];
-        for j in i + 1..m {
-            s -= lu[i * m + j] * x[j];
-        }
-        x[i] = s / lu[i * m + i];
-    }
-}
-
-/// Diagonal balancing scales d (powers of 2) that make the rows and columns of B = D⁻¹AD of
-/// similar norm (Parlett & Reinsch, Numer. Math. 13 (1969) 293–304; the scaling step of LAPACK's
-/// dgebal). `d` receives the scales and `b` the balanced matrix (scaled in place: by powers of 2,
-/// so exactly).
-fn balance(a: &[f64], m: usize, d: &mut Vec<f64>, b: &mut Vec<f64>) {
-    d.clear();
-    d.resize(m, 1.0);
-    b.clear();
-    b.extend_from_slice(a);
-    let radix = 2.0_f64;
-    for _sweep in 0..100 {
-        let mut converged = true;
-        for i in 0..m {
-            let (mut c, mut r) = (0.0, 0.0);
-            for j in 0..m {
-                if j != i {
-                    c += b[j * m + i].abs();
-                    r += b[i * m + j].abs();
-                }
-            }
-            if c == 0.0 || r == 0.0 {
-                continue;
-            }
-            let (mut f, s) = (1.0, c + r);
-            let (mut cc, mut rr) = (c, r);
-            while cc < rr / radix {
-                cc *= radix;
-                rr /= radix;
-                f *= radix;
-            }
-            while cc >= rr * radix {
-                cc /= radix;
-                rr *= radix;
-                f /= radix;
-            }
-            if (cc + rr) < 0.95 * s {
-                converged = false;
-                d[i] *= f;
-                let g = 1.0 / f;
-                for x in &mut b[i * m..(i + 1) * m] {
-                    *x *= g;
-                }
-                for j in 0..m {
-                    b[j * m + i] *= f;
-                }
-            }
-        }
-        if converged {
-            break;
-        }
-    }
-}
-
-/// Optimal assignment for a square cost matrix (row-major m×m): `result[row] = column`.
-pub fn assignment(cost: &[f64], m: usize) -> Vec<usize> {
-    // Hungarian method with potentials u (rows), v (columns); index 0 is a sentinel column.
-    let inf = f64::INFINITY;
-    let mut u = vec![0.0; m + 1];
-    let mut v = vec![0.0; m + 1];
-    let mut owner = vec![0usize; m + 1];
-    let mut way = vec![0usize; m + 1];
-    let mut minv = vec![inf; m + 1];
-    let mut used = vec![false; m + 1];
-    for row in 1..=m {
-        owner[0] = row;
-        let mut j0 = 0;
-        minv.iter_mut().for_each(|x| *x = inf);
-        used.iter_mut().for_each(|x| *x = false);
-        loop {
-            used[j0] = true;
-            let i0 = owner[j0];
-            let mut delta = inf;
-            let mut j1 = 0;
-            for j in 1..=m {
-                if !used[j] {
-                    let cur = cost[(i0 - 1) * m + (j - 1)] - u[i0] - v[j];
-                    if cur < minv[j] {
-                        minv[j] = cur;
-                        way[j] = j0;
-                    }
-                    if minv[j] < delta {
-                        delta = minv[j];
-                        j1 = j;
-                    }
-                }
-            }
-            for j in 0..=m {
-                if used[j] {
-                    u[owner[j]] += delta;
-                    v[j] -= delta;
-                } else {
-                    minv[j] -= delta;
-                }
-            }
-            j0 = j1;
-            if owner[j0] == 0 {
-                break;
-            }
-        }
-        loop {
-            let j1 = way[j0];
-            owner[j0] = owner[j1];
-            j0 = j1;
-            if j0 == 0 {
-                break;
-            }
-        }
-    }
-    let mut result = vec![0usize; m];
-    for j in 1..=m {
-        if owner[j] > 0 {
-            result[owner[j] - 1] = j - 1;
-        }
-    }
-    result
 }
 
 /// Order the modes of every step like those of step 0 (see the module docs). Inputs are
@@ -797,7 +626,7 @@ mod tests {
     #[test]
     fn threads_do_not_change_the_result() {
         let text = include_str!("../../../../benches/data/ln_hopper_6_23dof.toml");
-        let model = super::super::Model::from_toml(text)
+        let model = crate::model::Model::from_toml(text)
             .unwrap()
             .compile()
             .unwrap();
@@ -817,7 +646,7 @@ mod tests {
         // determined): 1 − ‖P v‖²/‖v‖² < 1e-10 with P the orthogonal projector on that span (for an
         // isolated eigenvalue, 1 − MAC).
         let text = include_str!("../../../../benches/data/ln_hopper_6_23dof.toml");
-        let model = super::super::Model::from_toml(text)
+        let model = crate::model::Model::from_toml(text)
             .unwrap()
             .compile()
             .unwrap();
@@ -916,7 +745,7 @@ mod tests {
         // The same sums in the same order: identical permutations on the 23-DOF hopper from 1 to
         // 60 m/s, and some modes really are reordered along the way.
         let text = include_str!("../../../../benches/data/ln_hopper_6_23dof.toml");
-        let model = super::super::Model::from_toml(text)
+        let model = crate::model::Model::from_toml(text)
             .unwrap()
             .compile()
             .unwrap();

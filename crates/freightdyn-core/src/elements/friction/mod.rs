@@ -34,7 +34,7 @@
 //! gets the opposite). The **holding force** h [N] is the force the element would have to exert on
 //! side *a* to keep the relative acceleration zero, given every other force on the system; for a
 //! mass on ground with other forces Q, h = −Q. The caller computes h (see
-//! `studies::oscillator` for a one-degree-of-freedom example).
+//! `testsystems::oscillator` for a one-degree-of-freedom example).
 //!
 //! **In a multi-body model** the holding force of a slider between bodies a and b is the
 //! constraint force that makes their relative acceleration zero. With mass matrix M, the other
@@ -49,9 +49,9 @@
 //! evaluation.
 //!
 //! Equivalent (describing-function and statistical) linearisations of these elements are in
-//! [`linearise`].
+//! [`describing`].
 
-pub mod linearise;
+pub mod describing;
 
 use crate::error::{CoreError, Result};
 

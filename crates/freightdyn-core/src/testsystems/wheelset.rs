@@ -16,7 +16,7 @@
 //! (about 800 1/s with the defaults) sets the explicit stability limit, h ≲ 3.5 ms; the system
 //! reports no limit itself and the benchmark uses h = 0.2 ms.
 
-use crate::friction::{BreakOut, Slider, SlipState};
+use crate::elements::friction::{BreakOut, Slider, SlipState};
 use crate::integrate::SwitchedSystem;
 use std::f64::consts::PI;
 

@@ -17,13 +17,15 @@
 //! the displacement maximum behind the force maximum, and the work per cycle.
 
 use crate::cancel::CancelToken;
+use crate::elements::friction::{
+    BreakOut, Comparator, Slider, SlipState, SpringSlider, ViscousBand,
+};
 use crate::error::{CoreError, Result};
-use crate::friction::{BreakOut, Comparator, Slider, SlipState, SpringSlider, ViscousBand};
 use crate::integrate::{
     oscillator_eigenvalue, rk4_stable_step, sie_stable_step, Discard, FixedStep, Integrator,
     Method, Observer, RunStats, Sample, SwitchedSystem,
 };
-use crate::studies::den_hartog::den_hartog;
+use crate::testsystems::den_hartog::den_hartog;
 use std::f64::consts::PI;
 
 /// Index of the displacement x [m] in the state.

@@ -43,9 +43,12 @@
 //!
 //! The state is x = [q, q̇] and ẋ = A x with A = [[0, I], [−M⁻¹K, −M⁻¹C]].
 
-use super::{CompiledModel, ConstraintFunctions, Resolved, ScalarLaw, Sparse, WheelRailParams};
+use crate::elements::scalar::scalar_gains;
+use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams};
+use crate::elements::ScalarLaw;
 use crate::error::{CoreError, Result};
-use crate::friction::linearise::{coulomb_gaussian_damping, coulomb_harmonic_damping};
+use crate::model::compile::{CompiledModel, Resolved, Sparse};
+use crate::model::ConstraintFunctions;
 use freightdyn_contact::geometry::quasilinear;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -112,73 +115,6 @@ impl Default for Linearization {
             elements: BTreeMap::new(),
         }
     }
-}
-
-/// Equivalent linear stiffness and damping of a one-coordinate element at an operating point
-/// (amplitude or RMS `amplitude` [m] or [rad], angular frequency `frequency` [rad/s]). Coulomb
-/// friction uses the friction module's gains ([`crate::friction::linearise`]), with the Gaussian
-/// relative velocity RMS taken as ω·σ.
-pub fn scalar_gains(
-    law: ScalarLaw,
-    excitation: Excitation,
-    amplitude: f64,
-    frequency: f64,
-) -> Result<(f64, f64)> {
-    let (x, w) = (amplitude, frequency);
-    Ok(match (law, excitation) {
-        (ScalarLaw::Spring(k), _) => (k, 0.0),
-        (ScalarLaw::Damper(c), _) => (0.0, c),
-        (ScalarLaw::Coulomb(f), Excitation::Sinusoidal) => {
-            (0.0, coulomb_harmonic_damping(f, x, w)?)
-        }
-        (ScalarLaw::Coulomb(f), Excitation::Gaussian) => (0.0, coulomb_gaussian_damping(f, w * x)?),
-        (ScalarLaw::Clearance(g, k), Excitation::Sinusoidal) => {
-            if x <= g {
-                (0.0, 0.0)
-            } else {
-                let r = g / x;
-                (
-                    k * (1.0 - 2.0 / PI * (r.asin() + r * (1.0 - r * r).sqrt())),
-                    0.0,
-                )
-            }
-        }
-        (ScalarLaw::Clearance(g, k), Excitation::Gaussian) => {
-            (k * libm::erfc(g / (x * 2f64.sqrt())), 0.0)
-        }
-        (ScalarLaw::Hardening(k, k3), Excitation::Sinusoidal) => (k + 0.75 * k3 * x * x, 0.0),
-        (ScalarLaw::Hardening(k, k3), Excitation::Gaussian) => (k + 3.0 * k3 * x * x, 0.0),
-    })
-}
-
-/// Stiffness and damping blocks of a wheelset in its (y, ψ, ϑ) coordinates at speed V:
-/// Q = −K_w·[y, ψ, ϑ] − C_w·[ẏ, ψ̇, ϑ̇]. With relative wheel rotation ϑ (right wheel +ϑ/2) the
-/// longitudinal creepages are ξ_R,L = ∓(λy/r₀ + lψ̇/V + r₀ϑ̇/(2V)), so ϑ takes the generalised force
-/// Q_ϑ = (r₀/2)(F_xL − F_xR); the ϑ row and column are zero when the element has no torsion DOF.
-pub fn wheel_rail_gains(p: &WheelRailParams, speed: f64) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
-    let c = p.creep;
-    let (l, r0, lam, v) = (p.contact_half_spacing, p.rolling_radius, p.conicity, speed);
-    let spin = p.contact_angle_slope / r0;
-    let lateral_rate = 1.0 - r0 * p.roll_slope;
-    let k = [
-        [p.gravitational_stiffness - c.f23 * spin, -2.0 * c.f22, 0.0],
-        [
-            2.0 * c.f11 * l * lam / r0 - c.f33 * spin,
-            2.0 * c.f23 + p.gravitational_yaw_stiffness,
-            0.0,
-        ],
-        [c.f11 * lam, 0.0, 0.0],
-    ];
-    let d = [
-        [2.0 * c.f22 * lateral_rate / v, 2.0 * c.f23 / v, 0.0],
-        [
-            -2.0 * c.f23 * lateral_rate / v,
-            (2.0 * c.f11 * l * l + 2.0 * c.f33) / v,
-            c.f11 * l * r0 / v,
-        ],
-        [0.0, c.f11 * l * r0 / v, c.f11 * r0 * r0 / (2.0 * v)],
-    ];
-    (k, d)
 }
 
 /// Add `g · a ⊗ b` to the dense n×n matrix `m`.

@@ -94,7 +94,7 @@ pub fn spring_slider_complex_stiffness(
 #[allow(clippy::float_cmp)] // exact values are intended where the law is piecewise constant
 mod tests {
     use super::*;
-    use crate::friction::{BreakOut, SpringSlider};
+    use crate::elements::friction::{BreakOut, SpringSlider};
 
     /// First-harmonic Fourier coefficients of the force of a memoryless law over one cycle of
     /// x = X·sin(θ), by the midpoint rule with `n` points.

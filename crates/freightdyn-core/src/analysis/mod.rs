@@ -1,0 +1,6 @@
+//! Analyses of a compiled model: linearisation and modal analysis (eigenvalues vs speed, mode
+//! tracking, critical speed). Every analysis reads the one model description through the
+//! element library and writes no model equation of its own.
+
+pub mod linear;
+pub mod modal;
