@@ -43,9 +43,7 @@
 //!
 //! The state is x = [q, q̇] and ẋ = A x with A = [[0, I], [−M⁻¹K, −M⁻¹C]].
 
-use crate::elements::scalar::scalar_gains;
 use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams};
-use crate::elements::ScalarLaw;
 use crate::error::{CoreError, Result};
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
 use crate::model::ConstraintFunctions;
@@ -279,10 +277,10 @@ impl CompiledModel {
             let freq = op.frequency.unwrap_or(lin.frequency);
             match e {
                 Resolved::Scalar { coordinate, law } => {
-                    if !matches!(law, ScalarLaw::Spring(_) | ScalarLaw::Damper(_)) {
+                    if !law.is_linear() {
                         check_operating(name, amp, freq)?;
                     }
-                    let (ke, ce) = scalar_gains(*law, lin.excitation, amp, freq)?;
+                    let (ke, ce) = law.equivalent_gains(lin.excitation, amp, freq)?;
                     add_outer(&mut k, n, coordinate, coordinate, ke);
                     add_outer(&mut c0, n, coordinate, coordinate, ce);
                 }
@@ -362,62 +360,6 @@ impl CompiledModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn describing_functions_limits() {
-        // Dead band: zero gap gives the spring, X ≤ gap gives nothing.
-        let (k, _) = scalar_gains(
-            ScalarLaw::Clearance(0.0, 5.0),
-            Excitation::Sinusoidal,
-            1.0,
-            1.0,
-        )
-        .unwrap();
-        assert!((k - 5.0).abs() < 1e-12);
-        let (k, _) = scalar_gains(
-            ScalarLaw::Clearance(2.0, 5.0),
-            Excitation::Sinusoidal,
-            1.0,
-            1.0,
-        )
-        .unwrap();
-        assert!(k.abs() < 1e-300, "{k}");
-        let (k, _) = scalar_gains(
-            ScalarLaw::Clearance(0.0, 5.0),
-            Excitation::Gaussian,
-            1.0,
-            1.0,
-        )
-        .unwrap();
-        assert!((k - 5.0).abs() < 1e-12);
-        // Coulomb: the equivalent damper dissipates 4·F·X per cycle, as friction does.
-        let (f, x, w) = (300.0, 0.002, 12.0);
-        let (_, c) = scalar_gains(ScalarLaw::Coulomb(f), Excitation::Sinusoidal, x, w).unwrap();
-        let dissipated = PI * c * w * x * x;
-        assert!((dissipated - 4.0 * f * x).abs() < 1e-9 * 4.0 * f * x);
-    }
-
-    #[test]
-    fn dead_band_describing_function_by_quadrature() {
-        // First-harmonic gain (1/(πX))∫ f(X sin θ) sin θ dθ over a period, by the midpoint rule.
-        let (g, k, x) = (0.3, 2.0, 1.0);
-        let n = 200_000;
-        let mut s = 0.0;
-        for i in 0..n {
-            let th = (i as f64 + 0.5) * 2.0 * PI / n as f64;
-            let d = x * th.sin();
-            let f = if d.abs() <= g {
-                0.0
-            } else {
-                k * (d - g * d.signum())
-            };
-            s += f * th.sin();
-        }
-        let quad = s * (2.0 * PI / n as f64) / (PI * x);
-        let (df, _) =
-            scalar_gains(ScalarLaw::Clearance(g, k), Excitation::Sinusoidal, x, 1.0).unwrap();
-        assert!((df - quad).abs() < 1e-8, "{df} vs {quad}");
-    }
 
     use crate::model::{CreepCoefficients, Model};
 

@@ -3,6 +3,7 @@
 
 use super::{check, invalid, Coordinate, Element, Model};
 use super::{ConstraintFunctions, CreepCoefficients};
+use crate::elements::scalar::{FrictionSurface, NormalLoad};
 use crate::elements::wheel_rail::WheelRailParams;
 use crate::elements::ScalarLaw;
 use crate::error::Result;
@@ -159,11 +160,39 @@ impl Model {
                 Element::CoulombFriction {
                     deflection,
                     break_out,
+                    stick_stiffness,
+                    load,
                     ..
-                } => Resolved::Scalar {
-                    coordinate: resolve(deflection, &ctx)?,
-                    law: ScalarLaw::Coulomb(p("break_out", *break_out)?),
-                },
+                } => {
+                    let load = match load {
+                        None => None,
+                        Some(l) => Some(NormalLoad {
+                            friction_coefficient: p(
+                                "load.friction_coefficient",
+                                l.friction_coefficient,
+                            )?,
+                            static_load: p("load.static_load", l.static_load)?,
+                            coordinate: if l.coordinate.is_empty() {
+                                Vec::new()
+                            } else {
+                                resolve(&l.coordinate, &format!("{ctx} (load)"))?
+                            },
+                            stiffness: check(
+                                &format!("{ctx}: load.stiffness"),
+                                l.stiffness,
+                                false,
+                            )?,
+                        }),
+                    };
+                    let surface = FrictionSurface {
+                        break_out: p("break_out", *break_out)?,
+                        load,
+                    };
+                    Resolved::Scalar {
+                        coordinate: resolve(deflection, &ctx)?,
+                        law: friction_law(surface, *stick_stiffness, &ctx)?,
+                    }
+                }
                 Element::Clearance {
                     deflection,
                     gap,
@@ -187,6 +216,7 @@ impl Model {
                     friction_coefficient,
                     load,
                     radius,
+                    stick_stiffness,
                     ..
                 } => {
                     let f = 2.0 / 3.0
@@ -195,7 +225,7 @@ impl Model {
                         * p("radius", *radius)?;
                     Resolved::Scalar {
                         coordinate: resolve(deflection, &ctx)?,
-                        law: ScalarLaw::Coulomb(f),
+                        law: friction_law(FrictionSurface::constant(f), *stick_stiffness, &ctx)?,
                     }
                 }
                 Element::SideBearings {
@@ -203,6 +233,7 @@ impl Model {
                     friction_coefficient,
                     preload,
                     arm,
+                    stick_stiffness,
                     ..
                 } => {
                     let f = 2.0
@@ -211,7 +242,7 @@ impl Model {
                         * p("arm", *arm)?;
                     Resolved::Scalar {
                         coordinate: resolve(deflection, &ctx)?,
-                        law: ScalarLaw::Coulomb(f),
+                        law: friction_law(FrictionSurface::constant(f), *stick_stiffness, &ctx)?,
                     }
                 }
                 Element::WheelRail {
@@ -301,4 +332,20 @@ impl Model {
             elements,
         })
     }
+}
+
+/// A rigid slider, or a Jenkins element when a stick stiffness is given (which must be > 0).
+fn friction_law(surface: FrictionSurface, stick: Option<f64>, ctx: &str) -> Result<ScalarLaw> {
+    Ok(match stick {
+        None => ScalarLaw::Coulomb(surface),
+        Some(k) => {
+            let k = check(&format!("{ctx}: stick_stiffness"), k, true)?;
+            if k == 0.0 {
+                return Err(invalid(format!(
+                    "{ctx}: stick_stiffness must be > 0 (leave it out for a rigid slider)"
+                )));
+            }
+            ScalarLaw::Jenkins(k, surface)
+        }
+    })
 }

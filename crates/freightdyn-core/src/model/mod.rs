@@ -151,14 +151,25 @@ pub enum Element {
         /// Damping c [N·s/m] or [N·m·s/rad], ≥ 0.
         damping: f64,
     },
-    /// Coulomb (dry) friction f = F·sign(ḋ) while slipping, |f| ≤ F while stuck.
+    /// Coulomb (dry) friction f = F·sign(ḋ) while slipping, |f| ≤ F while stuck; with
+    /// `stick_stiffness` a spring in series with the slider (Jenkins element); with `load` a
+    /// break-out that follows a normal load (a friction wedge).
     CoulombFriction {
         /// Unique element name.
         name: String,
         /// Deflection coordinate.
         deflection: Coordinate,
-        /// Break-out (slip) force F [N] or moment [N·m], ≥ 0.
+        /// Break-out (slip) force F₀ [N] or moment [N·m], ≥ 0 (the constant part when `load` is
+        /// given).
         break_out: f64,
+        /// Stiffness k_s of the compliance in series with the slider [N/m] or [N·m/rad], > 0:
+        /// the element sticks as this spring until its force reaches the break-out (a wedge's
+        /// contact and column compliance). Absent: a rigid slider.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        stick_stiffness: Option<f64>,
+        /// Load-dependent part of the break-out, F = F₀ + μ·max(N, 0).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        load: Option<FrictionLoad>,
     },
     /// Clearance (dead band): f = 0 for |d| ≤ gap, k·(d ∓ gap) outside.
     Clearance {
@@ -195,6 +206,10 @@ pub enum Element {
         load: f64,
         /// Centerplate bowl radius R [m].
         radius: f64,
+        /// Torsional stiffness in series with the friction moment [N·m/rad], > 0 (the bowl's
+        /// and bolster's compliance: it sticks as this spring below the break-out). Absent: rigid.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        stick_stiffness: Option<f64>,
     },
     /// A pair of side bearings with preload P each at ±arm from the truck centre: friction moment
     /// break-out 2·μ·P·arm about the relative yaw.
@@ -209,6 +224,9 @@ pub enum Element {
         preload: f64,
         /// Lateral distance of each bearing from the truck centre [m].
         arm: f64,
+        /// Torsional stiffness in series with the friction moment [N·m/rad], > 0. Absent: rigid.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        stick_stiffness: Option<f64>,
     },
     /// A wheelset's wheel/rail forces on tangent track: Kalker's linear creep forces (both
     /// wheels) with the creepages of the rolling-radius difference (conicity), the contact-angle
@@ -259,6 +277,25 @@ pub enum Element {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         geometry: Option<Box<ConstraintFunctions>>,
     },
+}
+
+/// The normal load of a friction surface as a model quantity: N = N₀ + k_N·d_N [N], where d_N is
+/// a coordinate of the model (a wedge's load follows the deflection of its bolster spring nest).
+/// The break-out becomes F = F₀ + μ·max(N, 0).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionLoad {
+    /// Friction coefficient μ [-] (dry steel on steel 0.2–0.5).
+    pub friction_coefficient: f64,
+    /// Normal load in the centred position N₀ [N], ≥ 0.
+    pub static_load: f64,
+    /// Coordinate d_N whose deflection changes the load [m] (absent: a constant load).
+    #[serde(default, skip_serializing_if = "Coordinate::is_empty")]
+    pub coordinate: Coordinate,
+    /// Load per unit deflection of that coordinate k_N [N/m] (a spring-nest stiffness times the
+    /// wedge's load share).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub stiffness: f64,
 }
 
 fn is_zero(x: &f64) -> bool {
