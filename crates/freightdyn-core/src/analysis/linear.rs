@@ -4,15 +4,11 @@
 //! Jᵀ·G·J to K or C, where J is its coordinate row(s) and G its linear gain:
 //!
 //! * springs and dampers: their own k and c;
-//! * nonlinear elements: their *equivalent linear gains* at an operating amplitude chosen by the
-//!   user — for sinusoidal relative motion of amplitude X at frequency ω the describing function
-//!   (first-harmonic balance), for Gaussian relative motion of RMS σ (and velocity RMS ω·σ) the
-//!   statistical-linearisation gain E[∂f/∂d] (Booton's method). Coulomb friction of break-out F
-//!   becomes a viscous c = 4F/(πωX) (sinusoidal; Den Hartog's equivalent damping) or
-//!   c = √(2/π)·F/(ωσ) (Gaussian); a dead band of half width g and stiffness k becomes
-//!   k·[1 − (2/π)(asin(g/X) + (g/X)√(1 − g²/X²))] (X > g, else 0) or k·erfc(g/(σ√2)); a hardening
-//!   spring k·d + k₃·d³ becomes k + ¾k₃X² or k + 3k₃σ² (Gelb & Vander Velde, *Multiple-Input
-//!   Describing Functions and Nonlinear System Design*, 1968, ch. 2 and appendix).
+//! * nonlinear one-coordinate elements: their *equivalent linear gains* at an operating amplitude
+//!   chosen by the user — for sinusoidal relative motion of amplitude X at frequency ω the
+//!   describing function (first-harmonic balance), for Gaussian relative motion of RMS σ (and
+//!   velocity RMS ω·σ) the statistical-linearisation gain; each element defines its own, beside its
+//!   force law, in [`crate::elements::scalar`];
 //! * the wheel/rail element: Kalker's linear creep forces of both wheels (per wheel
 //!   F_x = −f11 ξ, F_y = −f22 η − f23 φ, M_z = f23 η − f33 φ) with the creepages
 //!   ξ_R,L = ∓(λ·y/r₀ + l·ψ̇/V), η = (1 − r₀σ)·ẏ/V − ψ, φ_R,L = ψ̇/V ∓ δ_R,L/r₀ (frames and signs of

@@ -239,6 +239,10 @@ impl ScalarLaw {
     /// (first-harmonic balance; the damping is the quadrature part divided by ω).
     pub fn sinusoidal_df(&self, amplitude: f64, frequency: f64) -> Result<(f64, f64)> {
         let (x, w) = (amplitude, frequency);
+        if !self.is_linear() {
+            positive("amplitude", x)?;
+            positive("frequency", w)?;
+        }
         Ok(match self {
             ScalarLaw::Spring(k) => (*k, 0.0),
             ScalarLaw::Damper(c) => (0.0, *c),
@@ -261,7 +265,6 @@ impl ScalarLaw {
                     (0.0, 0.0)
                 } else {
                     let c = spring_slider_complex_stiffness(*ks, f, x)?;
-                    positive("frequency", w)?;
                     (c.storage, c.loss / w)
                 }
             }
@@ -273,16 +276,18 @@ impl ScalarLaw {
     /// `frequency` ω [rad/s].
     pub fn gaussian_df(&self, rms: f64, frequency: f64) -> Result<(f64, f64)> {
         let (x, w) = (rms, frequency);
+        if !self.is_linear() {
+            positive("rms", x)?;
+            positive("frequency", w)?;
+        }
         Ok(match self {
             ScalarLaw::Spring(k) => (*k, 0.0),
             ScalarLaw::Damper(c) => (0.0, *c),
             ScalarLaw::Clearance(g, k) => (k * libm::erfc(g / (x * 2f64.sqrt())), 0.0),
             ScalarLaw::Hardening(k, k3) => (k + 3.0 * k3 * x * x, 0.0),
             ScalarLaw::Coulomb(s) => (0.0, coulomb_gaussian_damping(s.mean(), w * x)?),
-            ScalarLaw::Jenkins(..) => {
-                positive("rms", x)?;
-                positive("frequency", w)?;
-                rayleigh_average(x, |a| self.sinusoidal_df(a, w))?
+            ScalarLaw::Jenkins(ks, surface) => {
+                rayleigh_average(x, surface.mean() / ks, |a| self.sinusoidal_df(a, w))?
             }
         })
     }
@@ -315,11 +320,16 @@ fn positive(name: &'static str, value: f64) -> Result<f64> {
 }
 
 /// E[A²·g(A)] / E[A²] for a Rayleigh amplitude A of parameter σ (the RMS of the sinusoid's
-/// Gaussian process), p(A) = (A/σ²)·exp(−A²/(2σ²)), for both components of `g`. Composite
-/// Gauss–Legendre quadrature over A ∈ [0, 12σ] (the tail beyond carries e⁻⁷² of the weight), on
-/// panels refined near A = 0 where a yield kink may sit.
-fn rayleigh_average(sigma: f64, g: impl Fn(f64) -> Result<(f64, f64)>) -> Result<(f64, f64)> {
-    // 8-point Gauss–Legendre nodes and weights on [−1, 1].
+/// Gaussian process), p(A) = (A/σ²)·exp(−A²/(2σ²)), for both components of `g`: composite
+/// 8-point Gauss–Legendre quadrature over A ∈ [0, 12σ] (the tail beyond carries e⁻⁷² of the
+/// weight), with a panel edge at `kink` [m] (where `g` has a corner: a Jenkins element's yield
+/// amplitude) so that every panel integrates a smooth function.
+fn rayleigh_average(
+    sigma: f64,
+    kink: f64,
+    g: impl Fn(f64) -> Result<(f64, f64)>,
+) -> Result<(f64, f64)> {
+    // Positive nodes and weights of the 8-point Gauss–Legendre rule on [−1, 1].
     const X: [f64; 4] = [
         0.183_434_642_495_649_8,
         0.525_532_409_916_329,
@@ -332,29 +342,269 @@ fn rayleigh_average(sigma: f64, g: impl Fn(f64) -> Result<(f64, f64)>) -> Result
         0.222_381_034_453_374_5,
         0.101_228_536_290_376_3,
     ];
-    let panels = 240;
     let top = 12.0 * sigma;
+    let mut edges = vec![0.0];
+    if kink > 0.0 && kink < top {
+        edges.push(kink);
+    }
+    edges.push(top);
     let (mut num_k, mut num_c, mut den) = (0.0, 0.0, 0.0);
-    for p in 0..panels {
-        let (a0, a1) = (
-            top * (p as f64 / panels as f64),
-            top * ((p + 1) as f64 / panels as f64),
-        );
-        let (mid, half) = (0.5 * (a0 + a1), 0.5 * (a1 - a0));
-        for (xi, wi) in X.iter().zip(W) {
-            for a in [mid - half * xi, mid + half * xi] {
-                let weight = wi
-                    * half
-                    * a
-                    * a
-                    * (a / (sigma * sigma))
-                    * (-0.5 * a * a / (sigma * sigma)).exp();
-                let (k, c) = g(a)?;
-                num_k += weight * k;
-                num_c += weight * c;
-                den += weight;
+    for pair in edges.windows(2) {
+        let panels = 120;
+        for p in 0..panels {
+            let width = (pair[1] - pair[0]) / panels as f64;
+            let a0 = pair[0] + width * p as f64;
+            let (mid, half) = (a0 + 0.5 * width, 0.5 * width);
+            for (xi, wi) in X.iter().zip(W) {
+                for a in [mid - half * xi, mid + half * xi] {
+                    let u = a / sigma;
+                    let weight = wi * half * a * a * u / sigma * (-0.5 * u * u).exp();
+                    let (k, c) = g(a)?;
+                    num_k += weight * k;
+                    num_c += weight * c;
+                    den += weight;
+                }
             }
         }
     }
     Ok((num_k / den, num_c / den))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One law of each kind, with a friction surface of break-out `f` where it has one.
+    fn laws() -> Vec<(&'static str, ScalarLaw)> {
+        let f = 4.0e3;
+        vec![
+            ("spring", ScalarLaw::Spring(2.0e6)),
+            ("damper", ScalarLaw::Damper(3.0e4)),
+            ("dead band", ScalarLaw::Clearance(1.5e-3, 5.0e6)),
+            ("dead band, no gap", ScalarLaw::Clearance(0.0, 5.0e6)),
+            ("hardening", ScalarLaw::Hardening(1.0e6, 4.0e11)),
+            ("coulomb", ScalarLaw::Coulomb(FrictionSurface::constant(f))),
+            (
+                "jenkins",
+                ScalarLaw::Jenkins(8.0e6, FrictionSurface::constant(f)),
+            ),
+        ]
+    }
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs().max(1e-300)
+    }
+
+    /// Steady first-harmonic gains of the force law over one cycle d = X·sin θ, ḋ = ωX·cos θ, by
+    /// the midpoint rule with n points after one cycle of warm-up (for elements with memory):
+    /// (in-phase stiffness, quadrature damping).
+    fn cycle_quadrature(law: &ScalarLaw, x: f64, w: f64, n: usize) -> (f64, f64) {
+        let f = law.friction().map(|s| s.mean()).unwrap_or(0.0);
+        let mut state = law.initial_state();
+        let (mut a, mut b) = (0.0, 0.0);
+        for i in 0..2 * n {
+            let th = (i as f64 + 0.5) * 2.0 * PI / n as f64;
+            let (d, v) = (x * th.sin(), w * x * th.cos());
+            law.commit(d, &mut state, f);
+            let force = match law {
+                // The rigid slider slips all the way round a cycle of the prescribed motion.
+                ScalarLaw::Coulomb(_) => f * v.signum(),
+                _ => law.force(d, v, &state, f),
+            };
+            if i >= n {
+                a += force * th.sin();
+                b += force * th.cos();
+            }
+        }
+        let scale = 2.0 / n as f64;
+        (a * scale / x, b * scale / (w * x))
+    }
+
+    #[test]
+    fn linear_gains_are_the_jacobian_of_the_force_law() {
+        for (name, law) in laws() {
+            let Some((k, c)) = law.linear_gains() else {
+                assert!(matches!(law, ScalarLaw::Coulomb(_)), "{name}");
+                continue;
+            };
+            let f = law.friction().map(|s| s.mean()).unwrap_or(0.0);
+            let state = law.initial_state();
+            let h = 1e-7;
+            let dk = (law.force(h, 0.0, &state, f) - law.force(-h, 0.0, &state, f)) / (2.0 * h);
+            let dc = (law.force(0.0, h, &state, f) - law.force(0.0, -h, &state, f)) / (2.0 * h);
+            let scale = k.abs().max(c.abs());
+            assert!((dk - k).abs() <= 1e-6 * scale, "{name}: ∂f/∂d {dk} vs {k}");
+            assert!((dc - c).abs() <= 1e-6 * scale, "{name}: ∂f/∂ḋ {dc} vs {c}");
+        }
+    }
+
+    #[test]
+    fn sinusoidal_describing_functions_equal_quadrature_of_the_force_law() {
+        let w = 2.0 * PI * 1.7;
+        for (name, law) in laws() {
+            for x in [0.4e-3, 1.0e-3, 3.175e-3, 12e-3] {
+                let (k, c) = law.sinusoidal_df(x, w).unwrap();
+                let (kq, cq) = cycle_quadrature(&law, x, w, 400_000);
+                let scale = k.abs().max(c.abs() * w).max(1e-9);
+                assert!(
+                    (k - kq).abs() <= 1e-6 * scale,
+                    "{name} X={x}: k {k} vs {kq}"
+                );
+                assert!(
+                    (c - cq).abs() * w <= 1e-6 * scale,
+                    "{name} X={x}: c {c} vs {cq}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn jenkins_element_matches_its_closed_form() {
+        // N_p = (k/π)(β − ½ sin 2β), N_q = (k/π) sin²β, cos β = 1 − 2A_c/A, A_c = F/k.
+        let (ks, f, w) = (8.0e6, 4.0e3, 3.0);
+        let law = ScalarLaw::Jenkins(ks, FrictionSurface::constant(f));
+        for a in [0.6e-3, 1.0e-3, 2.0e-3, 5.0e-3, 20e-3] {
+            let ac = f / ks;
+            let beta = (1.0 - 2.0 * ac / a).acos();
+            let np = ks / PI * (beta - 0.5 * (2.0 * beta).sin());
+            let nq = ks / PI * beta.sin().powi(2);
+            let (k, c) = law.sinusoidal_df(a, w).unwrap();
+            assert!(rel(k, np) < 1e-12, "A={a}: {k} vs {np}");
+            assert!(rel(c * w, nq) < 1e-12, "A={a}: {} vs {nq}", c * w);
+        }
+        // Below the yield amplitude it is the series spring.
+        assert_eq!(law.sinusoidal_df(0.4e-3, w).unwrap(), (ks, 0.0));
+    }
+
+    /// E[g(d)·d]/σ² (and the same for the rate) for a Gaussian d, by the midpoint rule on ±12σ.
+    fn gaussian_quadrature(law: &ScalarLaw, s: f64, w: f64) -> (f64, f64) {
+        let f = law.friction().map(|x| x.mean()).unwrap_or(0.0);
+        let state = law.initial_state();
+        let n = 400_000;
+        let (mut k, mut c) = (0.0, 0.0);
+        for i in 0..n {
+            let u = -12.0 + 24.0 * (i as f64 + 0.5) / n as f64;
+            let p = (-0.5 * u * u).exp() / (2.0 * PI).sqrt() * 24.0 / n as f64;
+            let (d, v) = (s * u, w * s * u);
+            let fd = match law {
+                ScalarLaw::Damper(_) | ScalarLaw::Coulomb(_) => 0.0,
+                _ => law.force(d, 0.0, &state, f),
+            };
+            let fv = match law {
+                ScalarLaw::Damper(cc) => cc * v,
+                ScalarLaw::Coulomb(_) => f * v.signum(),
+                _ => 0.0,
+            };
+            k += p * fd * d / (s * s);
+            c += p * fv * v / (w * s * w * s);
+        }
+        (k, c)
+    }
+
+    #[test]
+    fn gaussian_gains_equal_quadrature_over_the_gaussian() {
+        let w = 2.0 * PI * 2.0;
+        for (name, law) in laws() {
+            if matches!(law, ScalarLaw::Jenkins(..)) {
+                continue;
+            }
+            for s in [0.5e-3, 2.0e-3, 8.0e-3] {
+                let (k, c) = law.gaussian_df(s, w).unwrap();
+                let (kq, cq) = gaussian_quadrature(&law, s, w);
+                let scale = k.abs().max(c.abs() * w).max(1e-9);
+                assert!(
+                    (k - kq).abs() <= 1e-6 * scale,
+                    "{name} σ={s}: k {k} vs {kq}"
+                );
+                assert!(
+                    (c - cq).abs() * w <= 1e-6 * scale,
+                    "{name} σ={s}: c {c} vs {cq}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn jenkins_gaussian_gain_is_the_rayleigh_average_of_the_cycle_gains() {
+        // Independent route: Caughey's closed-form cycle gains (which equal the force law's
+        // cycle quadrature to 1e-6, test above) weighted by A²·p(A) with a Rayleigh p and
+        // integrated by the midpoint rule in A, on each side of the yield amplitude F/k_s where
+        // the cycle gains have a corner.
+        let (ks, f, w, s) = (8.0e6, 4.0e3, 2.0 * PI * 2.0, 1.5e-3);
+        let law = ScalarLaw::Jenkins(ks, FrictionSurface::constant(f));
+        let (k, c) = law.gaussian_df(s, w).unwrap();
+        let closed = |a: f64| {
+            let ac = f / ks;
+            if a <= ac {
+                return (ks, 0.0);
+            }
+            let beta = (1.0 - 2.0 * ac / a).acos();
+            (
+                ks / PI * (beta - 0.5 * (2.0 * beta).sin()),
+                ks / PI * beta.sin().powi(2) / w,
+            )
+        };
+        let (mut nk, mut nc, mut den) = (0.0, 0.0, 0.0);
+        let (yield_amplitude, n) = (f / ks, 200_000);
+        for (lo, hi) in [(0.0, yield_amplitude), (yield_amplitude, 12.0 * s)] {
+            for i in 0..n {
+                let a = lo + (hi - lo) * (i as f64 + 0.5) / n as f64;
+                let wt = (hi - lo) * a * a * a / (s * s) * (-0.5 * a * a / (s * s)).exp();
+                let (kq, cq) = closed(a);
+                nk += wt * kq;
+                nc += wt * cq;
+                den += wt;
+            }
+        }
+        assert!(rel(k, nk / den) < 1e-8, "{k} vs {}", nk / den);
+        assert!(rel(c, nc / den) < 1e-8, "{c} vs {}", nc / den);
+        // A very stiff series spring is the rigid slider: Booton's Coulomb gain √(2/π)F/(ωσ).
+        let stiff = ScalarLaw::Jenkins(1e14, FrictionSurface::constant(f));
+        let (_, c_inf) = stiff.gaussian_df(s, w).unwrap();
+        let booton = (2.0 / PI).sqrt() * f / (w * s);
+        assert!(rel(c_inf, booton) < 1e-6, "{c_inf} vs {booton}");
+    }
+
+    #[test]
+    fn load_dependent_break_out() {
+        // F = F₀ + μ·max(N₀ + k_N·d_N, 0), with d_N = 2·q₁.
+        let s = FrictionSurface {
+            break_out: 500.0,
+            load: Some(NormalLoad {
+                friction_coefficient: 0.3,
+                static_load: 2.0e4,
+                coordinate: vec![(1, 2.0)],
+                stiffness: 1.0e6,
+            }),
+        };
+        assert_eq!(s.mean(), 500.0 + 0.3 * 2.0e4);
+        let q = [0.0, 0.004];
+        assert!((s.at(&q) - (500.0 + 0.3 * (2.0e4 + 8.0e3))).abs() < 1e-9);
+        // The load cannot pull: a tensile N adds nothing.
+        assert_eq!(s.at(&[0.0, -0.02]), 500.0);
+        // The describing functions use the mean load.
+        let law = ScalarLaw::Coulomb(s.clone());
+        let (_, c) = law.sinusoidal_df(1e-3, 10.0).unwrap();
+        assert!(rel(c, 4.0 * s.mean() / (PI * 10.0 * 1e-3)) < 1e-14);
+    }
+
+    #[test]
+    fn describing_functions_reject_bad_operating_points() {
+        for (name, law) in laws() {
+            for (x, w) in [
+                (f64::NAN, 1.0),
+                (0.0, 1.0),
+                (-1e-3, 1.0),
+                (1e-3, 0.0),
+                (1e-3, f64::INFINITY),
+            ] {
+                let (sin, gauss) = (law.sinusoidal_df(x, w), law.gaussian_df(x, w));
+                if law.is_linear() {
+                    assert!(sin.is_ok() && gauss.is_ok(), "{name}");
+                } else {
+                    assert!(sin.is_err() && gauss.is_err(), "{name} at ({x}, {w})");
+                }
+            }
+        }
+    }
 }
