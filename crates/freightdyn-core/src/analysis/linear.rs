@@ -88,6 +88,14 @@ pub struct Linearization {
     /// Per-element operating points, by element name.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub elements: BTreeMap<String, Operating>,
+    /// Equivalent linear quantities imposed in place of the element's own (the report's
+    /// linearisation case (c) imposes a conicity): `"<element>.<quantity>"` for one element or
+    /// `"*.<quantity>"` for every element that has the quantity. Wheel/rail elements:
+    /// `conicity` [-], `gravitational_stiffness` [N/m], `contact_angle_slope` [rad/m],
+    /// `roll_slope` [rad/m]; one-coordinate elements: their equivalent `stiffness` [N/m] and
+    /// `damping` [N·s/m] (or per radian).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub overrides: BTreeMap<String, f64>,
 }
 
 fn default_amplitude() -> f64 {
@@ -107,7 +115,64 @@ impl Default for Linearization {
             amplitude: default_amplitude(),
             frequency: default_frequency(),
             elements: BTreeMap::new(),
+            overrides: BTreeMap::new(),
         }
+    }
+}
+
+/// Quantities an override may name, per element kind.
+const WHEEL_RAIL_QUANTITIES: [&str; 4] = [
+    "conicity",
+    "gravitational_stiffness",
+    "contact_angle_slope",
+    "roll_slope",
+];
+const SCALAR_QUANTITIES: [&str; 2] = ["stiffness", "damping"];
+
+impl Linearization {
+    /// The value imposed on quantity `quantity` of element `element`, if any (a named override
+    /// wins over a `"*"` one).
+    pub fn override_of(&self, element: &str, quantity: &str) -> Option<f64> {
+        self.overrides
+            .get(&format!("{element}.{quantity}"))
+            .or_else(|| self.overrides.get(&format!("*.{quantity}")))
+            .copied()
+    }
+
+    /// Check that every override names a known element (or `*`) and a quantity that element
+    /// has, with a finite value.
+    fn check_overrides(&self, model: &CompiledModel) -> Result<()> {
+        for (key, value) in &self.overrides {
+            let bad = |why: String| {
+                CoreError::InvalidModel(format!("linearisation override {key:?}: {why}"))
+            };
+            let (element, quantity) = key.split_once('.').ok_or_else(|| {
+                bad("write it as \"<element>.<quantity>\" or \"*.<quantity>\"".into())
+            })?;
+            if !value.is_finite() {
+                return Err(bad(format!("value {value} must be finite")));
+            }
+            let known = |e: &Resolved| match e {
+                Resolved::WheelRail { .. } => WHEEL_RAIL_QUANTITIES.contains(&quantity),
+                Resolved::Scalar { .. } => SCALAR_QUANTITIES.contains(&quantity),
+            };
+            let ok = if element == "*" {
+                model.elements.iter().any(known)
+            } else {
+                match model.element_names.iter().position(|n| n == element) {
+                    None => return Err(bad(format!("unknown element {element:?}"))),
+                    Some(i) => known(&model.elements[i]),
+                }
+            };
+            if !ok {
+                return Err(bad(format!(
+                    "no element there has a quantity {quantity:?} (wheel/rail: {}; others: {})",
+                    WHEEL_RAIL_QUANTITIES.join(", "),
+                    SCALAR_QUANTITIES.join(", ")
+                )));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -263,6 +328,7 @@ impl CompiledModel {
                 )));
             }
         }
+        lin.check_overrides(self)?;
         let n = self.n();
         let mut c0 = vec![0.0; n * n];
         let mut c1 = vec![0.0; n * n];
@@ -277,6 +343,8 @@ impl CompiledModel {
                         check_operating(name, amp, freq)?;
                     }
                     let (ke, ce) = law.equivalent_gains(lin.excitation, amp, freq)?;
+                    let ke = lin.override_of(name, "stiffness").unwrap_or(ke);
+                    let ce = lin.override_of(name, "damping").unwrap_or(ce);
                     add_outer(&mut k, n, coordinate, coordinate, ke);
                     add_outer(&mut c0, n, coordinate, coordinate, ce);
                 }
@@ -297,6 +365,18 @@ impl CompiledModel {
                             })?
                         }
                         None => *params,
+                    };
+                    let set =
+                        |own: f64, quantity: &str| lin.override_of(name, quantity).unwrap_or(own);
+                    let p = WheelRailParams {
+                        conicity: set(p.conicity, "conicity"),
+                        gravitational_stiffness: set(
+                            p.gravitational_stiffness,
+                            "gravitational_stiffness",
+                        ),
+                        contact_angle_slope: set(p.contact_angle_slope, "contact_angle_slope"),
+                        roll_slope: set(p.roll_slope, "roll_slope"),
+                        ..p
                     };
                     // K does not depend on V and C is C₁/V: the gains at V = 1 give C₁.
                     let (kw, cw) = wheel_rail_gains(&p, 1.0);
@@ -481,6 +561,45 @@ mod tests {
         };
         let err = tabulated.state_matrix(31.0, &lin).unwrap_err().to_string();
         assert!(err.contains("contact"), "{err}");
+    }
+
+    #[test]
+    fn overrides_impose_equivalent_quantities() {
+        // Linear tables (conicity 0.07) with the conicity imposed as 0.2 must equal the numeric
+        // element with conicity 0.2; a spring's stiffness override replaces its gain.
+        let p = params();
+        let y: Vec<f64> = (0..81).map(|i| -0.02 + 0.0005 * i as f64).collect();
+        let g = ConstraintFunctions {
+            delta_r: y.iter().map(|v| 2.0 * p.conicity * v).collect(),
+            contact_angle_difference: y.iter().map(|v| p.contact_angle_slope * v).collect(),
+            roll: y.iter().map(|v| p.roll_slope * v).collect(),
+            lateral_force: y.iter().map(|v| -p.gravitational_stiffness * v).collect(),
+            y,
+        };
+        let tabulated = wheelset_model(Some(g), &p).compile().unwrap();
+        let imposed = WheelRailParams { conicity: 0.2, ..p };
+        let mut direct = wheelset_model(None, &imposed);
+        if let crate::model::Element::Spring { stiffness, .. } = &mut direct.elements[0] {
+            *stiffness = 7.0e5;
+        }
+        let direct = direct.compile().unwrap();
+        let mut lin = Linearization::default();
+        lin.overrides.insert("*.conicity".into(), 0.2);
+        lin.overrides.insert("ky.stiffness".into(), 7.0e5);
+        let a = direct
+            .state_matrix(31.0, &Linearization::default())
+            .unwrap();
+        let b = tabulated.state_matrix(31.0, &lin).unwrap();
+        let scale = a.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        for (x, z) in a.iter().zip(&b) {
+            assert!((x - z).abs() < 1e-11 * scale, "{x} vs {z}");
+        }
+        for key in ["nobody.conicity", "ky.conicity", "*.colour", "conicity"] {
+            let mut bad = Linearization::default();
+            bad.overrides.insert(key.into(), 0.1);
+            let err = tabulated.linearise(&bad).unwrap_err().to_string();
+            assert!(err.contains(key), "{key}: {err}");
+        }
     }
 
     #[test]

@@ -428,6 +428,67 @@ impl Model {
         serde_json::from_str(text).map_err(|e| invalid(format!("cannot read model JSON: {e}")))
     }
 
+    /// A copy of the model with one parameter changed, named by a dotted path: an element's
+    /// field `"<element>.<field>"` (nested fields with more dots, e.g. `"contact.creep.f11"` or
+    /// `"wedge.load.friction_coefficient"`), or a DOF's inertia `"<body>.<dof>.inertia"` (the DOF
+    /// named by its name or kind). The value is in the field's own SI unit. The copy is not
+    /// validated here; compile it.
+    pub fn with_parameter(&self, path: &str, value: f64) -> Result<Model> {
+        let bad = |why: String| invalid(format!("parameter {path:?}: {why}"));
+        if !value.is_finite() {
+            return Err(bad(format!("value {value} must be finite")));
+        }
+        let mut doc = serde_json::to_value(self).map_err(|e| bad(e.to_string()))?;
+        let parts: Vec<&str> = path.split('.').collect();
+        let element = doc["elements"]
+            .as_array()
+            .and_then(|es| es.iter().position(|e| e["name"] == parts[0]));
+        let (target, rest): (&mut serde_json::Value, &[&str]) = match element {
+            Some(i) => (&mut doc["elements"][i], &parts[1..]),
+            None => {
+                let body = doc["bodies"]
+                    .as_array_mut()
+                    .and_then(|bs| bs.iter_mut().find(|b| b["name"] == parts[0]))
+                    .ok_or_else(|| bad(format!("no element or body named {:?}", parts[0])))?;
+                if parts.len() != 3 || parts[2] != "inertia" {
+                    return Err(bad("a body parameter is \"<body>.<dof>.inertia\"".into()));
+                }
+                let dof = body["dofs"]
+                    .as_array_mut()
+                    .and_then(|ds| {
+                        ds.iter_mut().find(|d| {
+                            d["name"] == parts[1] || (d["name"].is_null() && d["kind"] == parts[1])
+                        })
+                    })
+                    .ok_or_else(|| bad(format!("body {:?} has no DOF {:?}", parts[0], parts[1])))?;
+                (dof, &parts[2..])
+            }
+        };
+        if rest.is_empty() {
+            return Err(bad("name a field of the element".into()));
+        }
+        let mut node = target;
+        for (i, key) in rest.iter().enumerate() {
+            let last = i + 1 == rest.len();
+            let obj = node
+                .as_object_mut()
+                .ok_or_else(|| bad(format!("{key:?} is not inside a table")))?;
+            if last {
+                match obj.get(*key) {
+                    Some(v) if v.is_number() || v.is_null() => {}
+                    Some(_) => return Err(bad(format!("field {key:?} is not a number"))),
+                    None => {}
+                }
+                obj.insert(key.to_string(), serde_json::json!(value));
+                break;
+            }
+            node = obj
+                .get_mut(*key)
+                .ok_or_else(|| bad(format!("no field {key:?}")))?;
+        }
+        serde_json::from_value(doc).map_err(|e| bad(format!("cannot set it: {e}")))
+    }
+
     /// Write the model as JSON text.
     pub fn to_json(&self) -> Result<String> {
         serde_json::to_string(self).map_err(|e| invalid(format!("cannot write model JSON: {e}")))
@@ -504,5 +565,27 @@ contact_half_spacing = 0.75
         assert!(
             Model::from_toml(&WHEELSET.replace("stiffness = 1.0e6", "stifness = 1.0e6")).is_err()
         );
+    }
+
+    #[test]
+    fn parameters_change_by_name() {
+        let m = Model::from_toml(WHEELSET).unwrap();
+        let k = m.with_parameter("ky.stiffness", 2.5e6).unwrap();
+        assert!(matches!(&k.elements[0], Element::Spring { stiffness, .. } if *stiffness == 2.5e6));
+        let c = m.with_parameter("contact.creep.f22", 3.0e6).unwrap();
+        assert!(matches!(&c.elements[1], Element::WheelRail { creep, .. } if creep.f22 == 3.0e6));
+        let i = m.with_parameter("ws.yaw.inertia", 650.0).unwrap();
+        assert_eq!(i.bodies[0].dofs[1].inertia, 650.0);
+        for (path, value) in [
+            ("nothing.stiffness", 1.0),
+            ("ky.stiffnes", 1.0),
+            ("ky.name", 1.0),
+            ("ky", 1.0),
+            ("ws.lateral.mass", 1.0),
+            ("ky.stiffness", f64::NAN),
+        ] {
+            let err = m.with_parameter(path, value).unwrap_err().to_string();
+            assert!(err.contains(path), "{path}: {err}");
+        }
     }
 }
