@@ -8,6 +8,7 @@ import numpy.typing as npt
 from numpy.typing import NDArray
 
 __all__ = [
+    "CompiledModel",
     "CreepTable",
     "__version__",
     "_selftest_panic",
@@ -29,13 +30,10 @@ __all__ = [
     "friction_steady_response",
     "geometry_table",
     "hertz_contact",
-    "model_check",
     "model_critical_speed",
-    "model_from_toml",
     "model_matrices",
     "model_modes",
     "model_state_matrices",
-    "model_to_toml",
     "profile_builtin",
     "profile_builtin_names",
     "profile_parse",
@@ -61,20 +59,32 @@ def hertz_contact(
     normal_force: float,
 ) -> dict[str, float]: ...
 def _selftest_panic() -> None: ...
-def model_check(model_json: str) -> tuple[list[str], list[str]]: ...
-def model_to_toml(model_json: str) -> str: ...
-def model_from_toml(toml_text: str) -> str: ...
+
+@final
+class CompiledModel:
+    @staticmethod
+    def from_json(text: str) -> CompiledModel: ...
+    @staticmethod
+    def from_toml(text: str) -> CompiledModel: ...
+    def to_json(self) -> str: ...
+    def to_toml(self) -> str: ...
+    @property
+    def dof_names(self) -> list[str]: ...
+    @property
+    def element_names(self) -> list[str]: ...
+    def with_parameter(self, path: str, value: float) -> CompiledModel: ...
+
 def model_matrices(
-    model_json: str, speed: float, linearization_json: str
+    model: CompiledModel, speed: float, linearization_json: str
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 def model_state_matrices(
-    model_json: str, speeds: npt.NDArray[np.float64], linearization_json: str
+    model: CompiledModel, speeds: npt.NDArray[np.float64], linearization_json: str
 ) -> npt.NDArray[np.float64]: ...
 def model_modes(
-    model_json: str, speeds: npt.NDArray[np.float64], linearization_json: str, track: bool
+    model: CompiledModel, speeds: npt.NDArray[np.float64], linearization_json: str, track: bool
 ) -> tuple[npt.NDArray[np.complex128], npt.NDArray[np.complex128], npt.NDArray[np.float64]]: ...
 def model_critical_speed(
-    model_json: str, linearization_json: str, v_min: float, v_max: float, step: float, tolerance: float
+    model: CompiledModel, linearization_json: str, v_min: float, v_max: float, step: float, tolerance: float
 ) -> tuple[float, float, tuple[float, float], npt.NDArray[np.complex128]] | None: ...
 def track_modes(
     eigenvalues: npt.NDArray[np.complex128], eigenvectors: npt.NDArray[np.complex128]

@@ -1,9 +1,10 @@
-//! Bindings of `freightdyn_core::model`: the model description (JSON from Python, TOML files) and
-//! its linearised matrices.
+//! Bindings of `freightdyn_core::model`: the compiled-model handle (a model description validated
+//! and compiled once, from JSON or TOML, reused by every analysis call) and its analyses.
 
 use crate::errors::run_detached;
 use freightdyn_core::analysis::linear::Linearization;
 use freightdyn_core::analysis::modal::{track, Modes, C64};
+use freightdyn_core::model::compile::CompiledModel;
 use freightdyn_core::model::Model;
 use freightdyn_core::CoreError;
 use numpy::{
@@ -16,36 +17,77 @@ fn parse_lin(lin_json: &str) -> Result<Linearization, CoreError> {
         .map_err(|e| CoreError::InvalidModel(format!("cannot read linearisation: {e}")))
 }
 
-/// Validate a model (JSON text); returns (DOF names, element names).
-#[pyfunction]
-fn model_check(py: Python<'_>, model_json: &str) -> PyResult<(Vec<String>, Vec<String>)> {
-    let text = model_json.to_owned();
-    run_detached(py, move || {
-        let c = Model::from_json(&text)?.compile()?;
-        Ok::<_, CoreError>((c.dof_names, c.element_names))
-    })
+/// A model description validated and compiled once (DOFs numbered, coordinates resolved, mass
+/// matrix built), reused by every analysis call.
+#[pyclass(name = "CompiledModel", module = "freightdyn._core", frozen)]
+pub struct PyCompiledModel {
+    model: Model,
+    compiled: CompiledModel,
 }
 
-/// Convert a model from JSON text to TOML text (validating it).
-#[pyfunction]
-fn model_to_toml(py: Python<'_>, model_json: &str) -> PyResult<String> {
-    let text = model_json.to_owned();
-    run_detached(py, move || {
-        let m = Model::from_json(&text)?;
-        m.compile()?;
-        m.to_toml()
-    })
+impl PyCompiledModel {
+    fn build(model: Model) -> Result<PyCompiledModel, CoreError> {
+        let compiled = model.compile()?;
+        Ok(PyCompiledModel { model, compiled })
+    }
 }
 
-/// Convert a model from TOML text to JSON text (validating it).
-#[pyfunction]
-fn model_from_toml(py: Python<'_>, toml_text: &str) -> PyResult<String> {
-    let text = toml_text.to_owned();
-    run_detached(py, move || {
-        let m = Model::from_toml(&text)?;
-        m.compile()?;
-        m.to_json()
-    })
+#[pymethods]
+impl PyCompiledModel {
+    /// Compile a model from its JSON description.
+    #[staticmethod]
+    fn from_json(py: Python<'_>, text: &str) -> PyResult<PyCompiledModel> {
+        let text = text.to_owned();
+        run_detached(py, move || PyCompiledModel::build(Model::from_json(&text)?))
+    }
+
+    /// Compile a model from TOML text.
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, text: &str) -> PyResult<PyCompiledModel> {
+        let text = text.to_owned();
+        run_detached(py, move || PyCompiledModel::build(Model::from_toml(&text)?))
+    }
+
+    /// The description as JSON text.
+    fn to_json(&self, py: Python<'_>) -> PyResult<String> {
+        run_detached(py, || self.model.to_json())
+    }
+
+    /// The description as TOML text.
+    fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
+        run_detached(py, || self.model.to_toml())
+    }
+
+    /// DOF names in matrix order.
+    #[getter]
+    fn dof_names(&self) -> Vec<String> {
+        self.compiled.dof_names.clone()
+    }
+
+    /// Element names in description order.
+    #[getter]
+    fn element_names(&self) -> Vec<String> {
+        self.compiled.element_names.clone()
+    }
+
+    /// A new compiled model with one parameter changed, named by a dotted path
+    /// (`"<element>.<field>"`, nested fields with more dots, or `"<body>.<dof>.inertia"`), the
+    /// value in the field's SI unit.
+    fn with_parameter(&self, py: Python<'_>, path: &str, value: f64) -> PyResult<PyCompiledModel> {
+        let path = path.to_owned();
+        run_detached(py, move || {
+            PyCompiledModel::build(self.model.with_parameter(&path, value)?)
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "CompiledModel({:?}, {} DOFs, {} elements)",
+            self.model.name,
+            self.compiled.n(),
+            self.compiled.elements.len()
+        )
+    }
 }
 
 /// Linearised M, C(V), K(V) at one speed [m/s], each an n×n array.
@@ -53,15 +95,13 @@ fn model_from_toml(py: Python<'_>, toml_text: &str) -> PyResult<String> {
 #[allow(clippy::type_complexity)]
 fn model_matrices<'py>(
     py: Python<'py>,
-    model_json: &str,
+    model: &PyCompiledModel,
     speed: f64,
     linearization_json: &str,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let (text, lin) = (model_json.to_owned(), linearization_json.to_owned());
+    let lin = linearization_json.to_owned();
     let lm = run_detached(py, move || {
-        Model::from_json(&text)?
-            .compile()?
-            .linear_matrices(speed, &parse_lin(&lin)?)
+        model.compiled.linear_matrices(speed, &parse_lin(&lin)?)
     })?;
     let n = lm.n;
     let shape = |v: Vec<f64>| {
@@ -76,17 +116,15 @@ fn model_matrices<'py>(
 #[pyfunction]
 fn model_state_matrices<'py>(
     py: Python<'py>,
-    model_json: &str,
+    model: &PyCompiledModel,
     speeds: PyReadonlyArray1<'py, f64>,
     linearization_json: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     let speeds: Vec<f64> = speeds.as_slice()?.to_vec();
-    let (text, lin) = (model_json.to_owned(), linearization_json.to_owned());
+    let lin = linearization_json.to_owned();
     let count = speeds.len();
     let (s, data) = run_detached(py, move || {
-        let linear = Model::from_json(&text)?
-            .compile()?
-            .linearise(&parse_lin(&lin)?)?;
+        let linear = model.compiled.linearise(&parse_lin(&lin)?)?;
         let s = 2 * linear.n();
         let mut data = Vec::with_capacity(count * s * s);
         for v in &speeds {
@@ -112,16 +150,15 @@ const CHUNK: usize = 64;
 #[allow(clippy::type_complexity)]
 fn model_modes<'py>(
     py: Python<'py>,
-    model_json: &str,
+    model: &PyCompiledModel,
     speeds: PyReadonlyArray1<'py, f64>,
     linearization_json: &str,
     track: bool,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let speeds: Vec<f64> = speeds.as_slice()?.to_vec();
-    let (text, lin) = (model_json.to_owned(), linearization_json.to_owned());
-    let (compiled, lin) = run_detached(py, move || {
-        Ok::<_, CoreError>((Model::from_json(&text)?.compile()?, parse_lin(&lin)?))
-    })?;
+    let compiled = &model.compiled;
+    let lin_text = linearization_json.to_owned();
+    let lin = run_detached(py, move || parse_lin(&lin_text))?;
     let m = 2 * compiled.n();
     let mut modes = Modes::empty(m);
     for chunk in speeds.chunks(CHUNK) {
@@ -185,22 +222,18 @@ fn track_modes<'py>(
 #[allow(clippy::type_complexity)]
 fn model_critical_speed<'py>(
     py: Python<'py>,
-    model_json: &str,
+    model: &PyCompiledModel,
     linearization_json: &str,
     v_min: f64,
     v_max: f64,
     step: f64,
     tolerance: f64,
 ) -> PyResult<Option<(f64, f64, (f64, f64), Bound<'py, PyAny>)>> {
-    let (text, lin) = (model_json.to_owned(), linearization_json.to_owned());
+    let lin = linearization_json.to_owned();
     let found = run_detached(py, move || {
-        Model::from_json(&text)?.compile()?.critical_speed(
-            &parse_lin(&lin)?,
-            v_min,
-            v_max,
-            step,
-            tolerance,
-        )
+        model
+            .compiled
+            .critical_speed(&parse_lin(&lin)?, v_min, v_max, step, tolerance)
     })?;
     Ok(match found {
         None => None,
@@ -215,9 +248,7 @@ fn model_critical_speed<'py>(
 
 /// Add this module's functions to `_core`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(model_check, m)?)?;
-    m.add_function(wrap_pyfunction!(model_to_toml, m)?)?;
-    m.add_function(wrap_pyfunction!(model_from_toml, m)?)?;
+    m.add_class::<PyCompiledModel>()?;
     m.add_function(wrap_pyfunction!(model_matrices, m)?)?;
     m.add_function(wrap_pyfunction!(model_state_matrices, m)?)?;
     m.add_function(wrap_pyfunction!(model_modes, m)?)?;

@@ -112,11 +112,20 @@ def track_modes(eigenvalues: ComplexArray, eigenvectors: ComplexArray) -> npt.ND
     return _core.track_modes(vals, vecs)
 
 
+def _compiled(model: Model | _core.CompiledModel) -> _core.CompiledModel:
+    """The compiled form of a description, or the compiled model itself."""
+    return model if isinstance(model, _core.CompiledModel) else model.compile()
+
+
 def _numpy_modes(
-    model: Model, speeds: FloatArray, linearization: Linearization | None, track: bool
+    model: Model | _core.CompiledModel,
+    speeds: FloatArray,
+    linearization: Linearization | None,
+    track: bool,
 ) -> tuple[ComplexArray, ComplexArray, FloatArray]:
     """The eigenproblem by numpy's LAPACK driver (``geev``) on the Rust state matrices."""
-    a = model.state_matrices(speeds, linearization)
+    lin = (linearization or Linearization()).to_json()
+    a = _core.model_state_matrices(_compiled(model), speeds, lin)
     lam, vec = np.linalg.eig(a)
     lam = lam.astype(np.complex128)
     vec = (vec / np.linalg.norm(vec, axis=1, keepdims=True)).astype(np.complex128)
@@ -131,7 +140,7 @@ def _numpy_modes(
 
 
 def eigen(
-    model: Model,
+    model: Model | _core.CompiledModel,
     speeds: Sequence[float] | FloatArray,
     linearization: Linearization | None = None,
     *,
@@ -151,10 +160,10 @@ def eigen(
         lam, vec, res = _numpy_modes(model, np.ascontiguousarray(v), linearization, track)
     elif solver == "rust":
         lin = (linearization or Linearization()).to_json()
-        lam, vec, res = _core.model_modes(model.to_json(), np.ascontiguousarray(v), lin, track)
+        lam, vec, res = _core.model_modes(_compiled(model), np.ascontiguousarray(v), lin, track)
     else:
         raise InvalidInputError(f"solver must be 'rust' or 'numpy', got {solver!r}")
-    return Modes(speeds=v, eigenvalues=lam, eigenvectors=vec, dof_names=model.dof_names, residuals=res)
+    return Modes(speeds=v, eigenvalues=lam, eigenvectors=vec, dof_names=tuple(model.dof_names), residuals=res)
 
 
 @dataclass(frozen=True)
@@ -179,7 +188,7 @@ class CriticalSpeed:
 
 
 def critical_speed(
-    model: Model,
+    model: Model | _core.CompiledModel,
     *,
     v_min: float = 1.0,
     v_max: float = 100.0,
@@ -198,7 +207,7 @@ def critical_speed(
         InvalidInputError: bad bounds, or the model is already unstable at ``v_min``.
     """
     lin = (linearization or Linearization()).to_json()
-    found = _core.model_critical_speed(model.to_json(), lin, v_min, v_max, step, tolerance)
+    found = _core.model_critical_speed(_compiled(model), lin, v_min, v_max, step, tolerance)
     if found is None:
         return None
     speed, bracket, (re, im), shape = found
@@ -212,5 +221,5 @@ def critical_speed(
         eigenvalue=lam,
         frequency=abs(lam.imag) / (2.0 * np.pi),
         mode_shape=np.asarray(shape, dtype=np.complex128),
-        dof_names=model.dof_names,
+        dof_names=tuple(model.dof_names),
     )

@@ -135,12 +135,18 @@ class Linearization:
             (default 1/8 in).
         frequency: default angular frequency of the motion [rad/s] (default 2 Hz).
         elements: per-element operating points by element name.
+        overrides: equivalent quantities imposed in place of the elements' own, keyed
+            ``"<element>.<quantity>"`` or ``"*.<quantity>"`` (every element that has it): wheel/rail
+            ``conicity`` [-], ``gravitational_stiffness`` [N/m], ``contact_angle_slope`` [rad/m],
+            ``roll_slope`` [rad/m]; one-coordinate elements ``stiffness`` [N/m] and ``damping``
+            [N·s/m] (or per radian). The report's case (c) is ``{"*.conicity": 0.2}``.
     """
 
     excitation: Literal["sinusoidal", "gaussian"] = "sinusoidal"
     amplitude: float = 3.175e-3
     frequency: float = 2.0 * math.pi * 2.0
     elements: Mapping[str, Operating] = field(default_factory=dict)
+    overrides: Mapping[str, float] = field(default_factory=dict)
 
     def to_json(self) -> str:
         """Serialise for the Rust core."""
@@ -156,6 +162,7 @@ class Linearization:
                 "amplitude": self.amplitude,
                 "frequency": self.frequency,
                 "elements": ops,
+                "overrides": {k: float(v) for k, v in self.overrides.items()},
             }
         )
 
@@ -177,6 +184,7 @@ class Model:
             "elements": [],
         }
         self._json: str | None = None
+        self._compiled: _core.CompiledModel | None = None
 
     # -- construction ------------------------------------------------------------------------
     def add_body(self, name: str, **dofs: float | tuple[str, float]) -> Model:
@@ -329,7 +337,34 @@ class Model:
 
     def _changed(self) -> Model:
         self._json = None
+        self._compiled = None
         return self
+
+    def compile(self) -> _core.CompiledModel:
+        """The model validated and compiled once by the Rust core (cached until the model changes).
+
+        Every analysis accepts the compiled model in place of the description, so repeated calls
+        (many speeds, many critical-speed searches) skip the validation and compilation.
+
+        Raises:
+            InvalidModelError: the description is inconsistent (unknown DOF, bad value, ...).
+        """
+        if self._compiled is None:
+            self._compiled = _core.CompiledModel.from_json(self.to_json())
+        return self._compiled
+
+    def with_parameter(self, path: str, value: float) -> Model:
+        """A copy with one parameter changed, named by a dotted path.
+
+        ``"<element>.<field>"`` with nested fields after more dots (element names may contain dots
+        themselves: the longest element name that starts the path is taken, e.g.
+        ``"front.leading_contact.creep.f11"``), or ``"<body>.<dof>.inertia"``; the value in the
+        field's SI unit.
+        """
+        changed = self.compile().with_parameter(path, _finite(path, value))
+        m = Model.from_dict(json.loads(changed.to_json()))
+        m._compiled = changed
+        return m
 
     # -- serialisation -----------------------------------------------------------------------
     @property
@@ -356,12 +391,15 @@ class Model:
 
     def to_toml(self) -> str:
         """The description as TOML text (validated)."""
-        return _core.model_to_toml(self.to_json())
+        return self.compile().to_toml()
 
     @classmethod
     def from_toml(cls, text: str) -> Model:
         """Read a model from TOML text; raises :class:`InvalidModelError` if it is inconsistent."""
-        return cls.from_dict(json.loads(_core.model_from_toml(text)))
+        compiled = _core.CompiledModel.from_toml(text)
+        m = cls.from_dict(json.loads(compiled.to_json()))
+        m._compiled = compiled
+        return m
 
     def save(self, path: str | Path) -> None:
         """Write the model to a TOML file."""
@@ -380,21 +418,19 @@ class Model:
     @property
     def dof_names(self) -> tuple[str, ...]:
         """DOF names in matrix order (validates the model)."""
-        dofs, _ = _core.model_check(self.to_json())
-        return tuple(dofs)
+        return tuple(self.compile().dof_names)
 
     @property
     def element_names(self) -> tuple[str, ...]:
         """Element names (validates the model)."""
-        _, elements = _core.model_check(self.to_json())
-        return tuple(elements)
+        return tuple(self.compile().element_names)
 
     def matrices(
         self, speed: float, linearization: Linearization | None = None
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Linearised (M, C(V), K(V)) at forward speed ``speed`` [m/s]: M q̈ + C q̇ + K q = 0."""
         lin = (linearization or Linearization()).to_json()
-        return _core.model_matrices(self.to_json(), _finite("speed", speed), lin)
+        return _core.model_matrices(self.compile(), _finite("speed", speed), lin)
 
     def state_matrices(
         self, speeds: Sequence[float] | FloatArray, linearization: Linearization | None = None
@@ -404,7 +440,7 @@ class Model:
         if v.ndim != 1:
             raise InvalidInputError(f"speeds must be one-dimensional, got shape {v.shape}")
         lin = (linearization or Linearization()).to_json()
-        return _core.model_state_matrices(self.to_json(), v, lin)
+        return _core.model_state_matrices(self.compile(), v, lin)
 
     def __repr__(self) -> str:
         """Short summary."""

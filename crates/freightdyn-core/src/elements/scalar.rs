@@ -459,6 +459,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::float_cmp)] // values set or computed exactly
     fn jenkins_element_matches_its_closed_form() {
         // N_p = (k/π)(β − ½ sin 2β), N_q = (k/π) sin²β, cos β = 1 − 2A_c/A, A_c = F/k.
         let (ks, f, w) = (8.0e6, 4.0e3, 3.0);
@@ -566,6 +567,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::float_cmp)] // values set or computed exactly
     fn load_dependent_break_out() {
         // F = F₀ + μ·max(N₀ + k_N·d_N, 0), with d_N = 2·q₁.
         let s = FrictionSurface {

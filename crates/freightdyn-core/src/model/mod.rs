@@ -439,29 +439,53 @@ impl Model {
             return Err(bad(format!("value {value} must be finite")));
         }
         let mut doc = serde_json::to_value(self).map_err(|e| bad(e.to_string()))?;
-        let parts: Vec<&str> = path.split('.').collect();
-        let element = doc["elements"]
-            .as_array()
-            .and_then(|es| es.iter().position(|e| e["name"] == parts[0]));
-        let (target, rest): (&mut serde_json::Value, &[&str]) = match element {
-            Some(i) => (&mut doc["elements"][i], &parts[1..]),
-            None => {
-                let body = doc["bodies"]
-                    .as_array_mut()
-                    .and_then(|bs| bs.iter_mut().find(|b| b["name"] == parts[0]))
-                    .ok_or_else(|| bad(format!("no element or body named {:?}", parts[0])))?;
-                if parts.len() != 3 || parts[2] != "inertia" {
+        // Element and body names may contain dots: the longest name that prefixes the path wins.
+        let prefixed = |name: &str| {
+            path.strip_prefix(name)
+                .and_then(|r| r.strip_prefix('.'))
+                .map(|r| (name.len(), r.to_string()))
+        };
+        let element = self
+            .elements
+            .iter()
+            .enumerate()
+            .filter_map(|(i, e)| prefixed(e.name()).map(|(len, rest)| (len, i, rest)))
+            .max_by_key(|(len, _, _)| *len);
+        let body = self
+            .bodies
+            .iter()
+            .enumerate()
+            .filter_map(|(i, b)| prefixed(&b.name).map(|(len, rest)| (len, i, rest)))
+            .max_by_key(|(len, _, _)| *len);
+        let rest_owned: String;
+        let element_wins = match (&element, &body) {
+            (Some((le, _, _)), Some((lb, _, _))) => le >= lb,
+            (e, _) => e.is_some(),
+        };
+        let (target, rest): (&mut serde_json::Value, Vec<&str>) = match (element, body) {
+            (Some((_, i, rest)), _) if element_wins => {
+                rest_owned = rest;
+                (&mut doc["elements"][i], rest_owned.split('.').collect())
+            }
+            (_, Some((_, i, rest))) => {
+                rest_owned = rest;
+                let parts: Vec<&str> = rest_owned.split('.').collect();
+                if parts.len() != 2 || parts[1] != "inertia" {
                     return Err(bad("a body parameter is \"<body>.<dof>.inertia\"".into()));
                 }
-                let dof = body["dofs"]
+                let body_name = &self.bodies[i].name;
+                let dof = doc["bodies"][i]["dofs"]
                     .as_array_mut()
                     .and_then(|ds| {
                         ds.iter_mut().find(|d| {
-                            d["name"] == parts[1] || (d["name"].is_null() && d["kind"] == parts[1])
+                            d["name"] == parts[0] || (d["name"].is_null() && d["kind"] == parts[0])
                         })
                     })
-                    .ok_or_else(|| bad(format!("body {:?} has no DOF {:?}", parts[0], parts[1])))?;
-                (dof, &parts[2..])
+                    .ok_or_else(|| bad(format!("body {body_name:?} has no DOF {:?}", parts[0])))?;
+                (dof, vec!["inertia"])
+            }
+            _ => {
+                return Err(bad("no element or body name starts it".into()));
             }
         };
         if rest.is_empty() {
@@ -568,6 +592,7 @@ contact_half_spacing = 0.75
     }
 
     #[test]
+    #[allow(clippy::float_cmp)] // values set or computed exactly
     fn parameters_change_by_name() {
         let m = Model::from_toml(WHEELSET).unwrap();
         let k = m.with_parameter("ky.stiffness", 2.5e6).unwrap();
