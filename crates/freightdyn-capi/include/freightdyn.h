@@ -49,6 +49,11 @@ typedef struct FdExactWorkspace FdExactWorkspace;
 // [`fd_geometry_table_free`]).
 typedef struct FdGeometryTable FdGeometryTable;
 
+// A compiled vehicle model (opaque; create with [`fd_model_new_toml`], free with
+// [`fd_model_free`]). One handle may be used by one thread at a time; separate handles are
+// independent.
+typedef struct FdModel FdModel;
+
 // One Hertzian contact patch and its creepages.
 typedef struct {
   // Semi-axis along the rolling direction a [m].
@@ -268,6 +273,18 @@ typedef struct {
   double effective_modulus;
 } FdHertzResult;
 
+// How the nonlinear elements are linearised (pass NULL for the defaults: sinusoidal, amplitude
+// 3.175e-3 m, angular frequency 4π rad/s).
+typedef struct {
+  // 0: sinusoidal motion (describing functions); 1: Gaussian (statistical linearisation).
+  int excitation;
+  // Amplitude (sinusoidal) or RMS (Gaussian) of every nonlinear element's deflection [m] or
+  // [rad] (typical 1e-3 to 1e-2 m).
+  double amplitude;
+  // Angular frequency of the motion [rad/s] (freight-car hunting: 6 to 20 rad/s).
+  double frequency;
+} FdLinearization;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -458,6 +475,79 @@ void fd_geometry_table_free(FdGeometryTable *table);
 // `input` must point to a readable `FdHertzInput` and `out` to a writable `FdHertzResult`
 // (either may be NULL, which is reported).
 int fd_hertz(const FdHertzInput *input, FdHertzResult *out);
+
+// Compile a model from its TOML description (`len` bytes of UTF-8 text at `toml`, no NUL needed)
+// into a new handle written to `*out`.
+//
+// # Safety
+// `toml` must point to `len` readable bytes; `out` must be a valid pointer.
+int fd_model_new_toml(const char *toml, size_t len, FdModel **out);
+
+// Free a handle (NULL is ignored).
+//
+// # Safety
+// `model` must be NULL or a handle from [`fd_model_new_toml`] not freed before.
+void fd_model_free(FdModel *model);
+
+// The number of degrees of freedom n of the model, written to `*out`.
+//
+// # Safety
+// `model` must be a live handle, `out` a valid pointer.
+int fd_model_dof_count(const FdModel *model, size_t *out);
+
+// Change one parameter, named by a dotted path (`len` bytes of UTF-8 at `path`):
+// `"<element>.<field>"` (nested fields with more dots, e.g. `"contact.creep.f22"`) or
+// `"<body>.<dof>.inertia"`, to `value` in the field's SI unit, and recompile. On failure the
+// model is unchanged.
+//
+// # Safety
+// `model` must be a live handle used by no other thread; `path` must point to `len` bytes.
+int fd_model_set_parameter(FdModel *model, const char *path, size_t len, double value);
+
+// The linearised mass, damping and stiffness matrices at forward speed `speed` [m/s]: each
+// row-major n×n, written to `mass`, `damping` and `stiffness`, which must each hold `len` ≥ n·n
+// values. `lin` may be NULL for the default linearisation.
+//
+// # Safety
+// `model` must be a live handle; the three arrays must hold `len` writable values.
+int fd_model_matrices(const FdModel *model,
+                      double speed,
+                      const FdLinearization *lin,
+                      double *mass,
+                      double *damping,
+                      double *stiffness,
+                      size_t len);
+
+// The 2n eigenvalues of the linearised model at forward speed `speed` [m/s] [1/s]: real parts to
+// `re`, imaginary parts to `im` (each holding `len` ≥ 2n values), in the solver's order. `lin` may
+// be NULL for the default linearisation.
+//
+// # Safety
+// `model` must be a live handle; `re` and `im` must hold `len` writable values.
+int fd_model_eigenvalues(const FdModel *model,
+                         double speed,
+                         const FdLinearization *lin,
+                         double *re,
+                         double *im,
+                         size_t len);
+
+// The linear critical speed in [v_min, v_max] [m/s]: scanned at `step` [m/s], the first
+// stable/unstable bracket bisected to `tolerance` [m/s]. Writes `*found` = 1 and the speed to
+// `*speed`, and the crossing eigenvalue's frequency [Hz] to `*frequency` (may be NULL), or
+// `*found` = 0 when the model is stable over the range. `lin` may be NULL for the default
+// linearisation.
+//
+// # Safety
+// `model` must be a live handle; `found` and `speed` must be valid; `frequency` valid or NULL.
+int fd_model_critical_speed(const FdModel *model,
+                            const FdLinearization *lin,
+                            double v_min,
+                            double v_max,
+                            double step,
+                            double tolerance,
+                            int *found,
+                            double *speed,
+                            double *frequency);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -15,11 +15,16 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 pub mod creep;
 pub mod geometry;
 pub mod hertz;
+pub mod model;
 pub use geometry::{
     fd_geometry_table_free, fd_geometry_table_len, fd_geometry_table_new, fd_geometry_table_query,
     FdGeometryPoint, FdGeometryTable, FdProfilePoints, FdTrack,
 };
 pub use hertz::{fd_hertz, FdHertzInput, FdHertzResult};
+pub use model::{
+    fd_model_critical_speed, fd_model_dof_count, fd_model_eigenvalues, fd_model_free,
+    fd_model_matrices, fd_model_new_toml, fd_model_set_parameter, FdLinearization, FdModel,
+};
 
 /// Success.
 pub const FD_OK: c_int = 0;

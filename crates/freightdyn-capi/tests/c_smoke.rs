@@ -1,4 +1,4 @@
-//! Compile the C programs in `tests/` (`smoke.c`, `creep.c`, `geometry_smoke.c`) with the system C
+//! Compile the C programs in `tests/` (`smoke.c`, `creep.c`, `geometry_smoke.c`, `model.c`) with the system C
 //! compiler, and `tests/smoke.f90` with gfortran against `include/freightdyn.f90`, link them with
 //! the static library that this test build produced, run them, and require them to pass. The
 //! Fortran test needs gfortran: without it the test says so and passes, unless
@@ -94,6 +94,15 @@ fn c_creep_program_links_and_passes() {
         "creep.c",
         "freightdyn_c_creep",
         "c creep: all checks passed",
+    );
+}
+
+#[test]
+fn c_model_program_links_and_passes() {
+    c_program(
+        "model.c",
+        "freightdyn_c_model",
+        "c model: all checks passed",
     );
 }
 

@@ -216,9 +216,9 @@ impl ModalWork {
         Ok(())
     }
 
-    /// The eigenvalue of the row-major m×m matrix `a` with the largest real part (of a conjugate
-    /// pair, the one with positive imaginary part), from the eigenvalues alone (after balancing).
-    pub fn rightmost(&mut self, a: &[f64], m: usize, speed: f64) -> Result<C64> {
+    /// The eigenvalues of the row-major m×m matrix `a` (after balancing; no eigenvectors) [1/s],
+    /// in the solver's order.
+    pub fn eigenvalues(&mut self, a: &[f64], m: usize, speed: f64) -> Result<Vec<C64>> {
         if m == 0 {
             return Err(CoreError::InvalidInput {
                 name: "matrix",
@@ -231,9 +231,15 @@ impl ModalWork {
         self.eig
             .decompose(&self.b, m, false)
             .map_err(|_| evd_error(speed))?;
-        let vals: Vec<C64> = (0..m)
+        Ok((0..m)
             .map(|j| C64::new(self.eig.wr[j], self.eig.wi[j]))
-            .collect();
+            .collect())
+    }
+
+    /// The eigenvalue of the row-major m×m matrix `a` with the largest real part (of a conjugate
+    /// pair, the one with positive imaginary part), from the eigenvalues alone (after balancing).
+    pub fn rightmost(&mut self, a: &[f64], m: usize, speed: f64) -> Result<C64> {
+        let vals = self.eigenvalues(a, m, speed)?;
         Ok(vals[rightmost(&vals)])
     }
 
