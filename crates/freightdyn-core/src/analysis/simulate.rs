@@ -1,0 +1,669 @@
+//! Time-domain simulation of a compiled model from its elements' force laws: the model as a
+//! [`SwitchedSystem`] for the fixed-step integrators of [`crate::integrate`].
+//!
+//! The state is y = [q, q̇] (n DOFs each, the second-order layout the semi-implicit method needs).
+//! At every evaluation each element gives its force f along its coordinate d = J·q from its own
+//! law ([`crate::elements`]); the generalised forces are Q = −Σ Jᵀ·f plus the drives, and
+//! q̈ = M⁻¹·Q. No equation of the model is written here.
+//!
+//! **Rigid sliders** (Coulomb friction without stick compliance) have a discrete state. While
+//! slipping with relative velocity of sign s they carry f = s·F. While stuck they carry the
+//! holding force that keeps their relative acceleration zero; the holding forces h of all stuck
+//! sliders S are found together: with a = M⁻¹·Q the acceleration without them, adding −J_Sᵀ·h
+//! gives J_S·M⁻¹·(Q − J_Sᵀ·h) = 0, i.e. (J_S·M⁻¹·J_Sᵀ)·h = J_S·a (the friction module's
+//! multi-body rule, `elements::friction`). A stuck slider breaks away when |h| exceeds its
+//! break-out F (event g = F − |h|), slipping in the direction of h; a slipping one sticks when
+//! its relative velocity reaches zero (event g = s·ḋ), and the velocities are then projected onto
+//! the stuck constraints in the mass metric, q̇ ← q̇ − M⁻¹·J_Sᵀ·(J_S·M⁻¹·J_Sᵀ)⁻¹·J_S·q̇.
+//! **Jenkins elements** need no event: their slider positions are committed after each step.
+//! A friction element whose break-out follows a normal load reads it from the current q.
+//!
+//! The wheel/rail element enters with its linear gains at the running speed (numeric geometry);
+//! a wheel/rail element with tabulated geometry needs the nonlinear element's force law and is
+//! refused here.
+
+use crate::elements::scalar::{ElementState, ScalarLaw};
+use crate::elements::wheel_rail::wheel_rail_gains;
+use crate::error::{CoreError, Result};
+use crate::integrate::SwitchedSystem;
+use crate::model::compile::{CompiledModel, Resolved, Sparse};
+use nalgebra::DMatrix;
+use std::cell::RefCell;
+use std::f64::consts::PI;
+
+/// Shape of a drive's time function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DriveShape {
+    /// cos(Ωt).
+    Cosine,
+    /// A triangle wave between −1 and 1 with its maximum at Ωt = 0.
+    Triangle,
+}
+
+/// A prescribed force P·w(Ωt) [N] or [N·m] along a coordinate of the model (a truck forcer, a
+/// shaker); it adds +Jᵀ·P·w to the generalised forces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    /// The coordinate the force acts along, resolved to DOF indices.
+    pub coordinate: Sparse,
+    /// Amplitude P [N] or [N·m].
+    pub amplitude: f64,
+    /// Angular frequency Ω [rad/s].
+    pub angular_frequency: f64,
+    /// Time function.
+    pub shape: DriveShape,
+}
+
+impl Drive {
+    #[inline]
+    fn at(&self, t: f64) -> f64 {
+        let w = match self.shape {
+            DriveShape::Cosine => (self.angular_frequency * t).cos(),
+            DriveShape::Triangle => {
+                let p = t * self.angular_frequency * (0.5 / PI);
+                let mut frac = p - (p as i64) as f64;
+                if frac < 0.0 {
+                    frac += 1.0;
+                }
+                4.0 * (frac - 0.5).abs() - 1.0
+            }
+        };
+        self.amplitude * w
+    }
+}
+
+struct WheelRailTerms {
+    rows: Vec<Sparse>,
+    k: [[f64; 3]; 3],
+    c: [[f64; 3]; 3],
+}
+
+#[derive(Default)]
+struct Scratch {
+    q_force: Vec<f64>,
+    acc: Vec<f64>,
+    /// Holding forces of the stuck sliders, in `stuck` order.
+    hold: Vec<f64>,
+    stuck: Vec<usize>,
+    /// The stuck system (J_S·M⁻¹·J_Sᵀ), row-major, and its right-hand side.
+    a: Vec<f64>,
+    b: Vec<f64>,
+    /// M⁻¹·J_sᵀ of each stuck slider, slider-major (n each).
+    minv_j: Vec<f64>,
+}
+
+/// A compiled model running at constant forward speed, as a [`SwitchedSystem`].
+pub struct ModelSystem<'a> {
+    model: &'a CompiledModel,
+    n: usize,
+    minv: Vec<f64>,
+    /// One-coordinate elements: (coordinate, law).
+    scalar: Vec<(&'a Sparse, &'a ScalarLaw)>,
+    state: Vec<ElementState>,
+    /// Indices into `scalar` of the rigid sliders.
+    sliders: Vec<usize>,
+    /// Slip direction of each rigid slider: 0 stuck, ±1 slipping.
+    direction: Vec<f64>,
+    wheel_rail: Vec<WheelRailTerms>,
+    drives: Vec<Drive>,
+    scratch: RefCell<Scratch>,
+}
+
+fn dot(c: &Sparse, x: &[f64]) -> f64 {
+    c.iter().map(|&(i, a)| a * x[i]).sum()
+}
+
+/// Solve the small dense system a·x = b in place (Gaussian elimination with partial pivoting);
+/// `b` receives x. False if singular.
+fn solve_small(a: &mut [f64], b: &mut [f64], m: usize) -> bool {
+    for k in 0..m {
+        let p = (k..m)
+            .max_by(|&x, &y| a[x * m + k].abs().total_cmp(&a[y * m + k].abs()))
+            .unwrap_or(k);
+        if a[p * m + k] == 0.0 {
+            return false;
+        }
+        if p != k {
+            for j in 0..m {
+                a.swap(k * m + j, p * m + j);
+            }
+            b.swap(k, p);
+        }
+        for i in k + 1..m {
+            let f = a[i * m + k] / a[k * m + k];
+            for j in k..m {
+                a[i * m + j] -= f * a[k * m + j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for i in (0..m).rev() {
+        let mut s = b[i];
+        for j in i + 1..m {
+            s -= a[i * m + j] * b[j];
+        }
+        b[i] = s / a[i * m + i];
+    }
+    true
+}
+
+impl<'a> ModelSystem<'a> {
+    /// The model at forward speed `speed` [m/s] with prescribed forces `drives`, every rigid
+    /// slider stuck and every Jenkins slider at its relaxed position.
+    pub fn new(model: &'a CompiledModel, speed: f64, drives: Vec<Drive>) -> Result<Self> {
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(CoreError::InvalidInput {
+                name: "speed",
+                value: speed,
+                reason: "must be finite and > 0",
+            });
+        }
+        let n = model.n();
+        for d in &drives {
+            for v in [d.amplitude, d.angular_frequency] {
+                if !v.is_finite() {
+                    return Err(CoreError::InvalidInput {
+                        name: "drive",
+                        value: v,
+                        reason: "a drive's amplitude and angular frequency must be finite",
+                    });
+                }
+            }
+            if d.coordinate.iter().any(|&(i, _)| i >= n) {
+                return Err(CoreError::InvalidModel(
+                    "a drive names a DOF index beyond the model".into(),
+                ));
+            }
+        }
+        let m = DMatrix::from_row_slice(n, n, &model.mass);
+        let inv = m
+            .try_inverse()
+            .ok_or_else(|| CoreError::InvalidModel("the mass matrix is not invertible".into()))?;
+        let mut minv = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                minv[i * n + j] = inv[(i, j)];
+            }
+        }
+        let mut scalar = Vec::new();
+        let mut wheel_rail = Vec::new();
+        for (name, e) in model.element_names.iter().zip(&model.elements) {
+            match e {
+                Resolved::Scalar { coordinate, law } => scalar.push((coordinate, law)),
+                Resolved::WheelRail {
+                    lateral,
+                    yaw,
+                    torsion,
+                    params,
+                    geometry,
+                } => {
+                    if geometry.is_some() {
+                        return Err(CoreError::InvalidModel(format!(
+                            "element {name}: simulation with tabulated wheel/rail geometry needs \
+                             the nonlinear wheel/rail element"
+                        )));
+                    }
+                    let (k, c) = wheel_rail_gains(params, speed);
+                    let mut rows = vec![lateral.clone(), yaw.clone()];
+                    if let Some(t) = torsion {
+                        rows.push(t.clone());
+                    }
+                    wheel_rail.push(WheelRailTerms { rows, k, c });
+                }
+            }
+        }
+        let state = scalar.iter().map(|(_, l)| l.initial_state()).collect();
+        let sliders: Vec<usize> = scalar
+            .iter()
+            .enumerate()
+            .filter(|(_, (_, l))| matches!(l, ScalarLaw::Coulomb(_)))
+            .map(|(i, _)| i)
+            .collect();
+        let direction = vec![0.0; sliders.len()];
+        let k = sliders.len();
+        let scratch = Scratch {
+            q_force: vec![0.0; n],
+            acc: vec![0.0; n],
+            hold: vec![0.0; k],
+            stuck: Vec::with_capacity(k),
+            a: vec![0.0; k * k],
+            b: vec![0.0; k],
+            minv_j: vec![0.0; k * n],
+        };
+        Ok(ModelSystem {
+            model,
+            n,
+            minv,
+            scalar,
+            state,
+            sliders,
+            direction,
+            wheel_rail,
+            drives,
+            scratch: RefCell::new(scratch),
+        })
+    }
+
+    /// The compiled model.
+    pub fn model(&self) -> &CompiledModel {
+        self.model
+    }
+
+    /// Number of rigid sliders.
+    pub fn slider_count(&self) -> usize {
+        self.sliders.len()
+    }
+
+    /// Whether rigid slider `i` (in element order among the rigid sliders) is stuck.
+    pub fn is_stuck(&self, i: usize) -> bool {
+        self.direction[i] == 0.0
+    }
+
+    /// Accelerations (into `s.acc`) and holding forces of the stuck sliders (into `s.hold`, by
+    /// slider index) at time `t` and state `y`.
+    fn evaluate(&self, t: f64, y: &[f64], s: &mut Scratch) {
+        let n = self.n;
+        let (q, v) = (&y[..n], &y[n..2 * n]);
+        s.q_force.iter_mut().for_each(|x| *x = 0.0);
+        let mut slider = 0;
+        for (e, (coord, law)) in self.scalar.iter().enumerate() {
+            let f = match law {
+                ScalarLaw::Coulomb(surface) => {
+                    let dir = self.direction[slider];
+                    slider += 1;
+                    if dir == 0.0 {
+                        continue;
+                    }
+                    dir * surface.at(q)
+                }
+                _ => {
+                    let cap = law.friction().map_or(0.0, |sf| sf.at(q));
+                    law.force(dot(coord, q), dot(coord, v), &self.state[e], cap)
+                }
+            };
+            for &(i, c) in coord.iter() {
+                s.q_force[i] -= c * f;
+            }
+        }
+        for w in &self.wheel_rail {
+            let m = w.rows.len();
+            let mut x = [0.0; 3];
+            let mut xd = [0.0; 3];
+            for a in 0..m {
+                x[a] = dot(&w.rows[a], q);
+                xd[a] = dot(&w.rows[a], v);
+            }
+            for a in 0..m {
+                let mut f = 0.0;
+                for b in 0..m {
+                    f += w.k[a][b] * x[b] + w.c[a][b] * xd[b];
+                }
+                for &(i, c) in w.rows[a].iter() {
+                    s.q_force[i] -= c * f;
+                }
+            }
+        }
+        for d in &self.drives {
+            let p = d.at(t);
+            for &(i, c) in &d.coordinate {
+                s.q_force[i] += c * p;
+            }
+        }
+        for i in 0..n {
+            s.acc[i] = (0..n).map(|j| self.minv[i * n + j] * s.q_force[j]).sum();
+        }
+        // Holding forces of the stuck sliders, solved together.
+        s.stuck.clear();
+        for (k, &dir) in self.direction.iter().enumerate() {
+            s.hold[k] = 0.0;
+            if dir == 0.0 {
+                s.stuck.push(k);
+            }
+        }
+        let m = s.stuck.len();
+        if m == 0 {
+            return;
+        }
+        for (r, &k) in s.stuck.iter().enumerate() {
+            let coord = self.scalar[self.sliders[k]].0;
+            for i in 0..n {
+                s.minv_j[r * n + i] = coord.iter().map(|&(j, c)| self.minv[i * n + j] * c).sum();
+            }
+        }
+        for (r, &k) in s.stuck.iter().enumerate() {
+            let coord = self.scalar[self.sliders[k]].0;
+            s.b[r] = dot(coord, &s.acc);
+            for col in 0..m {
+                s.a[r * m + col] = coord.iter().map(|&(i, c)| c * s.minv_j[col * n + i]).sum();
+            }
+        }
+        let (a, b) = (&mut s.a[..m * m], &mut s.b[..m]);
+        if solve_small(a, b, m) {
+            for r in 0..m {
+                let h = s.b[r];
+                s.hold[s.stuck[r]] = h;
+                for i in 0..n {
+                    s.acc[i] -= s.minv_j[r * n + i] * h;
+                }
+            }
+        }
+    }
+
+    /// Project the velocities onto the constraints of the stuck sliders (mass metric).
+    fn project(&self, y: &mut [f64]) {
+        let n = self.n;
+        let mut s = self.scratch.borrow_mut();
+        let s = &mut *s;
+        s.stuck.clear();
+        for (k, &dir) in self.direction.iter().enumerate() {
+            if dir == 0.0 {
+                s.stuck.push(k);
+            }
+        }
+        let m = s.stuck.len();
+        if m == 0 {
+            return;
+        }
+        for (r, &k) in s.stuck.iter().enumerate() {
+            let coord = self.scalar[self.sliders[k]].0;
+            for i in 0..n {
+                s.minv_j[r * n + i] = coord.iter().map(|&(j, c)| self.minv[i * n + j] * c).sum();
+            }
+        }
+        for (r, &k) in s.stuck.iter().enumerate() {
+            let coord = self.scalar[self.sliders[k]].0;
+            s.b[r] = dot(coord, &y[n..2 * n]);
+            for col in 0..m {
+                s.a[r * m + col] = coord.iter().map(|&(i, c)| c * s.minv_j[col * n + i]).sum();
+            }
+        }
+        let (a, b) = (&mut s.a[..m * m], &mut s.b[..m]);
+        if solve_small(a, b, m) {
+            for r in 0..m {
+                for i in 0..n {
+                    y[n + i] -= s.minv_j[r * n + i] * s.b[r];
+                }
+            }
+        }
+    }
+
+    /// Break-out of slider `k` at configuration `q` [N].
+    fn break_out(&self, k: usize, q: &[f64]) -> f64 {
+        self.scalar[self.sliders[k]]
+            .1
+            .friction()
+            .map_or(0.0, |sf| sf.at(q))
+    }
+
+    fn relative_velocity(&self, k: usize, y: &[f64]) -> f64 {
+        dot(self.scalar[self.sliders[k]].0, &y[self.n..2 * self.n])
+    }
+
+    /// The holding force of slider `k` with the present discrete states at (t, y) [N].
+    fn holding_force(&self, k: usize, t: f64, y: &[f64]) -> f64 {
+        let mut s = self.scratch.borrow_mut();
+        self.evaluate(t, y, &mut s);
+        s.hold[k]
+    }
+
+    /// Slider `k` has reached zero relative velocity: stick it (velocities projected onto the
+    /// stuck constraints), and if its holding force then exceeds the break-out, let it slip on in
+    /// the direction of that force instead (a non-stop reversal), as the one-element
+    /// [`crate::elements::friction::Slider::switch`] does.
+    fn stick_or_reverse(&mut self, k: usize, t: f64, y: &mut [f64]) {
+        self.direction[k] = 0.0;
+        self.project(y);
+        let h = self.holding_force(k, t, y);
+        if h.abs() > self.break_out(k, &y[..self.n]) {
+            self.direction[k] = h.signum();
+        }
+    }
+
+    /// Switch slider `k` by inspection at (t, y): a stuck one whose holding force exceeds the
+    /// break-out slips in its direction; a slipping one whose relative velocity has changed sign
+    /// sticks or reverses.
+    fn inspect_slider(&mut self, k: usize, t: f64, y: &mut [f64]) {
+        if self.direction[k] == 0.0 {
+            let h = self.holding_force(k, t, y);
+            if h.abs() > self.break_out(k, &y[..self.n]) {
+                self.direction[k] = h.signum();
+            }
+        } else if self.direction[k] * self.relative_velocity(k, y) < 0.0 {
+            self.stick_or_reverse(k, t, y);
+        }
+    }
+}
+
+impl SwitchedSystem for ModelSystem<'_> {
+    fn dim(&self) -> usize {
+        2 * self.n
+    }
+
+    fn event_count(&self) -> usize {
+        self.sliders.len()
+    }
+
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let n = self.n;
+        let mut s = self.scratch.borrow_mut();
+        self.evaluate(t, y, &mut s);
+        dydt[..n].copy_from_slice(&y[n..2 * n]);
+        dydt[n..2 * n].copy_from_slice(&s.acc);
+    }
+
+    fn events(&self, t: f64, y: &[f64], values: &mut [f64]) {
+        if self.sliders.is_empty() {
+            return;
+        }
+        let mut s = self.scratch.borrow_mut();
+        self.evaluate(t, y, &mut s);
+        for (k, value) in values.iter_mut().enumerate().take(self.sliders.len()) {
+            *value = if self.direction[k] == 0.0 {
+                self.break_out(k, &y[..self.n]) - s.hold[k].abs()
+            } else {
+                self.direction[k] * self.relative_velocity(k, y)
+            };
+        }
+    }
+
+    fn on_event(&mut self, index: usize, t: f64, y: &mut [f64]) {
+        if self.direction[index] == 0.0 {
+            let h = self.holding_force(index, t, y);
+            self.direction[index] = if h == 0.0 { 1.0 } else { h.signum() };
+        } else {
+            self.stick_or_reverse(index, t, y);
+        }
+    }
+
+    fn end_step(&mut self, t: f64, y: &mut [f64], inspect: bool) {
+        let n = self.n;
+        for (e, (coord, law)) in self.scalar.iter().enumerate() {
+            if let ScalarLaw::Jenkins(_, surface) = law {
+                let cap = surface.at(&y[..n]);
+                law.commit(dot(coord, &y[..n]), &mut self.state[e], cap);
+            }
+        }
+        if inspect {
+            for k in 0..self.sliders.len() {
+                self.inspect_slider(k, t, y);
+            }
+        }
+    }
+
+    fn second_order_states(&self) -> usize {
+        self.n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::{Discard, FixedStep, Integrator, Method};
+    use crate::model::Model;
+    use crate::testsystems::wheelset::{BenchWheelset, Forcing, WheelsetParams};
+    use crate::CancelToken;
+
+    /// The benchmark wheelset of `testsystems::wheelset` (hand-written equations) as a model.
+    const BENCH_WHEELSET: &str = r#"
+name = "benchmark wheelset"
+
+[[bodies]]
+name = "ws"
+dofs = [{ kind = "lateral", inertia = 1250.0 }, { kind = "yaw", inertia = 700.0 }]
+
+[[elements]]
+type = "spring"
+name = "ky"
+deflection = { "ws.lateral" = 1.0 }
+stiffness = 2.0e6
+
+[[elements]]
+type = "spring"
+name = "kpsi"
+deflection = { "ws.yaw" = 1.0 }
+stiffness = 5.0e6
+
+[[elements]]
+type = "coulomb_friction"
+name = "slider"
+deflection = { "ws.lateral" = 1.0 }
+break_out = 5.0e3
+
+[[elements]]
+type = "wheel_rail"
+name = "contact"
+lateral = { "ws.lateral" = 1.0 }
+yaw = { "ws.yaw" = 1.0 }
+creep = { f11 = 10.0e6, f22 = 10.0e6 }
+conicity = 0.05
+rolling_radius = 0.4572
+contact_half_spacing = 0.7525
+"#;
+
+    fn run<S: SwitchedSystem>(system: &mut S, y: &mut [f64], method: Method, steps: usize) {
+        let mut it = Integrator::new(FixedStep::new(method, 2e-4).unwrap(), system).unwrap();
+        it.run(system, 0.0, y, steps, &CancelToken::new(), &mut Discard)
+            .unwrap();
+    }
+
+    #[test]
+    fn the_model_reproduces_the_hand_written_benchmark_wheelset() {
+        // Two independent sets of equations of one system: the hand-written benchmark and the
+        // model through its elements' force laws, the slider's stick/slip found by each.
+        let compiled = Model::from_toml(BENCH_WHEELSET).unwrap().compile().unwrap();
+        for (forcing, shape) in [
+            (Forcing::Triangle, DriveShape::Triangle),
+            (Forcing::Cosine, DriveShape::Cosine),
+        ] {
+            let params = WheelsetParams {
+                forcing,
+                ..WheelsetParams::default()
+            };
+            let drive = Drive {
+                coordinate: vec![(0, 1.0)],
+                amplitude: params.force_amplitude,
+                angular_frequency: params.angular_frequency,
+                shape,
+            };
+            for method in [Method::Rk4Events, Method::SemiImplicitEuler] {
+                let mut bench = BenchWheelset::new(&params);
+                let mut model =
+                    ModelSystem::new(&compiled, params.speed, vec![drive.clone()]).unwrap();
+                let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+                for _ in 0..4 {
+                    run(&mut bench, &mut a, method, 2500);
+                    run(&mut model, &mut b, method, 2500);
+                    for (x, z) in a.iter().zip(&b) {
+                        assert!(
+                            (x - z).abs() <= 1e-9 * x.abs().max(1e-6),
+                            "{method:?}: {a:?} vs {b:?}"
+                        );
+                    }
+                    assert_eq!(
+                        bench.slider().state() == crate::elements::friction::SlipState::Stick,
+                        model.is_stuck(0)
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn free_vibration_follows_the_eigen_solution() {
+        // Linear check: a damped two-DOF chain started in the real part of its least-damped mode;
+        // after ten periods the simulated state equals Re(v·e^{λt}) of the eigen analysis.
+        let text = r#"
+name = "chain"
+[[bodies]]
+name = "a"
+dofs = [{ kind = "lateral", inertia = 10.0 }]
+[[bodies]]
+name = "b"
+dofs = [{ kind = "lateral", inertia = 4.0 }]
+[[elements]]
+type = "spring"
+name = "ka"
+deflection = { "a.lateral" = 1.0 }
+stiffness = 4.0e4
+[[elements]]
+type = "spring"
+name = "kab"
+deflection = { "b.lateral" = 1.0, "a.lateral" = -1.0 }
+stiffness = 1.0e4
+[[elements]]
+type = "damper"
+name = "cab"
+deflection = { "b.lateral" = 1.0, "a.lateral" = -1.0 }
+damping = 8.0
+"#;
+        let compiled = Model::from_toml(text).unwrap().compile().unwrap();
+        let lin = crate::analysis::linear::Linearization::default();
+        let lambda = compiled.rightmost_eigenvalue(1.0, &lin).unwrap();
+        let modes = compiled.modes(&[1.0], &lin, None).unwrap();
+        let m = 4;
+        let j = (0..m)
+            .find(|&j| (modes.eigenvalues[j] - lambda).norm() < 1e-9 * lambda.norm())
+            .unwrap();
+        // The mode scaled so that its first entry is 1 (the state is [q, q̇], all from v).
+        let v: Vec<_> = (0..m)
+            .map(|row| modes.eigenvectors[row * m + j] / modes.eigenvectors[j])
+            .collect();
+        let amplitude = 1e-3;
+        let duration = 10.0 * 2.0 * PI / lambda.im;
+        let growth = (lambda * duration).exp();
+        // RK4's global error falls as h⁴: the error at h and h/2, and their ratio (≈ 16).
+        let error = |h: f64| {
+            let mut y = [0.0; 4];
+            for (yi, vi) in y.iter_mut().zip(&v) {
+                *yi = amplitude * vi.re;
+            }
+            let mut system = ModelSystem::new(&compiled, 1.0, Vec::new()).unwrap();
+            let steps = (duration / h).round() as usize;
+            let mut it = Integrator::new(
+                FixedStep::new(Method::Rk4, duration / steps as f64).unwrap(),
+                &system,
+            )
+            .unwrap();
+            it.run(
+                &mut system,
+                0.0,
+                &mut y,
+                steps,
+                &CancelToken::new(),
+                &mut Discard,
+            )
+            .unwrap();
+            y.iter()
+                .zip(&v)
+                .map(|(yi, vi)| (yi - amplitude * (vi * growth).re).abs())
+                .fold(0.0f64, f64::max)
+        };
+        let (coarse, fine) = (error(4e-4), error(2e-4));
+        assert!(coarse < 1e-5 * amplitude, "error {coarse}");
+        let ratio = coarse / fine;
+        assert!(
+            (12.0..20.0).contains(&ratio),
+            "h⁴ convergence: ratio {ratio}"
+        );
+    }
+}
