@@ -1,0 +1,1036 @@
+"""Frequency and damping ratio of the least-damped mode from test records.
+
+Three estimators, as in the report (chapter 4, "Data Analysis Techniques"):
+
+* :func:`half_power`: the half-power bandwidth of a PSD peak, ζ = Δf/(2 f0) (``method="classic"``)
+  or its exact single-degree-of-freedom form (``method="sdof"``, the default, exact at any ζ for the
+  displacement of a mode driven by white noise).
+* :func:`random_decrement`: the Random Decrement signature (average of the record after each
+  trigger) fitted by least squares with an exponentially decaying sine plus bias and trend.
+* :func:`log_decrement`: the logarithmic decrement of a free decay over n cycles, with the
+  amplitude-dependent equivalent damping that distinguishes viscous (exponential) from Coulomb
+  friction (linear) decay.
+
+Conventions: ``frequency`` is the damped natural frequency f_d = ω_d/(2π) [Hz] (the imaginary part of
+the eigenvalue, as :func:`freightdyn.analysis.eigen` reports it); ``natural_frequency`` is
+f_n = f_d/√(1 − ζ²) [Hz]; ``damping_ratio`` ζ [-]. Confidence intervals are two-sided at
+``confidence`` (default 95 %).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy import optimize, stats
+from scipy import signal as sps
+
+from freightdyn._args import finite
+from freightdyn.errors import InvalidInputError
+from freightdyn.signals._checks import FloatArray, nyquist_band, positive, sampling_rate, series
+from freightdyn.signals.spectral import Spectrum, psd
+
+__all__ = [
+    "FreeDecay",
+    "ModalEstimate",
+    "RandomDecrement",
+    "half_power",
+    "log_decrement",
+    "randdec_signature",
+    "random_decrement",
+    "triggers",
+]
+
+Trigger = Literal["level", "positive", "zero", "extremum"]
+
+
+@dataclass(frozen=True)
+class ModalEstimate:
+    """Frequency and damping ratio of one mode with confidence intervals.
+
+    Attributes
+    ----------
+    method
+        ``"halfpower"``, ``"randdec"`` or ``"logdec"``.
+    frequency
+        Damped natural frequency f_d [Hz].
+    natural_frequency
+        Undamped natural frequency f_n [Hz].
+    damping_ratio
+        ζ [-].
+    frequency_ci, damping_ratio_ci
+        Confidence intervals (low, high) [Hz] and [-]; ``None`` when they could not be formed
+        (the ``notes`` say why).
+    confidence
+        Level of the intervals [-].
+    details
+        Method-specific numbers (JSON-ready).
+    notes
+        Statements about bias and validity.
+    """
+
+    method: str
+    frequency: float
+    natural_frequency: float
+    damping_ratio: float
+    frequency_ci: tuple[float, float] | None
+    damping_ratio_ci: tuple[float, float] | None
+    confidence: float
+    details: dict[str, Any] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dict with units (``units`` names the unit of every numeric key)."""
+        details = dict(self.details)
+        extra_units = details.pop("units", {})
+        return {
+            "method": self.method,
+            "frequency": self.frequency,
+            "natural_frequency": self.natural_frequency,
+            "damping_ratio": self.damping_ratio,
+            "frequency_ci": list(self.frequency_ci) if self.frequency_ci else None,
+            "damping_ratio_ci": list(self.damping_ratio_ci) if self.damping_ratio_ci else None,
+            "confidence": self.confidence,
+            "units": {
+                "frequency": "Hz",
+                "natural_frequency": "Hz",
+                "damping_ratio": "-",
+                "frequency_ci": "Hz",
+                "damping_ratio_ci": "-",
+                "confidence": "-",
+                **extra_units,
+            },
+            **details,
+            "notes": self.notes,
+        }
+
+
+def _confidence(confidence: float) -> float:
+    c = finite("confidence", confidence)
+    if not 0.0 < c < 1.0:
+        raise InvalidInputError(f"confidence = {c} must be in (0, 1)")
+    return c
+
+
+def _ci(values: list[float], centre: float, confidence: float) -> tuple[float, float] | None:
+    """Batch-means interval: centre ± t·s/√B from B independent block estimates."""
+    v = np.asarray([x for x in values if math.isfinite(x)])
+    if v.size < 3:
+        return None
+    half = float(stats.t.ppf(0.5 + confidence / 2, v.size - 1) * v.std(ddof=1) / math.sqrt(v.size))
+    return centre - half, centre + half
+
+
+# --------------------------------------------------------------------------------------------------
+# half-power bandwidth
+
+
+def _zeta_sdof(f1: float, f2: float) -> tuple[float, float]:
+    """Exact ζ and f_n from the half-power frequencies of |H|² = 1/((ωn²−ω²)² + (2ζωnω)²).
+
+    Half power at r² = 1 − 2ζ² ± 2ζ√(1−ζ²) (r = f/f_n), so u = (f2²−f1²)/(f2²+f1²) =
+    2ζ√(1−ζ²)/(1−2ζ²), whence ζ² = (1 − 1/√(1+u²))/2 and f_n² = (f1²+f2²)/(2(1−2ζ²)).
+    """
+    u = (f2**2 - f1**2) / (f2**2 + f1**2)
+    z2 = 0.5 * (1.0 - 1.0 / math.sqrt(1.0 + u * u))
+    fn = math.sqrt((f1**2 + f2**2) / (2.0 * (1.0 - 2.0 * z2)))
+    return math.sqrt(z2), fn
+
+
+def _crossing(f: FloatArray, p: FloatArray, i0: int, level: float, step: int) -> float | None:
+    """Frequency where p falls to ``level`` walking from bin i0 by ``step``; linear interpolation."""
+    i = i0
+    while 0 <= i + step < p.size:
+        j = i + step
+        if p[j] <= level:
+            return float(f[i] + (f[j] - f[i]) * (p[i] - level) / (p[i] - p[j]))
+        i = j
+    return None
+
+
+def _fit_peak(
+    f: FloatArray, p: FloatArray, ip: int, peak: float, f1: float, f2: float
+) -> tuple[float, float, float, float]:
+    """Peak and half-power frequencies from a least-squares fit of the single-mode shape.
+
+    For one mode 1/P is a quadratic in u = f²: 1/P ∝ u² − 2 f_n²(1 − 2ζ²) u + f_n⁴. The quadratic is
+    fitted to the bins between the quarter-power points (relative error, i.e. Σ (P_i q(u_i) − 1)²),
+    which averages the PSD's scatter instead of reading the noisy maximum. Falls back to the raw
+    crossings when the fit has no minimum.
+    """
+    lo = ip
+    while lo > 0 and p[lo - 1] > peak / 4:
+        lo -= 1
+    hi = ip
+    while hi < p.size - 1 and p[hi + 1] > peak / 4:
+        hi += 1
+    if hi - lo < 4:
+        return math.sqrt(f1 * f2), f1, f2, peak
+    u = f[lo : hi + 1] ** 2
+    w = p[lo : hi + 1]
+    a = np.column_stack((w * u * u, w * u, w))
+    (c2, c1, c0), *_ = np.linalg.lstsq(a, np.ones_like(u), rcond=None)
+    if c2 <= 0:
+        return math.sqrt(f1 * f2), f1, f2, peak
+    up = -c1 / (2 * c2)
+    qmin = c0 - c1 * c1 / (4 * c2)
+    if up <= 0 or qmin <= 0 or up - math.sqrt(qmin / c2) <= 0:
+        return math.sqrt(f1 * f2), f1, f2, peak
+    d = math.sqrt(qmin / c2)
+    return math.sqrt(up), math.sqrt(up - d), math.sqrt(up + d), 1.0 / qmin
+
+
+def _half_power_spectrum(
+    spec: Spectrum,
+    band: tuple[float, float] | None,
+    method: str,
+    smooth: int,
+    min_bins: float,
+    peak_mode: str = "fit",
+) -> dict[str, float]:
+    f, p = spec.frequency, spec.density
+    if smooth > 1:
+        p = np.convolve(p, np.ones(smooth) / smooth, mode="same")
+    lo, hi = band if band is not None else (f[1], f[-1])
+    idx = np.flatnonzero((f >= lo) & (f <= hi) & (f > 0))
+    if idx.size < 3:
+        raise InvalidInputError(
+            f"band ({lo}, {hi}) Hz holds {idx.size} PSD bins; widen it or use longer segments"
+        )
+    ip = int(idx[np.argmax(p[idx])])
+    if ip in (idx[0], idx[-1]):
+        raise InvalidInputError(
+            f"no resonance peak in ({lo:.4g}, {hi:.4g}) Hz: the PSD maximum is at the band edge "
+            f"{f[ip]:.4g} Hz (damping too high for a peak, or the band misses the mode); the half-power "
+            "method refuses; try random_decrement"
+        )
+    # Peak ordinate and position from a parabola through the three log-PSD values at the maximum.
+    ya, yb, yc = np.log(p[ip - 1 : ip + 2])
+    den = ya - 2 * yb + yc
+    d = 0.5 * (ya - yc) / den if den < 0 else 0.0
+    peak = float(np.exp(yb - 0.25 * (ya - yc) * d))
+    f0 = float(f[ip] + d * spec.resolution)
+    sub = p[idx[0] : idx[-1] + 1]
+    fsub = f[idx[0] : idx[-1] + 1]
+    f1 = _crossing(fsub, sub, ip - idx[0], peak / 2, -1)
+    f2 = _crossing(fsub, sub, ip - idx[0], peak / 2, +1)
+    if f1 is None or f2 is None:
+        side = "below" if f1 is None else "above"
+        raise InvalidInputError(
+            f"no resonance peak at {f0:.4g} Hz: the PSD does not fall to half its peak {side} it within "
+            f"({lo:.4g}, {hi:.4g}) Hz (damping too high or the band too narrow); "
+            "the half-power method refuses"
+        )
+    if peak_mode == "fit":
+        f0, f1, f2, peak = _fit_peak(fsub, sub, ip - idx[0], peak, f1, f2)
+    bins = (f2 - f1) / spec.resolution
+    if bins < min_bins:
+        raise InvalidInputError(
+            f"the half-power band {f2 - f1:.4g} Hz spans only {bins:.2f} PSD bins of "
+            f"{spec.resolution:.4g} Hz (need >= {min_bins}); the estimate "
+            f"ζ = {(f2 - f1) / (2 * f0):.4g} would only be an upper bound. "
+            "Use longer segments (nperseg) or random_decrement"
+        )
+    if method == "classic":
+        zeta, fd = (f2 - f1) / (2 * f0), f0
+        fn = fd / math.sqrt(max(1 - zeta**2, 1e-12))
+    else:
+        zeta, fn = _zeta_sdof(f1, f2)
+        fd = fn * math.sqrt(1 - zeta**2)
+    return {"zeta": zeta, "fd": fd, "fn": fn, "f_peak": f0, "f1": f1, "f2": f2, "bins": bins, "peak": peak}
+
+
+def _stretches(mask: FloatArray | None, n: int, length: int) -> list[tuple[int, int]]:
+    """(start, stop) of the runs of False in ``mask`` at least ``length`` samples long."""
+    if mask is None:
+        return [(0, n)] if n >= length else []
+    m = np.concatenate(([True], mask, [True]))
+    d = np.diff(m.astype(np.int8))
+    starts, stops = np.flatnonzero(d == -1), np.flatnonzero(d == 1)
+    return [(int(a), int(b)) for a, b in zip(starts, stops, strict=True) if b - a >= length]
+
+
+def _masked_psd(a: FloatArray, fs: float, mask: FloatArray | None, nseg: int, kw: dict[str, Any]) -> Spectrum:
+    """Welch PSD averaged over the stretches of ``a`` outside ``mask``, weighted by their segments."""
+    parts = [psd(a[i:j], fs, nperseg=nseg, **kw) for i, j in _stretches(mask, a.size, nseg)]
+    if not parts:
+        raise InvalidInputError(
+            f"no stretch of {nseg} samples ({nseg / fs:.4g} s) outside the excluded samples; "
+            "shorter segments (nperseg) or less exclusion"
+        )
+    k = sum(p.n_segments for p in parts)
+    dens = sum(p.density * p.n_segments for p in parts) / k
+    p0 = parts[0]
+    return Spectrum(p0.frequency, np.asarray(dens, dtype=np.float64), fs, nseg, k, p0.enbw_bins, p0.unit)
+
+
+def half_power(
+    x: ArrayLike,
+    fs: float,
+    *,
+    band: tuple[float, float] | None = None,
+    method: Literal["sdof", "classic"] = "sdof",
+    nperseg: int | None = None,
+    bins_per_band: float = 8.0,
+    min_bins: float = 3.0,
+    smooth: int = 1,
+    peak: Literal["fit", "raw"] = "fit",
+    window: str = "hann",
+    overlap: float = 0.5,
+    n_blocks: int = 8,
+    exclude: ArrayLike | None = None,
+    confidence: float = 0.95,
+) -> ModalEstimate:
+    """Frequency and damping ratio from the half-power bandwidth of the largest PSD peak in ``band``.
+
+    Parameters
+    ----------
+    x
+        Record (displacement of a lightly coupled mode under broadband excitation).
+    fs
+        Sampling rate [Hz].
+    band
+        Frequency band (low, high) [Hz] in which to take the peak (default: all above 0 Hz).
+    method
+        ``"classic"``: ζ = Δf/(2 f0), f0 the peak (valid for light damping; at ζ = 0.3 it reads
+        about 25 % high). ``"sdof"``: the exact relation for a single mode, ζ² = (1 − 1/√(1+u²))/2
+        with u = (f2² − f1²)/(f2² + f1²) from the half-power frequencies f1 < f2.
+    nperseg
+        Welch segment length [samples]. Default: chosen so that ``bins_per_band`` bins span the
+        half-power band (two passes), limited to a quarter of the record.
+    bins_per_band
+        Target number of bins across the half-power band for the automatic ``nperseg``.
+    min_bins
+        Refuse (InvalidInputError) when fewer bins than this span the band: the finite analysis
+        bandwidth then broadens the peak and ζ reads too high (the report's "for very light damping
+        ratios the estimates are too large"; the bias is tabulated in docs/validation/signals.md).
+    smooth
+        Moving-average length [bins] applied to the PSD before the peak search (1: none).
+    peak
+        ``"fit"`` (default): the peak and its half-power frequencies from a least-squares fit of the
+        single-mode shape to the bins above a quarter of the peak (1/PSD is a quadratic in f²), a
+        smoothing that reads no noisy maximum; ``"raw"``: where the PSD itself crosses half its
+        (parabola-refined) maximum, as read off a plot. The raw maximum of a noisy PSD is biased
+        high, so ``"raw"`` reads ζ low unless the PSD is smoothed or has many averages.
+    window, overlap
+        Welch options (see :mod:`freightdyn.signals.spectral`).
+    n_blocks
+        The record is also cut into this many blocks analysed alone; the spread of their estimates
+        gives the confidence intervals (batch means, Student t).
+    exclude
+        Boolean mask, True on samples to leave out (e.g. hunting bursts): the PSD is averaged over
+        the stretches outside it that hold a whole segment.
+    confidence
+        Level of the intervals [-].
+
+    Raises
+    ------
+    InvalidInputError
+        No peak (maximum at the band edge or no half-power crossing on one side), too few bins
+        across the peak, or bad input (NaN, constant, too short).
+    """
+    fs = sampling_rate(fs)
+    a = series("x", x, min_length=64)
+    band = nyquist_band("band", band, fs)
+    if method not in ("sdof", "classic"):
+        raise InvalidInputError(f"method must be 'sdof' or 'classic', got {method!r}")
+    if peak not in ("fit", "raw"):
+        raise InvalidInputError(f"peak must be 'fit' or 'raw', got {peak!r}")
+    conf = _confidence(confidence)
+    mask = None
+    if exclude is not None:
+        mask = np.asarray(exclude, dtype=bool)
+        if mask.shape != a.shape:
+            raise InvalidInputError(f"exclude has shape {mask.shape}, the record {a.shape}")
+    longest = max((j - i for i, j in _stretches(mask, a.size, 1)), default=0)
+    kw: dict[str, Any] = {"window": window, "overlap": overlap, "detrend": "linear"}
+    notes: list[str] = []
+    cap = max(16, longest // 4)
+    if nperseg is None:
+        seg = min(cap, 1024)
+        for _ in range(4):
+            spec = _masked_psd(a, fs, mask, seg, kw)
+            try:
+                r = _half_power_spectrum(spec, band, method, smooth, 0.0, peak)
+            except InvalidInputError:
+                if seg >= cap:
+                    raise
+                seg = cap
+                continue
+            want = int(2 ** math.ceil(math.log2(max(16.0, bins_per_band * fs / (r["f2"] - r["f1"])))))
+            want = min(want, cap)
+            if want == seg:
+                break
+            seg = want
+        nseg = seg
+    else:
+        nseg = nperseg
+    spec = _masked_psd(a, fs, mask, nseg, kw)
+    r = _half_power_spectrum(spec, band, method, smooth, min_bins, peak)
+    if r["bins"] < bins_per_band:
+        notes.append(
+            f"only {r['bins']:.1f} bins span the half-power band: ζ is biased high by the window's "
+            "analysis bandwidth (see docs/validation/signals.md)"
+        )
+    if method == "classic" and r["zeta"] > 0.05:
+        notes.append(
+            "ζ > 0.05 with method='classic': Δf/(2f0) overestimates; method='sdof' is exact for one mode"
+        )
+    zs, fds = [], []
+    block = a.size // max(n_blocks, 1)
+    if n_blocks >= 3 and block >= 4 * nseg:
+        for b in range(n_blocks):
+            sl = slice(b * block, (b + 1) * block)
+            try:
+                sb = _masked_psd(a[sl], fs, None if mask is None else mask[sl], nseg, kw)
+                rb = _half_power_spectrum(sb, band, method, smooth, 0.0, peak)
+            except InvalidInputError:
+                continue
+            zs.append(rb["zeta"])
+            fds.append(rb["fd"])
+    else:
+        notes.append(f"no confidence interval: the record is too short for {n_blocks} blocks of 4 segments")
+    return ModalEstimate(
+        method="halfpower",
+        frequency=r["fd"],
+        natural_frequency=r["fn"],
+        damping_ratio=r["zeta"],
+        frequency_ci=_ci(fds, r["fd"], conf),
+        damping_ratio_ci=_ci(zs, r["zeta"], conf),
+        confidence=conf,
+        details={
+            "peak_frequency": r["f_peak"],
+            "half_power_frequencies": [r["f1"], r["f2"]],
+            "bins_across_band": r["bins"],
+            "nperseg": nseg,
+            "resolution": spec.resolution,
+            "n_segments": spec.n_segments,
+            "formula": method,
+            "peak": peak,
+            "units": {
+                "peak_frequency": "Hz",
+                "half_power_frequencies": "Hz",
+                "bins_across_band": "-",
+                "nperseg": "samples",
+                "resolution": "Hz",
+            },
+        },
+        notes=notes,
+    )
+
+
+# --------------------------------------------------------------------------------------------------
+# random decrement
+
+
+def triggers(
+    x: FloatArray,
+    kind: Trigger = "level",
+    level: float | tuple[float, float] | None = None,
+) -> FloatArray:
+    """Trigger sample indices of a (zero-mean) record for the Random Decrement signature.
+
+    Parameters
+    ----------
+    x
+        Record with its mean removed.
+    kind
+        ``"level"``: crossings of ``level`` in both directions (the sample nearer the level is taken);
+        for a Gaussian process the signature is then a·R(τ)/R(0). ``"positive"``: every sample with
+        level[0] <= x <= level[1] (a number means [level, ∞)); signature E[x | band]·R(τ)/R(0).
+        ``"zero"``: up-crossings of zero (signature ∝ −R'(τ), like an impulse response).
+        ``"extremum"``: local maxima at or above ``level`` (default 0).
+    level
+        Trigger level [unit of x]; default: one standard deviation for ``level`` and ``positive``.
+
+    Returns
+    -------
+    Sorted integer indices (as int64).
+    """
+    sigma = float(x.std())
+    if kind == "level":
+        a = sigma if level is None else finite("level", level)
+        s = x - a
+        i = np.flatnonzero((s[:-1] < 0) != (s[1:] < 0)) + 1
+        nearer = np.abs(s[i - 1]) < np.abs(s[i])
+        idx = np.where(nearer, i - 1, i)
+    elif kind == "positive":
+        if level is None:
+            lo, hi = sigma, math.inf
+        elif isinstance(level, tuple):
+            lo, hi = finite("level[0]", level[0]), float(level[1])
+        else:
+            lo, hi = finite("level", level), math.inf
+        if not lo < hi:
+            raise InvalidInputError(f"positive-point band ({lo}, {hi}) must have low < high")
+        idx = np.flatnonzero((x >= lo) & (x <= hi))
+    elif kind == "zero":
+        idx = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0)) + 1
+    elif kind == "extremum":
+        a = 0.0 if level is None else finite("level", level)
+        mid = x[1:-1]
+        idx = np.flatnonzero((mid > x[:-2]) & (mid >= x[2:]) & (mid >= a)) + 1
+    else:
+        raise InvalidInputError(f"trigger must be 'level', 'positive', 'zero' or 'extremum', got {kind!r}")
+    return np.asarray(idx, dtype=np.int64)
+
+
+def _valid_triggers(idx: FloatArray, n: int, length: int, exclude: FloatArray | None) -> FloatArray:
+    idx = idx[idx + length <= n]
+    if exclude is not None and idx.size:
+        bad = np.concatenate(([0], np.cumsum(exclude, dtype=np.int64)))
+        idx = idx[bad[idx + length] - bad[idx] == 0]
+    return idx
+
+
+def randdec_signature(
+    x: FloatArray, idx: FloatArray, length: int, n_blocks: int = 1
+) -> tuple[FloatArray, FloatArray]:
+    """Sum of ``x[i : i + length]`` over triggers ``idx``, split in ``n_blocks`` consecutive groups.
+
+    Returns the block sums, shape (n_blocks, length), and the triggers per block. Chosen by cost:
+    a chunked gather (cost ∝ triggers × length) or an FFT cross-correlation of the trigger
+    indicator with the record (:func:`scipy.signal.fftconvolve`, cost ∝ n log n per block).
+    """
+    groups = np.array_split(idx, n_blocks)
+    counts = np.array([g.size for g in groups], dtype=np.float64)
+    sums = np.zeros((n_blocks, length))
+    gather_cost = idx.size * length
+    fft_cost = 6.0 * n_blocks * x.size * max(1.0, math.log2(max(x.size, 2)))
+    if gather_cost <= fft_cost:
+        lags = np.arange(length)
+        chunk = max(1, (1 << 22) // max(length, 1))
+        for b, g in enumerate(groups):
+            for s in range(0, g.size, chunk):
+                sums[b] += x[g[s : s + chunk, None] + lags].sum(axis=0)
+    else:
+        for b, g in enumerate(groups):
+            m = np.zeros(x.size)
+            m[g] = 1.0
+            # sum_i m[i] x[i + k] = (x ⋆ m)[k]: convolve x with the reversed indicator.
+            c = sps.fftconvolve(x, m[::-1], mode="full")
+            sums[b] = c[x.size - 1 : x.size - 1 + length]
+    return sums, counts
+
+
+def _design(t: FloatArray, sigma: float, omega: float) -> FloatArray:
+    e = np.exp(-sigma * t)
+    return np.column_stack((e * np.cos(omega * t), e * np.sin(omega * t), np.ones_like(t), t))
+
+
+def _residual(theta: FloatArray, t: FloatArray, y: FloatArray) -> FloatArray:
+    a = _design(t, theta[0], theta[1])
+    coef, *_ = np.linalg.lstsq(a, y, rcond=None)
+    return np.asarray(a @ coef - y, dtype=np.float64)
+
+
+def _fit_decay(
+    t: FloatArray, y: FloatArray, f_guess: float, zeta_guess: float | None = None
+) -> tuple[float, float, FloatArray, float]:
+    """Least-squares fit of A e^{−σt} cos(ω t + φ) + b + c t; returns (σ, ω, linear coefficients, rms)."""
+    w0 = 2 * np.pi * f_guess
+    if zeta_guess is None:
+        best = (math.inf, 0.0, 0.0)
+        for wf in np.linspace(0.7, 1.3, 25):
+            for z in np.geomspace(0.003, 0.6, 25):
+                w = w0 * wf
+                r = _residual(np.array([z * w, w]), t, y)
+                c = float(r @ r)
+                if c < best[0]:
+                    best = (c, z * w, w)
+        x0 = np.array([best[1], best[2]])
+    else:
+        x0 = np.array([zeta_guess * w0, w0])
+    sol = optimize.least_squares(
+        _residual, x0, args=(t, y), bounds=([0.0, 0.2 * w0], [np.inf, 5.0 * w0]), x_scale=[w0 * 0.05, w0]
+    )
+    sigma, omega = float(sol.x[0]), float(sol.x[1])
+    coef, *_ = np.linalg.lstsq(_design(t, sigma, omega), y, rcond=None)
+    return sigma, omega, np.asarray(coef, dtype=np.float64), float(np.sqrt(np.mean(sol.fun**2)))
+
+
+def _peak_frequency(x: FloatArray, fs: float, band: tuple[float, float] | None) -> float:
+    spec = psd(x, fs, nperseg=min(x.size // 4, max(256, 1 << int(math.log2(max(x.size // 16, 16))))))
+    f, p = spec.frequency, spec.density
+    keep = f > 0 if band is None else (f >= band[0]) & (f <= band[1])
+    keep[:2] = False
+    if not keep.any():
+        raise InvalidInputError("no PSD bins in the band to find the mode's frequency; give f_hint")
+    return float(f[keep][np.argmax(p[keep])])
+
+
+@dataclass(frozen=True)
+class RandomDecrement(ModalEstimate):
+    """A :class:`ModalEstimate` with the signature and the fit.
+
+    Attributes
+    ----------
+    lags
+        Signature lags τ [s].
+    signature
+        Random Decrement signature D(τ) [unit of x].
+    fitted
+        The fitted decaying sine with bias and trend at ``lags`` over the fit length (NaN beyond).
+    n_triggers
+        Number of averaged records.
+    """
+
+    lags: FloatArray = field(default_factory=lambda: np.zeros(0))
+    signature: FloatArray = field(default_factory=lambda: np.zeros(0))
+    fitted: FloatArray = field(default_factory=lambda: np.zeros(0))
+    n_triggers: int = 0
+
+
+def random_decrement(
+    x: ArrayLike,
+    fs: float,
+    *,
+    trigger: Trigger = "level",
+    level: float | tuple[float, float] | None = None,
+    duration: float | None = None,
+    fit_length: float | None = None,
+    floor: float = 0.2,
+    band: tuple[float, float] | None = None,
+    prefilter: bool = False,
+    f_hint: float | None = None,
+    exclude: ArrayLike | None = None,
+    min_triggers: int = 100,
+    n_blocks: int = 10,
+    confidence: float = 0.95,
+) -> RandomDecrement:
+    """Frequency and damping ratio of the dominant mode by the Random Decrement technique.
+
+    The record (mean removed) is averaged over the windows that start at each trigger; the
+    resulting signature is fitted by least squares with ``A e^{−σ τ} cos(ω_d τ + φ) + b + c τ`` (the
+    report's "exponentially decaying sine wave that includes bias and trend"), giving
+    f_d = ω_d/(2π), f_n = √(ω_d² + σ²)/(2π), ζ = σ/(2π f_n).
+
+    Parameters
+    ----------
+    x
+        Random response record [unit].
+    fs
+        Sampling rate [Hz].
+    trigger, level
+        Trigger condition and level [unit] (see :func:`triggers`).
+    duration
+        Signature length [s]. Default: the fit length, or 60 cycles at most when it is automatic.
+    fit_length
+        Length of the signature fitted [s]. Default (automatic): starting from a fit over 3 cycles,
+        the time for the fitted envelope to fall to ``floor`` of its start, between 2 and 60 cycles
+        (the report: "the signature degenerates at low amplitude values, so it is always truncated").
+    floor
+        Envelope fraction ending the automatic fit length [-].
+    band
+        Frequency band (low, high) [Hz] where the mode is sought (and filtered, with ``prefilter``).
+    prefilter
+        Band-pass ``x`` to ``band`` first (4th-order Butterworth, zero phase) to isolate the mode.
+    f_hint
+        Starting frequency for the fit [Hz] (default: the PSD peak in ``band``).
+    exclude
+        Boolean mask, True on samples that no signature window may touch (e.g. hunting bursts).
+    min_triggers
+        Refuse when fewer triggers remain.
+    n_blocks
+        The triggers are split in this many consecutive groups whose signatures are fitted alone;
+        their spread gives the confidence intervals (batch means, Student t).
+    confidence
+        Level of the intervals [-].
+
+    Raises
+    ------
+    InvalidInputError
+        Fewer than ``min_triggers`` triggers, bad input, or a signature the fit cannot describe.
+    """
+    fs = sampling_rate(fs)
+    a = series("x", x, min_length=64)
+    a = a - a.mean()
+    band = nyquist_band("band", band, fs)
+    conf = _confidence(confidence)
+    fl = finite("floor", floor)
+    if not 0.0 < fl < 1.0:
+        raise InvalidInputError(f"floor = {fl} must be in (0, 1)")
+    if prefilter:
+        if band is None:
+            raise InvalidInputError("prefilter needs band=(low, high) [Hz]")
+        lo, hi = band
+        sos = sps.butter(4, [max(lo, 1e-6 * fs), min(hi, 0.499 * fs)], btype="bandpass", fs=fs, output="sos")
+        a = np.asarray(sps.sosfiltfilt(sos, a), dtype=np.float64)
+    mask = None
+    if exclude is not None:
+        mask = np.asarray(exclude, dtype=bool)
+        if mask.shape != a.shape:
+            raise InvalidInputError(f"exclude has shape {mask.shape}, the record {a.shape}")
+    f0 = positive("f_hint", f_hint, "Hz") if f_hint is not None else _peak_frequency(a, fs, band)
+    period = fs / f0  # samples per cycle
+    if fit_length is not None:
+        n_fit = round(positive("fit_length", fit_length, "s") * fs)
+    else:
+        n_fit = 0
+    if duration is not None:
+        n_sig = round(positive("duration", duration, "s") * fs)
+    else:
+        n_sig = max(n_fit, int(60 * period)) if fit_length is None else n_fit
+    n_sig = min(n_sig, a.size // 4)
+    if n_sig < 8 or n_sig < 1.5 * period:
+        raise InvalidInputError(
+            f"signature length {n_sig / fs:.4g} s is under 1.5 cycles of the mode at {f0:.4g} Hz; "
+            "the record is too short or duration too small"
+        )
+    idx = _valid_triggers(triggers(a, trigger, level), a.size, n_sig, mask)
+    if isinstance(min_triggers, bool) or not isinstance(min_triggers, int) or min_triggers < 1:
+        raise InvalidInputError(f"min_triggers must be a positive integer, got {min_triggers!r}")
+    if idx.size < min_triggers:
+        raise InvalidInputError(
+            f"only {idx.size} triggers ({trigger}, level {level}) with a full {n_sig / fs:.4g} s window; "
+            f"at least {min_triggers} are needed (longer record, lower level or shorter duration)"
+        )
+    nb = n_blocks if n_blocks >= 3 and idx.size >= 3 * min_triggers else 1
+    sums, counts = randdec_signature(a, idx, n_sig, nb)
+    sig = sums.sum(axis=0) / counts.sum()
+    t = np.arange(n_sig) / fs
+    notes: list[str] = []
+    if fit_length is None:
+        m = min(n_sig, max(8, int(3 * period)))
+        sigma, omega, coef, _ = _fit_decay(t[:m], sig[:m], f0)
+        for _ in range(3):
+            if sigma <= 0:
+                m = n_sig
+                break
+            m_new = int(
+                min(
+                    n_sig,
+                    max(2 * 2 * np.pi / omega, min(math.log(1 / fl) / sigma, 60 * 2 * np.pi / omega)) * fs,
+                )
+            )
+            m_new = max(m_new, 8)
+            if m_new == m:
+                break
+            m = m_new
+            sigma, omega, coef, _ = _fit_decay(t[:m], sig[:m], omega / (2 * np.pi), sigma / omega)
+        if m == n_sig and duration is not None:
+            notes.append("the automatic fit length reached the signature length; a longer duration may help")
+    else:
+        m = min(n_fit, n_sig)
+    sigma, omega, coef, rms = _fit_decay(t[:m], sig[:m], f0)
+    fn = math.hypot(omega, sigma) / (2 * np.pi)
+    fd = omega / (2 * np.pi)
+    zeta = sigma / (2 * np.pi * fn)
+    amp = float(math.hypot(coef[0], coef[1]))
+    if amp <= 0 or rms > 0.5 * amp:
+        raise InvalidInputError(
+            f"the decaying-sine fit does not describe the signature (rms residual {rms:.3g} against "
+            f"amplitude {amp:.3g}); the record may not hold a lightly coupled mode near {f0:.4g} Hz"
+        )
+    zs: list[float] = []
+    fds: list[float] = []
+    if nb >= 3:
+        for b in range(nb):
+            sb = sums[b, :m] / counts[b]
+            try:
+                s_b, w_b, _, _ = _fit_decay(t[:m], sb, fd, zeta)
+            except (ValueError, np.linalg.LinAlgError):
+                continue
+            fn_b = math.hypot(w_b, s_b) / (2 * np.pi)
+            zs.append(s_b / (2 * np.pi * fn_b))
+            fds.append(w_b / (2 * np.pi))
+    else:
+        notes.append(f"no confidence interval: fewer than {3 * min_triggers} triggers for {n_blocks} blocks")
+    fitted = np.full(n_sig, np.nan)
+    fitted[:m] = _design(t[:m], sigma, omega) @ coef
+    return RandomDecrement(
+        method="randdec",
+        frequency=fd,
+        natural_frequency=fn,
+        damping_ratio=zeta,
+        frequency_ci=_ci(fds, fd, conf),
+        damping_ratio_ci=_ci(zs, zeta, conf),
+        confidence=conf,
+        details={
+            "n_triggers": int(idx.size),
+            "trigger": trigger,
+            "fit_length": m / fs,
+            "signature_length": n_sig / fs,
+            "fit_rms_residual": rms,
+            "fit": {
+                "amplitude": amp,
+                "phase": float(math.atan2(-coef[1], coef[0])),
+                "bias": float(coef[2]),
+                "trend": float(coef[3]),
+                "decay_rate": sigma,
+            },
+            "n_blocks": nb,
+            "units": {
+                "n_triggers": "-",
+                "fit_length": "s",
+                "signature_length": "s",
+                "fit_rms_residual": "signal unit",
+                "fit": {
+                    "amplitude": "signal unit",
+                    "phase": "rad",
+                    "bias": "signal unit",
+                    "trend": "signal unit/s",
+                    "decay_rate": "1/s",
+                },
+            },
+        },
+        notes=notes,
+        lags=t,
+        signature=sig,
+        fitted=fitted,
+        n_triggers=int(idx.size),
+    )
+
+
+# --------------------------------------------------------------------------------------------------
+# logarithmic decrement
+
+
+@dataclass(frozen=True)
+class FreeDecay(ModalEstimate):
+    """A :class:`ModalEstimate` from a free decay with the peaks and the amplitude-dependent damping.
+
+    Attributes
+    ----------
+    peak_times, peak_values
+        Alternating extremes used [s], [unit].
+    amplitudes
+        Half peak-to-peak amplitude of each half cycle [unit] (offset-free).
+    decay
+        ``"exponential"`` (viscous), ``"linear"`` (Coulomb friction) or ``"undetermined"``.
+    curve_amplitude, curve_damping
+        Equivalent damping ratio ζ_eq [-] against amplitude [unit], one point per cycle:
+        ζ_eq = δ/√(4π² + δ²) with δ = ln(a_k / a_{k+2}), at amplitude a_{k+1}.
+    friction_amplitude
+        For a linear decay, F/k [unit]: a quarter of the amplitude lost per cycle, so that
+        ζ_eq(A) = 2 (F/k)/(π A); NaN otherwise.
+    """
+
+    peak_times: FloatArray = field(default_factory=lambda: np.zeros(0))
+    peak_values: FloatArray = field(default_factory=lambda: np.zeros(0))
+    amplitudes: FloatArray = field(default_factory=lambda: np.zeros(0))
+    decay: str = "undetermined"
+    curve_amplitude: FloatArray = field(default_factory=lambda: np.zeros(0))
+    curve_damping: FloatArray = field(default_factory=lambda: np.zeros(0))
+    friction_amplitude: float = math.nan
+
+
+def _extremes(y: FloatArray, period: float) -> FloatArray:
+    """Indices of alternating maxima and minima of ``y``, at least 0.6 ``period`` [samples] apart."""
+    dist = max(1, int(0.6 * period))
+    pmax, _ = sps.find_peaks(y, distance=dist)
+    pmin, _ = sps.find_peaks(-y, distance=dist)
+    idx = np.concatenate((pmax, pmin))
+    sign = np.concatenate((np.ones(pmax.size), -np.ones(pmin.size)))
+    order = np.argsort(idx, kind="stable")
+    keep: list[int] = []
+    keep_sign: list[float] = []
+    for i, s in zip(idx[order], sign[order], strict=True):
+        if keep_sign and keep_sign[-1] == s:
+            # Two maxima (or minima) in a row: keep the more extreme one.
+            if s * y[i] > s * y[keep[-1]]:
+                keep[-1] = int(i)
+            continue
+        keep.append(int(i))
+        keep_sign.append(float(s))
+    return np.asarray(keep, dtype=np.int64)
+
+
+def _refine(y: FloatArray, idx: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Sub-sample position [samples] and value of each extreme from a parabola through 3 samples."""
+    i = np.clip(idx, 1, y.size - 2)
+    ya, yb, yc = y[i - 1], y[i], y[i + 1]
+    den = ya - 2 * yb + yc
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d = np.where(den != 0, 0.5 * (ya - yc) / den, 0.0)
+    d = np.clip(d, -0.5, 0.5)
+    return i + d, yb - 0.25 * (ya - yc) * d
+
+
+def _slope(
+    x: FloatArray, y: FloatArray, conf: float, w: FloatArray | None = None
+) -> tuple[float, float, float, float]:
+    """Weighted least-squares line y = c + s x (residuals times ``w``).
+
+    Returns (s, c, half-width of the interval on s, residual sum of squares, unweighted).
+    """
+    ww = np.ones_like(x) if w is None else w
+    a = np.column_stack((x, np.ones_like(x))) * ww[:, None]
+    coef, *_ = np.linalg.lstsq(a, y * ww, rcond=None)
+    r = y - coef[0] * x - coef[1]
+    sse = float(np.sum(r**2))
+    half = math.nan
+    if x.size > 2:
+        s2 = float(np.sum((r * ww) ** 2)) / (x.size - 2)
+        cov = s2 * np.linalg.inv(a.T @ a)
+        half = float(stats.t.ppf(0.5 + conf / 2, x.size - 2) * math.sqrt(cov[0, 0]))
+    return float(coef[0]), float(coef[1]), half, sse
+
+
+def _zeta_from_delta(delta: float | FloatArray) -> Any:
+    return delta / np.sqrt(4 * np.pi**2 + np.asarray(delta) ** 2)
+
+
+def log_decrement(
+    x: ArrayLike,
+    fs: float,
+    *,
+    f_hint: float | None = None,
+    lowpass: float | None = None,
+    n_cycles: float | None = None,
+    noise_floor: float = 4.0,
+    start: float | None = None,
+    confidence: float = 0.95,
+) -> FreeDecay:
+    """Frequency and damping ratio of a free decay by the logarithmic decrement over n cycles.
+
+    The record is low-pass filtered (zero phase) to keep noise out of the peaks, the alternating
+    extremes are picked (at least 0.6 period apart, refined by a parabola), and the half
+    peak-to-peak amplitudes a_k of successive half cycles (free of any offset) are fitted with a
+    line in ``ln a_k`` (weighted by a_k, as the noise on ln a_k is about noise/a_k):
+    δ = −2·slope per half cycle, ζ = δ/√(4π² + δ²) (the report's δ = ln(x_n/x_{n+1}) without the
+    small-damping approximation δ = 2πζ). The frequency comes from a line through the
+    extreme times (half a period each). A Coulomb-friction decay loses a fixed amplitude per cycle
+    (linear, not exponential, in time); :attr:`FreeDecay.decay` says which line fits the amplitudes
+    better, and :attr:`FreeDecay.curve_damping` gives the amplitude-dependent equivalent damping.
+
+    Parameters
+    ----------
+    x
+        Free-decay record [unit] (the release at or after the start).
+    fs
+        Sampling rate [Hz].
+    f_hint
+        Approximate frequency [Hz] (default: the periodogram peak).
+    lowpass
+        Low-pass corner [Hz] (default 2.5 f_hint; none when above 0.45 fs).
+    n_cycles
+        Use at most this many cycles after the start (default: all above the noise floor).
+    noise_floor
+        Stop at the first half cycle whose amplitude is under this many standard deviations of the
+        noise left after the filter (estimated from the filtered-out part, assumed white).
+    start
+        Time of the release [s] from the first sample (default: the largest extreme).
+    confidence
+        Level of the intervals [-].
+
+    Raises
+    ------
+    InvalidInputError
+        Fewer than 3 usable half cycles (the decay is too short, too noisy or not oscillatory), or
+        bad input.
+    """
+    fs = sampling_rate(fs)
+    a = series("x", x, min_length=32)
+    conf = _confidence(confidence)
+    nf = positive("noise_floor", noise_floor, "standard deviations")
+    if f_hint is None:
+        f, p = sps.periodogram(sps.detrend(a), fs, nfft=max(4 * a.size, 4096))
+        p[f < 2 * fs / a.size] = 0.0
+        f0 = float(f[np.argmax(p)])
+        if f0 <= 0:
+            raise InvalidInputError("no oscillation found in the record; give f_hint [Hz]")
+    else:
+        f0 = positive("f_hint", f_hint, "Hz")
+    fc = 2.5 * f0 if lowpass is None else positive("lowpass", lowpass, "Hz")
+    noise_sd = 0.0
+    if fc < 0.45 * fs:
+        sos = sps.butter(4, fc, btype="lowpass", fs=fs, output="sos")
+        y = np.asarray(sps.sosfiltfilt(sos, a), dtype=np.float64)
+        frac = fc / (fs / 2)
+        noise_sd = float(np.std(a - y)) * math.sqrt(frac / (1 - frac))
+    else:
+        y = a
+    period = fs / f0
+    ext = _extremes(y, period)
+    pos, val = _refine(y, ext)
+    if start is not None:
+        s0 = positive("start", start, "s") * fs if start != 0 else 0.0
+        first = int(np.searchsorted(pos, s0))
+    else:
+        first = int(np.argmax(np.abs(val - np.median(y)))) if val.size else 0
+    pos, val = pos[first:], val[first:]
+    amp = 0.5 * np.abs(np.diff(val))
+    tmid = 0.5 * (pos[1:] + pos[:-1]) / fs
+    n_use = amp.size
+    if noise_sd > 0:
+        below = np.flatnonzero(amp < nf * noise_sd)
+        if below.size:
+            n_use = int(below[0])
+    if n_cycles is not None:
+        n_use = min(n_use, round(2 * positive("n_cycles", n_cycles, "cycles")))
+    if n_use < 3:
+        raise InvalidInputError(
+            f"only {n_use} half cycles above the noise floor ({nf} × {noise_sd:.3g}) after the start; "
+            "the log decrement needs at least 3 (a longer, cleaner or more oscillatory decay)"
+        )
+    amp, tmid = amp[:n_use], tmid[:n_use]
+    pos, val = pos[: n_use + 1], val[: n_use + 1]
+    k = np.arange(n_use, dtype=np.float64)
+    # ln a has an error of about noise/a: weight the log fit by a (residual × a).
+    s_exp, c_exp, h_exp, _ = _slope(k, np.log(amp), conf, amp)
+    sse_exp = float(np.sum((amp - np.exp(c_exp + s_exp * k)) ** 2))
+    s_lin, _c_lin, _, sse_lin = _slope(k, amp, conf)
+    if n_use < 6:
+        decay = "undetermined"
+    elif sse_lin < 0.5 * sse_exp:
+        decay = "linear"
+    elif sse_exp < 0.5 * sse_lin:
+        decay = "exponential"
+    else:
+        decay = "undetermined"
+    delta = -2.0 * s_exp
+    zeta = float(_zeta_from_delta(delta))
+    dci = (float(_zeta_from_delta(-2 * (s_exp + h_exp))), float(_zeta_from_delta(-2 * (s_exp - h_exp))))
+    half_period, _, h_t, _ = _slope(np.arange(pos.size, dtype=np.float64), pos / fs, conf)
+    fd = 1.0 / (2 * half_period)
+    fci = (1.0 / (2 * (half_period + h_t)), 1.0 / (2 * (half_period - h_t))) if h_t > 0 else None
+    fn = fd / math.sqrt(1 - zeta**2)
+    curve_a = amp[1:-1] if amp.size >= 3 else np.zeros(0)
+    curve_z = _zeta_from_delta(np.log(amp[:-2] / amp[2:])) if amp.size >= 3 else np.zeros(0)
+    friction = -s_lin / 2.0 if decay == "linear" else math.nan
+    notes: list[str] = []
+    if decay == "linear":
+        notes.append(
+            "the amplitude decays linearly in time (Coulomb friction): damping_ratio is an average over "
+            f"the amplitudes; the equivalent damping is amplitude dependent, ζ_eq = 2(F/k)/(πA) with "
+            f"F/k = {friction:.4g}"
+        )
+    return FreeDecay(
+        method="logdec",
+        frequency=fd,
+        natural_frequency=fn,
+        damping_ratio=zeta,
+        frequency_ci=fci,
+        damping_ratio_ci=dci if math.isfinite(h_exp) else None,
+        confidence=conf,
+        details={
+            "log_decrement": delta,
+            "n_cycles": n_use / 2,
+            "decay": decay,
+            "sse_linear": sse_lin,
+            "sse_exponential": sse_exp,
+            "friction_amplitude": friction,
+            "noise_sd": noise_sd,
+            "lowpass": fc if fc < 0.45 * fs else None,
+            "damping_curve": {"amplitude": curve_a.tolist(), "damping_ratio": np.asarray(curve_z).tolist()},
+            "units": {
+                "log_decrement": "-",
+                "friction_amplitude": "signal unit",
+                "noise_sd": "signal unit",
+                "lowpass": "Hz",
+                "damping_curve": {"amplitude": "signal unit", "damping_ratio": "-"},
+            },
+        },
+        notes=notes,
+        peak_times=pos / fs,
+        peak_values=val,
+        amplitudes=amp,
+        decay=decay,
+        curve_amplitude=np.asarray(curve_a, dtype=np.float64),
+        curve_damping=np.asarray(curve_z, dtype=np.float64),
+        friction_amplitude=friction,
+    )
