@@ -501,11 +501,13 @@ def randdec_signature(
     gather_cost = idx.size * length
     fft_cost = 6.0 * n_blocks * x.size * max(1.0, math.log2(max(x.size, 2)))
     if gather_cost <= fft_cost:
-        lags = np.arange(length)
-        chunk = max(1, (1 << 22) // max(length, 1))
+        # Rows of a strided view (no copy) gathered in chunks of about 2**18 samples (2 MB, which
+        # stays in cache for the sum: 4-10x faster than larger chunks on the benchmark machine).
+        windows = np.lib.stride_tricks.sliding_window_view(x, length)
+        chunk = max(1, (1 << 18) // max(length, 1))
         for b, g in enumerate(groups):
             for s in range(0, g.size, chunk):
-                sums[b] += x[g[s : s + chunk, None] + lags].sum(axis=0)
+                sums[b] += windows[g[s : s + chunk]].sum(axis=0)
     else:
         for b, g in enumerate(groups):
             m = np.zeros(x.size)
@@ -534,8 +536,8 @@ def _fit_decay(
     w0 = 2 * np.pi * f_guess
     if zeta_guess is None:
         best = (math.inf, 0.0, 0.0)
-        for wf in np.linspace(0.7, 1.3, 25):
-            for z in np.geomspace(0.003, 0.6, 25):
+        for wf in np.linspace(0.7, 1.3, 13):
+            for z in np.geomspace(0.003, 0.6, 13):
                 w = w0 * wf
                 r = _residual(np.array([z * w, w]), t, y)
                 c = float(r @ r)
@@ -553,8 +555,14 @@ def _fit_decay(
 
 
 def _peak_frequency(x: FloatArray, fs: float, band: tuple[float, float] | None) -> float:
-    spec = psd(x, fs, nperseg=min(x.size // 4, max(256, 1 << int(math.log2(max(x.size // 16, 16))))))
-    f, p = spec.frequency, spec.density
+    """Frequency of the largest Welch-PSD bin in ``band`` (a starting value for the fits) [Hz].
+
+    Uses at most the first 2**21 samples (the start value needs no more) and no per-segment
+    detrend (the caller removed the mean).
+    """
+    y = x[: 1 << 21]
+    nseg = min(y.size // 4, max(256, 1 << int(math.log2(max(y.size // 16, 16)))))
+    f, p = sps.welch(y, fs, nperseg=nseg, detrend=False)
     keep = f > 0 if band is None else (f >= band[0]) & (f <= band[1])
     keep[:2] = False
     if not keep.any():
@@ -680,41 +688,50 @@ def random_decrement(
             f"signature length {n_sig / fs:.4g} s is under 1.5 cycles of the mode at {f0:.4g} Hz; "
             "the record is too short or duration too small"
         )
-    idx = _valid_triggers(triggers(a, trigger, level), a.size, n_sig, mask)
     if isinstance(min_triggers, bool) or not isinstance(min_triggers, int) or min_triggers < 1:
         raise InvalidInputError(f"min_triggers must be a positive integer, got {min_triggers!r}")
-    if idx.size < min_triggers:
-        raise InvalidInputError(
-            f"only {idx.size} triggers ({trigger}, level {level}) with a full {n_sig / fs:.4g} s window; "
-            f"at least {min_triggers} are needed (longer record, lower level or shorter duration)"
-        )
-    nb = n_blocks if n_blocks >= 3 and idx.size >= 3 * min_triggers else 1
-    sums, counts = randdec_signature(a, idx, n_sig, nb)
+    all_idx = triggers(a, trigger, level)
+
+    def average(length: int) -> tuple[FloatArray, FloatArray, FloatArray, int]:
+        idx = _valid_triggers(all_idx, a.size, length, mask)
+        if idx.size < min_triggers:
+            raise InvalidInputError(
+                f"only {idx.size} triggers ({trigger}, level {level}) with a full {length / fs:.4g} s "
+                f"window; at least {min_triggers} are needed (longer record, lower level or shorter duration)"
+            )
+        nb = n_blocks if n_blocks >= 3 and idx.size >= 3 * min_triggers else 1
+        sums, counts = randdec_signature(a, idx, length, nb)
+        return idx, sums, counts, nb
+
+    notes: list[str] = []
+    automatic = fit_length is None and duration is None
+    # Automatic: average a short signature first and lengthen it only as far as the fit needs.
+    n_now = min(n_sig, max(8, int(4 * period))) if automatic else n_sig
+    idx, sums, counts, nb = average(n_now)
     sig = sums.sum(axis=0) / counts.sum()
     t = np.arange(n_sig) / fs
-    notes: list[str] = []
     if fit_length is None:
-        m = min(n_sig, max(8, int(3 * period)))
+        m = min(n_now, max(8, int(3 * period)))
         sigma, omega, coef, _ = _fit_decay(t[:m], sig[:m], f0)
-        for _ in range(3):
-            if sigma <= 0:
-                m = n_sig
-                break
-            m_new = int(
-                min(
-                    n_sig,
-                    max(2 * 2 * np.pi / omega, min(math.log(1 / fl) / sigma, 60 * 2 * np.pi / omega)) * fs,
-                )
-            )
-            m_new = max(m_new, 8)
+        for _ in range(4):
+            cycle = 2 * np.pi / omega
+            want = math.log(1 / fl) / sigma if sigma > 0 else math.inf
+            m_new = max(8, int(min(n_sig, max(2 * cycle, min(want, 60 * cycle)) * fs)))
+            if m_new > n_now:
+                n_now = min(n_sig, max(m_new, int(1.25 * n_now)))
+                idx, sums, counts, nb = average(n_now)
+                sig = sums.sum(axis=0) / counts.sum()
+                m_new = min(m_new, n_now)
             if m_new == m:
                 break
             m = m_new
             sigma, omega, coef, _ = _fit_decay(t[:m], sig[:m], omega / (2 * np.pi), sigma / omega)
-        if m == n_sig and duration is not None:
-            notes.append("the automatic fit length reached the signature length; a longer duration may help")
+        if m >= n_sig:
+            notes.append("the automatic fit length reached the signature length limit; a longer record may help")
     else:
         m = min(n_fit, n_sig)
+    n_sig = n_now
+    t = t[:n_sig]
     sigma, omega, coef, rms = _fit_decay(t[:m], sig[:m], f0)
     fn = math.hypot(omega, sigma) / (2 * np.pi)
     fd = omega / (2 * np.pi)
