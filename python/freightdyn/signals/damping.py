@@ -195,7 +195,9 @@ def _half_power_spectrum(
     if smooth > 1:
         p = np.convolve(p, np.ones(smooth) / smooth, mode="same")
     lo, hi = band if band is not None else (f[1], f[-1])
-    idx = np.flatnonzero((f >= lo) & (f <= hi) & (f > 0))
+    # The lowest bins carry the per-segment detrend's notch and the window's leakage of the mean.
+    lo = max(lo, 2 * spec.resolution)
+    idx = np.flatnonzero((f >= lo) & (f <= hi))
     if idx.size < 3:
         raise InvalidInputError(
             f"band ({lo}, {hi}) Hz holds {idx.size} PSD bins; widen it or use longer segments"
@@ -348,18 +350,14 @@ def half_power(
     longest = max((j - i for i, j in _stretches(mask, a.size, 1)), default=0)
     kw: dict[str, Any] = {"window": window, "overlap": overlap, "detrend": "linear"}
     notes: list[str] = []
-    cap = max(16, longest // 4)
+    cap = max(16, longest // 5)  # at least 8 Welch segments (50 % overlap)
     if nperseg is None:
         seg = min(cap, 1024)
         for _ in range(4):
+            # The first pass is coarse with many averages: a resonance shows there (broadened), a
+            # noise spike does not; a refusal at this stage is final.
             spec = _masked_psd(a, fs, mask, seg, kw)
-            try:
-                r = _half_power_spectrum(spec, band, method, smooth, 0.0, peak)
-            except InvalidInputError:
-                if seg >= cap:
-                    raise
-                seg = cap
-                continue
+            r = _half_power_spectrum(spec, band, method, smooth, 0.0, peak)
             want = int(2 ** math.ceil(math.log2(max(16.0, bins_per_band * fs / (r["f2"] - r["f1"])))))
             want = min(want, cap)
             if want == seg:
@@ -370,6 +368,19 @@ def half_power(
         nseg = nperseg
     spec = _masked_psd(a, fs, mask, nseg, kw)
     r = _half_power_spectrum(spec, band, method, smooth, min_bins, peak)
+    if nperseg is None and nseg >= 64:
+        # A resonance seen at half the resolution must give about the same ζ; a noise spike does not.
+        try:
+            rh = _half_power_spectrum(_masked_psd(a, fs, mask, nseg // 2, kw), band, method, smooth, 0.0, peak)
+            stable = abs(rh["zeta"] / r["zeta"] - 1) < 0.5 and abs(rh["fd"] / r["fd"] - 1) < 0.1
+        except InvalidInputError:
+            stable = False
+        if not stable:
+            raise InvalidInputError(
+                f"the peak at {r['fd']:.4g} Hz is not a resolved resonance: at half the resolution the "
+                "half-power estimate changes by more than half (a noise spike, or damping too high for "
+                "a peak); the half-power method refuses; try random_decrement"
+            )
     if r["bins"] < bins_per_band:
         notes.append(
             f"only {r['bins']:.1f} bins span the half-power band: ζ is biased high by the window's "
