@@ -348,7 +348,18 @@ def half_power(
         if mask.shape != a.shape:
             raise InvalidInputError(f"exclude has shape {mask.shape}, the record {a.shape}")
     longest = max((j - i for i, j in _stretches(mask, a.size, 1)), default=0)
-    kw: dict[str, Any] = {"window": window, "overlap": overlap, "detrend": "linear"}
+    # One line removed from the whole record and no per-segment detrend (scipy detrends segment by
+    # segment, which costs more than the FFTs; the bins it would affect, below 2 bins, are not
+    # searched).
+    a = np.asarray(sps.detrend(a, type="linear"), dtype=np.float64)
+    kw: dict[str, Any] = {"window": window, "overlap": overlap, "detrend": False}
+    cache: dict[int, Spectrum] = {}
+
+    def spectrum(nseg: int) -> Spectrum:
+        if nseg not in cache:
+            cache[nseg] = _masked_psd(a, fs, mask, nseg, kw)
+        return cache[nseg]
+
     notes: list[str] = []
     cap = max(16, longest // 5)  # at least 8 Welch segments (50 % overlap)
     if nperseg is None:
@@ -356,7 +367,7 @@ def half_power(
         for _ in range(4):
             # The first pass is coarse with many averages: a resonance shows there (broadened), a
             # noise spike does not; a refusal at this stage is final.
-            spec = _masked_psd(a, fs, mask, seg, kw)
+            spec = spectrum(seg)
             r = _half_power_spectrum(spec, band, method, smooth, 0.0, peak)
             want = int(2 ** math.ceil(math.log2(max(16.0, bins_per_band * fs / (r["f2"] - r["f1"])))))
             want = min(want, cap)
@@ -366,12 +377,12 @@ def half_power(
         nseg = seg
     else:
         nseg = nperseg
-    spec = _masked_psd(a, fs, mask, nseg, kw)
+    spec = spectrum(nseg)
     r = _half_power_spectrum(spec, band, method, smooth, min_bins, peak)
     if nperseg is None and nseg >= 64:
         # A resonance seen at half the resolution must give about the same ζ; a noise spike does not.
         try:
-            rh = _half_power_spectrum(_masked_psd(a, fs, mask, nseg // 2, kw), band, method, smooth, 0.0, peak)
+            rh = _half_power_spectrum(spectrum(nseg // 2), band, method, smooth, 0.0, peak)
             stable = abs(rh["zeta"] / r["zeta"] - 1) < 0.5 and abs(rh["fd"] / r["fd"] - 1) < 0.1
         except InvalidInputError:
             stable = False
@@ -830,8 +841,11 @@ class FreeDecay(ModalEstimate):
     decay
         ``"exponential"`` (viscous), ``"linear"`` (Coulomb friction) or ``"undetermined"``.
     curve_amplitude, curve_damping
-        Equivalent damping ratio ζ_eq [-] against amplitude [unit], one point per cycle:
-        ζ_eq = δ/√(4π² + δ²) with δ = ln(a_k / a_{k+2}), at amplitude a_{k+1}.
+        Equivalent damping ratio ζ_eq [-] against amplitude [unit], one point per half cycle: the
+        envelope's decay rate ζ_eq(A) = −(dA/dt)/(ω A) (the describing-function definition, which
+        gives 2(F/k)/(πA) for Coulomb friction), by the central difference
+        (a_k − a_{k+2})/(2π a_{k+1}) at amplitude a_{k+1}; exact for a linear decay and
+        ζ(1 + δ²/24) for a viscous one.
     friction_amplitude
         For a linear decay, F/k [unit]: a quarter of the amplitude lost per cycle, so that
         ζ_eq(A) = 2 (F/k)/(π A); NaN otherwise.
@@ -1002,6 +1016,11 @@ def log_decrement(
     s_exp, c_exp, h_exp, _ = _slope(k, np.log(amp), conf, amp)
     sse_exp = float(np.sum((amp - np.exp(c_exp + s_exp * k)) ** 2))
     s_lin, _c_lin, _, sse_lin = _slope(k, amp, conf)
+    if not (s_exp < 0 and (not math.isfinite(h_exp) or h_exp < -s_exp)):
+        raise InvalidInputError(
+            f"the {n_use} half-cycle amplitudes do not decay (log slope {s_exp:.3g} ± {h_exp:.3g} per half "
+            "cycle): not a free decay, or noise; the log decrement refuses"
+        )
     if n_use < 6:
         decay = "undetermined"
     elif sse_lin < 0.5 * sse_exp:
@@ -1018,7 +1037,9 @@ def log_decrement(
     fci = (1.0 / (2 * (half_period + h_t)), 1.0 / (2 * (half_period - h_t))) if h_t > 0 else None
     fn = fd / math.sqrt(1 - zeta**2)
     curve_a = amp[1:-1] if amp.size >= 3 else np.zeros(0)
-    curve_z = _zeta_from_delta(np.log(amp[:-2] / amp[2:])) if amp.size >= 3 else np.zeros(0)
+    # Envelope decay rate over one cycle by a central difference: ζ_eq(A) = −(dA/dt)/(ω A), exact for a
+    # linear (Coulomb) decay, ζ (1 + δ²/24) for a viscous one.
+    curve_z = (amp[:-2] - amp[2:]) / (2 * np.pi * amp[1:-1]) if amp.size >= 3 else np.zeros(0)
     friction = -s_lin / 2.0 if decay == "linear" else math.nan
     notes: list[str] = []
     if decay == "linear":
