@@ -66,7 +66,9 @@ def test_sdof_light_damping_001(sdof_records: dict[float, np.ndarray]) -> None:
     assert hp.damping_ratio == pytest.approx(0.01, rel=0.2)
 
 
-def test_half_power_classic_formula_reads_high_at_heavy_damping(sdof_records: dict[float, np.ndarray]) -> None:
+def test_half_power_classic_formula_reads_high_at_heavy_damping(
+    sdof_records: dict[float, np.ndarray],
+) -> None:
     # Δf/(2 f0) at ζ = 0.3: the exact half-power frequencies give (1.180 − 0.498)/(2·0.906) = 0.376.
     est = half_power(sdof_records[0.3], FS, method="classic")
     assert est.damping_ratio == pytest.approx(0.376, rel=0.05)

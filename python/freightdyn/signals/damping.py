@@ -466,7 +466,8 @@ def triggers(
         ``"zero"``: up-crossings of zero (signature ∝ −R'(τ), like an impulse response).
         ``"extremum"``: local maxima at or above ``level`` (default 0).
     level
-        Trigger level [unit of x]; default: one standard deviation for ``level`` and ``positive``.
+        Trigger level [unit of x]; default: one standard deviation for ``level`` and ``positive``
+        (in :func:`random_decrement` with ``exclude``, of the samples kept).
 
     Returns
     -------
@@ -712,6 +713,13 @@ def random_decrement(
         )
     if isinstance(min_triggers, bool) or not isinstance(min_triggers, int) or min_triggers < 1:
         raise InvalidInputError(f"min_triggers must be a positive integer, got {min_triggers!r}")
+    if mask is not None and level is None and trigger in ("level", "positive"):
+        # The default level is one standard deviation of the samples kept, not of the excluded ones.
+        kept = a[~mask]
+        if kept.size < 64:
+            raise InvalidInputError(f"only {kept.size} samples are left outside the excluded ones")
+        a = a - kept.mean()
+        level = float(a[~mask].std())
     all_idx = triggers(a, trigger, level)
 
     def average(length: int) -> tuple[FloatArray, FloatArray, FloatArray, int]:
@@ -749,7 +757,9 @@ def random_decrement(
             m = m_new
             sigma, omega, coef, _ = _fit_decay(t[:m], sig[:m], omega / (2 * np.pi), sigma / omega)
         if m >= n_sig:
-            notes.append("the automatic fit length reached the signature length limit; a longer record may help")
+            notes.append(
+                "the automatic fit length reached the signature length limit; a longer record may help"
+            )
     else:
         m = min(n_fit, n_sig)
     n_sig = n_now

@@ -52,8 +52,9 @@ __all__ = [
 class HuntingBurst:
     """One hunting burst.
 
-    ``start``, ``end``, ``duration`` [s], ``cycles`` [-], ``amplitude`` (peak envelope) [signal
-    unit], ``frequency`` (mean zero-crossing rate inside) [Hz].
+    ``start``, ``end``, ``duration`` [s], ``cycles`` [-], ``amplitude`` (median envelope inside,
+    the limit cycle's amplitude) and ``peak_amplitude`` (largest envelope) [signal unit],
+    ``frequency`` (from the zero up-crossings inside) [Hz].
     """
 
     start: float
@@ -61,6 +62,7 @@ class HuntingBurst:
     duration: float
     cycles: float
     amplitude: float
+    peak_amplitude: float
     frequency: float
 
 
@@ -107,6 +109,7 @@ class HuntingDetection:
                     "duration": "s",
                     "cycles": "-",
                     "amplitude": "signal unit",
+                    "peak_amplitude": "signal unit",
                     "frequency": "Hz",
                 },
                 "criterion": {
@@ -217,7 +220,10 @@ def detect_hunting(
             continue
         mask[s:e] = True
         seg = y[s:e]
-        zc = np.count_nonzero((seg[:-1] < 0) & (seg[1:] >= 0))
+        # Frequency from the first to the last zero up-crossing (interpolated) inside the burst.
+        up = np.flatnonzero((seg[:-1] < 0) & (seg[1:] >= 0))
+        tz = up + seg[up] / (seg[up] - seg[up + 1])
+        freq = (tz.size - 1) * fs / (tz[-1] - tz[0]) if tz.size >= 2 else math.nan
         dur = (e - s) / fs
         bursts.append(
             HuntingBurst(
@@ -225,8 +231,9 @@ def detect_hunting(
                 end=t0 + e / fs,
                 duration=dur,
                 cycles=dur * fh,
-                amplitude=float(env[s:e].max()),
-                frequency=float(zc / dur) if dur > 0 else math.nan,
+                amplitude=float(np.median(env[s:e])),
+                peak_amplitude=float(env[s:e].max()),
+                frequency=float(freq),
             )
         )
     crit = {
