@@ -14,6 +14,10 @@ import math
 import numpy as np
 import pytest
 from scipy import signal as sps
+
+from freightdyn.errors import InvalidInputError
+from freightdyn.signals import half_power, log_decrement, mode_shape, random_decrement, triggers
+from freightdyn.signals.damping import Trigger, randdec_signature
 from synth_signals import (
     coulomb_decay,
     free_decay,
@@ -22,10 +26,6 @@ from synth_signals import (
     two_dof_random,
     two_dof_shape,
 )
-
-from freightdyn.errors import InvalidInputError
-from freightdyn.signals import half_power, log_decrement, mode_shape, random_decrement, triggers
-from freightdyn.signals.damping import randdec_signature
 
 FS = 20.0  # 20 samples per cycle at f_n = 1 Hz
 CYCLES = 10_000
@@ -93,7 +93,7 @@ def test_two_dof_least_damped_mode_and_mode_shape() -> None:
 
 
 @pytest.mark.parametrize("kind", ["level", "positive"])
-def test_signature_is_scaled_autocorrelation(kind: str) -> None:
+def test_signature_is_scaled_autocorrelation(kind: Trigger) -> None:
     # Gaussian process: level crossing at a gives a·R(τ)/R(0); positive point E[x | x >= a]·R(τ)/R(0).
     zeta = 0.05
     x = sdof_random(1.0, zeta, FS, 400_000, seed=11)
@@ -189,9 +189,9 @@ def test_bad_input_is_refused(sdof_records: dict[float, np.ndarray]) -> None:
 
 def test_half_power_refuses_without_peak() -> None:
     # ζ = 0.6: the displacement PSD never rises to twice its zero-frequency level (no half-power point).
-    with pytest.raises(InvalidInputError, match="peak|resonance"):
+    with pytest.raises(InvalidInputError, match=r"peak|resonance"):
         half_power(sdof_random(1.0, 0.6, FS, 100_000, seed=5), FS)
-    with pytest.raises(InvalidInputError, match="peak|resonance"):
+    with pytest.raises(InvalidInputError, match=r"peak|resonance"):
         half_power(np.random.default_rng(1).standard_normal(100_000), FS)
 
 
@@ -201,5 +201,5 @@ def test_half_power_refuses_unresolved_peak(sdof_records: dict[float, np.ndarray
 
 
 def test_log_decrement_refuses_noise() -> None:
-    with pytest.raises(InvalidInputError, match="half.cycle"):
+    with pytest.raises(InvalidInputError, match=r"half.cycle"):
         log_decrement(np.random.default_rng(2).standard_normal(4000), 100.0)

@@ -10,7 +10,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from synth_signals import sdof_random
 
 from freightdyn.errors import InvalidInputError
 from freightdyn.signals.hunting import (
@@ -21,6 +20,7 @@ from freightdyn.signals.hunting import (
     plot_hunting,
     plot_percent_hunting,
 )
+from synth_signals import sdof_random
 
 FS, FH = 50.0, 1.4  # sampling rate [Hz], kinematic frequency [Hz]
 
@@ -33,7 +33,7 @@ def _record(duration: float, bursts: list[tuple[float, float]], seed: int, amp: 
         sel = (t >= a) & (t < b)
         ramp = np.clip(np.minimum(t[sel] - a, b - t[sel]) / 0.5, 0.0, 1.0)
         x[sel] += amp * ramp * np.sin(2 * np.pi * FH * t[sel])
-    return x
+    return np.asarray(x, dtype=np.float64)
 
 
 def test_bursts_found_with_their_times() -> None:

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 from scipy import signal as sps
 from scipy import stats
-from synth_signals import sdof_random
 
 from freightdyn.errors import InvalidInputError
 from freightdyn.signals import (
@@ -23,6 +22,7 @@ from freightdyn.signals import (
 )
 from freightdyn.signals.records import plot_time_histories
 from freightdyn.signals.spectral import plot_spectrum, plot_transfer
+from synth_signals import sdof_random
 
 FS = 50.0
 
