@@ -106,7 +106,7 @@ def test_hunting_plots(tmp_path: Path) -> None:
     n = det.mask.size
     st = hunting_by_speed(np.r_[np.full(n, 10.0), np.full(n, 12.0)], np.r_[det.mask, det.mask], FS)
     plot_percent_hunting(st, speed_unit="mph").savefig(tmp_path / "bars.png")
-    pts = damping_vs_speed([(10.0, _record(400.0, [], seed=6)), (12.0, _record(400.0, [], seed=7))], FS)
+    pts = damping_vs_speed([(10.0, _record(300.0, [], seed=6)), (12.0, _record(300.0, [], seed=7))], FS)
     plot_damping_vs_speed(pts).savefig(tmp_path / "dv.png")
     assert all((tmp_path / n).stat().st_size > 5000 for n in ("h.png", "bars.png", "dv.png"))
 

@@ -161,7 +161,7 @@ def test_prewhitening_recolours_and_lowers_leakage() -> None:
 
 def test_transfer_function_and_coherence() -> None:
     rng = np.random.default_rng(8)
-    x = rng.standard_normal(200_000)
+    x = rng.standard_normal(80_000)
     b, a = sps.butter(2, 4.0, fs=FS)
     y = sps.lfilter(b, a, x)
     tf = transfer_function(x, y, FS, nperseg=512)

@@ -309,7 +309,7 @@ def hunting_by_speed(
     fs
         Sampling rate [Hz].
     bin_width
-        Speed bin [m/s]; None groups equal speeds (rounded to 1 mm/s).
+        Speed bin [m/s]; None groups equal speeds (runs held at one speed each).
     sustained_percent
         Percent at and above which a speed counts as sustained hunting [%].
     """
@@ -319,7 +319,7 @@ def hunting_by_speed(
     if h.shape != v.shape:
         raise InvalidInputError(f"hunting has shape {h.shape}, speed {v.shape}")
     if bin_width is None:
-        key = np.round(v, 3)
+        key = v
     else:
         bwid = positive("bin_width", bin_width, "m/s")
         key = (np.floor(v / bwid) + 0.5) * bwid

@@ -258,24 +258,29 @@ def read_csv(path: str | Path, *, fs: float | None = None, time_column: str | No
     path = Path(path)
     try:
         with path.open(newline="", encoding="utf-8") as fh:
-            rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+            lines = [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
     except OSError as exc:
         raise InvalidInputError(f"cannot read {path}: {exc.strerror}") from exc
-    if len(rows) < 2:
+    if len(lines) < 2:
         raise InvalidInputError(f"{path}: needs a header row and at least one row of data")
     names, units = [], {}
-    for h in rows[0]:
+    for h in next(csv.reader([lines[0]])):
         m = _UNIT_RE.match(h)
         name = (m.group(1) if m else h).strip()
         names.append(name)
         if m:
             units[name] = m.group(2).strip()
     try:
-        data = np.array(
-            [[float(v) if v.strip() else math.nan for v in r] for r in rows[1:]], dtype=np.float64
-        )
-    except ValueError as exc:
-        raise InvalidInputError(f"{path}: a value is not a number ({exc})") from exc
+        data = np.loadtxt(lines[1:], delimiter=",", dtype=np.float64, ndmin=2)
+    except ValueError:
+        # Empty fields (missing samples) become NaN, which the analyses then refuse by index.
+        try:
+            rows = list(csv.reader(lines[1:]))
+            data = np.array(
+                [[float(v) if v.strip() else math.nan for v in r] for r in rows], dtype=np.float64
+            )
+        except ValueError as exc:
+            raise InvalidInputError(f"{path}: a value is not a number ({exc})") from exc
     if data.ndim != 2 or data.shape[1] != len(names):
         raise InvalidInputError(f"{path}: every row needs {len(names)} values")
     cols = {n: data[:, i].copy() for i, n in enumerate(names)}
