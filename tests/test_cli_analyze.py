@@ -8,9 +8,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from synth_signals import coulomb_decay, free_decay, sdof_random, two_dof_random
 
 from freightdyn.cli import main
+from synth_signals import coulomb_decay, free_decay, sdof_random, two_dof_random
 
 FS = 20.0
 
@@ -18,7 +18,7 @@ FS = 20.0
 def _csv(path: Path, columns: dict[str, np.ndarray], fs: float, time: bool = True) -> Path:
     names = list(columns)
     data = np.column_stack([columns[n] for n in names])
-    header = ",".join(([f"time [s]"] if time else []) + [f"{n} [m]" for n in names])
+    header = ",".join((["time [s]"] if time else []) + [f"{n} [m]" for n in names])
     if time:
         data = np.column_stack([np.arange(data.shape[0]) / fs, data])
     np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.10g")
