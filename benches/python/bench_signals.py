@@ -48,7 +48,9 @@ def main() -> None:
     best = min(times)
     print(f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()}")
     print(f"samples {args.samples}, triggers {est.n_triggers}, fit length {est.details['fit_length']:.3f} s")
-    print(f"f_d = {est.frequency:.5f} Hz (exact {f_n * math.sqrt(1 - zeta**2):.5f}), ζ = {est.damping_ratio:.5f}")
+    print(
+        f"f_d = {est.frequency:.5f} Hz (exact {f_n * math.sqrt(1 - zeta**2):.5f}), ζ = {est.damping_ratio:.5f}"
+    )
     print(f"random_decrement: best {best:.3f} s, median {float(np.median(times)):.3f} s of {args.repeat}")
     print(f"goal 1 s: ratio {best / 1.0:.2f}")
 

@@ -46,6 +46,12 @@ __all__ = [
 
 Trigger = Literal["level", "positive", "zero", "extremum"]
 
+#: Fraction of the peak PSD down to which the single-mode shape is fitted (half_power, peak="fit").
+_FIT_LEVEL = 0.1
+
+#: Shortest automatic fit of the random decrement signature [cycles].
+_MIN_FIT_CYCLES = 2.0
+
 
 @dataclass(frozen=True)
 class ModalEstimate:
@@ -157,15 +163,15 @@ def _fit_peak(
     """Peak and half-power frequencies from a least-squares fit of the single-mode shape.
 
     For one mode 1/P is a quadratic in u = f²: 1/P ∝ u² − 2 f_n²(1 − 2ζ²) u + f_n⁴. The quadratic is
-    fitted to the bins between the quarter-power points (relative error, i.e. Σ (P_i q(u_i) − 1)²),
+    fitted to the bins above a tenth of the peak (_FIT_LEVEL) (relative error, i.e. Σ (P_i q(u_i) − 1)²),
     which averages the PSD's scatter instead of reading the noisy maximum. Falls back to the raw
     crossings when the fit has no minimum.
     """
     lo = ip
-    while lo > 0 and p[lo - 1] > peak / 4:
+    while lo > 0 and p[lo - 1] > peak * _FIT_LEVEL:
         lo -= 1
     hi = ip
-    while hi < p.size - 1 and p[hi + 1] > peak / 4:
+    while hi < p.size - 1 and p[hi + 1] > peak * _FIT_LEVEL:
         hi += 1
     if hi - lo < 4:
         return math.sqrt(f1 * f2), f1, f2, peak
@@ -302,7 +308,7 @@ def half_power(
         with u = (f2² − f1²)/(f2² + f1²) from the half-power frequencies f1 < f2.
     nperseg
         Welch segment length [samples]. Default: chosen so that ``bins_per_band`` bins span the
-        half-power band (two passes), limited to a quarter of the record.
+        half-power band (two passes), limited to a fifth of the record (at least 8 segments).
     bins_per_band
         Target number of bins across the half-power band for the automatic ``nperseg``.
     min_bins
@@ -313,7 +319,7 @@ def half_power(
         Moving-average length [bins] applied to the PSD before the peak search (1: none).
     peak
         ``"fit"`` (default): the peak and its half-power frequencies from a least-squares fit of the
-        single-mode shape to the bins above a quarter of the peak (1/PSD is a quadratic in f²), a
+        single-mode shape to the bins above a tenth of the peak (1/PSD is a quadratic in f²), a
         smoothing that reads no noisy maximum; ``"raw"``: where the PSD itself crosses half its
         (parabola-refined) maximum, as read off a plot. The raw maximum of a noisy PSD is biased
         high, so ``"raw"`` reads ζ low unless the PSD is smoothed or has many averages.
@@ -746,7 +752,7 @@ def random_decrement(
         for _ in range(4):
             cycle = 2 * np.pi / omega
             want = math.log(1 / fl) / sigma if sigma > 0 else math.inf
-            m_new = max(8, int(min(n_sig, max(2 * cycle, min(want, 60 * cycle)) * fs)))
+            m_new = max(8, int(min(n_sig, max(_MIN_FIT_CYCLES * cycle, min(want, 60 * cycle)) * fs)))
             if m_new > n_now:
                 n_now = min(n_sig, max(m_new, int(1.25 * n_now)))
                 idx, sums, counts, nb = average(n_now)
