@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import platform
 import time
 
@@ -40,11 +41,12 @@ def main() -> None:
     fs, f_n, zeta = 200.0, 1.4, 0.05
     x = record(args.samples, fs, f_n, zeta, seed=14)
     random_decrement(x[:1_000_000], fs)  # warm-up
-    times = []
+    times, cpu = [], []
     for _ in range(args.repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         est = random_decrement(x, fs)
         times.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
     best = min(times)
     print(f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()}")
     print(f"samples {args.samples}, triggers {est.n_triggers}, fit length {est.details['fit_length']:.3f} s")
@@ -52,6 +54,7 @@ def main() -> None:
         f"f_d = {est.frequency:.5f} Hz (exact {f_n * math.sqrt(1 - zeta**2):.5f}), ζ = {est.damping_ratio:.5f}"
     )
     print(f"random_decrement: best {best:.3f} s, median {float(np.median(times)):.3f} s of {args.repeat}")
+    print(f"process CPU time: best {min(cpu):.3f} s; load average {os.getloadavg()[0]:.1f}")
     print(f"goal 1 s: ratio {best / 1.0:.2f}")
 
 

@@ -482,9 +482,9 @@ def triggers(
     sigma = float(x.std())
     if kind == "level":
         a = sigma if level is None else finite("level", level)
-        s = x - a
-        i = np.flatnonzero((s[:-1] < 0) != (s[1:] < 0)) + 1
-        nearer = np.abs(s[i - 1]) < np.abs(s[i])
+        above = x >= a
+        i = np.flatnonzero(above[1:] != above[:-1]) + 1
+        nearer = np.abs(x[i - 1] - a) < np.abs(x[i] - a)
         idx = np.where(nearer, i - 1, i)
     elif kind == "positive":
         if level is None:
@@ -586,10 +586,10 @@ def _fit_decay(
 def _peak_frequency(x: FloatArray, fs: float, band: tuple[float, float] | None) -> float:
     """Frequency of the largest Welch-PSD bin in ``band`` (a starting value for the fits) [Hz].
 
-    Uses at most the first 2**21 samples (the start value needs no more) and no per-segment
-    detrend (the caller removed the mean).
+    Uses at most the first 2**18 samples (the start value needs no more; the fit refines it) and
+    no per-segment detrend (the caller removed the mean).
     """
-    y = x[: 1 << 21]
+    y = x[: 1 << 18]
     nseg = min(y.size // 4, max(256, 1 << int(math.log2(max(y.size // 16, 16)))))
     f, p = sps.welch(y, fs, nperseg=nseg, detrend=False)
     keep = f > 0 if band is None else (f >= band[0]) & (f <= band[1])
@@ -766,11 +766,13 @@ def random_decrement(
             notes.append(
                 "the automatic fit length reached the signature length limit; a longer record may help"
             )
+        guess: tuple[float, float | None] = (omega / (2 * np.pi), sigma / math.hypot(omega, sigma))
     else:
         m = min(n_fit, n_sig)
+        guess = (f0, None)
     n_sig = n_now
     t = t[:n_sig]
-    sigma, omega, coef, rms = _fit_decay(t[:m], sig[:m], f0)
+    sigma, omega, coef, rms = _fit_decay(t[:m], sig[:m], *guess)
     fn = math.hypot(omega, sigma) / (2 * np.pi)
     fd = omega / (2 * np.pi)
     zeta = sigma / (2 * np.pi * fn)
