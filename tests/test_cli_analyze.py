@@ -149,6 +149,22 @@ def test_hunting_by_speed(tmp_path: Path) -> None:
     np.testing.assert_allclose(np.array(by["speeds"]) / 0.44704, [30.0, 35.0, 40.0])
 
 
+def test_damping_speed(tmp_path: Path) -> None:
+    fs = 20.0
+    parts, speeds = [], []
+    for i, (v, z) in enumerate([(10.0, 0.05), (15.0, 0.1)]):
+        parts.append(sdof_random(1.0, z, fs, 40_000, seed=70 + i))
+        speeds.append(np.full(40_000, v))
+    path = _csv(tmp_path / "ds.csv", {"lat": np.concatenate(parts), "v": np.concatenate(speeds)}, fs)
+    out = tmp_path / "ds.json"
+    args = ["analyze", "damping-speed", "--input", str(path), "--channel", "lat", "--speed-channel", "v"]
+    assert main([*args, "--out", str(out), "--plot", str(tmp_path / "ds.png")]) == 0
+    runs = _load(out)["runs"]
+    assert isinstance(runs, list) and [r["speed"] for r in runs] == [10.0, 15.0]
+    for r, z in zip(runs, (0.05, 0.1), strict=True):
+        assert r["estimate"]["damping_ratio"] == pytest.approx(z, rel=0.2)
+
+
 def test_errors_are_one_line(run_csv: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     cases = [
         ["analyze", "randdec", "--input", str(run_csv), "--channel", "nope"],

@@ -13,6 +13,7 @@ damping ratios [-], times [s]); randdec, logdec and halfpower give at least ``fr
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import os
@@ -28,7 +29,7 @@ from freightdyn.units import MPH
 
 __all__ = ["register"]
 
-KINDS = ("psd", "randdec", "logdec", "halfpower", "hunting", "modeshape", "stats")
+KINDS = ("psd", "randdec", "logdec", "halfpower", "hunting", "damping-speed", "modeshape", "stats")
 _TERM = re.compile(r"^\s*([+-]?\s*[0-9.eE+-]*)\s*\*?\s*([A-Za-z_][A-Za-z0-9_.]*)\s*$")
 
 
@@ -211,6 +212,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         default="biased",
         help="correlation normalisation (default %(default)s)",
     )
+    p.add_argument("--no-demean", action="store_true", help="correlation of the raw signals (means kept)")
     p.add_argument("--f-max", type=float, help="upper frequency of the plot [Hz]")
     p.set_defaults(run=_run_psd)
 
@@ -292,7 +294,31 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--speed-channel", help="channel with the forward speed, for percent hunting per speed")
     p.add_argument("--speed-units", choices=("m/s", "mph"), default="m/s", help="units of the speed channel")
     p.add_argument("--bin-width", type=float, help="speed bin in --speed-units (default: equal speeds)")
+    p.add_argument(
+        "--sustained-percent",
+        type=float,
+        default=99.0,
+        help="percent hunting that counts as sustained (default %(default)s)",
+    )
     p.set_defaults(run=_run_hunting)
+
+    p = kinds.add_parser(
+        "damping-speed",
+        help="frequency and damping per speed (runs = stretches of constant speed), hunting excluded",
+    )
+    _common(p)
+    p.add_argument("--speed-channel", required=True, help="channel with the forward speed")
+    p.add_argument("--speed-units", choices=("m/s", "mph"), default="m/s", help="units of the speed channel")
+    p.add_argument(
+        "--method",
+        choices=("randdec", "halfpower", "logdec"),
+        default="randdec",
+        help="estimator (default randdec)",
+    )
+    p.add_argument("--threshold", type=float, help="hunting threshold [signal unit]; omitted: no exclusion")
+    p.add_argument("--hunting-frequency", type=float, help="hunting frequency [Hz] (default: PSD peak)")
+    p.add_argument("--band", help="LOW:HIGH [Hz] for randdec/halfpower")
+    p.set_defaults(run=_run_damping_speed)
 
     p = kinds.add_parser("modeshape", help="amplitude ratios and phases between channels at a frequency")
     _common(p)
@@ -410,7 +436,9 @@ def _run_psd(args: argparse.Namespace) -> int:
             }
         )
     if args.max_lag is not None:
-        lags, r = correlation(x, y, rec.fs, max_lag=args.max_lag, scale=args.correlation_scale)
+        lags, r = correlation(
+            x, y, rec.fs, max_lag=args.max_lag, scale=args.correlation_scale, demean=not args.no_demean
+        )
         data["lags"], data["correlation"] = lags.tolist(), r.tolist()
         data["units"].update(
             {"lags": "s", "correlation": "unit1*unit2" if args.correlation_scale != "coefficient" else "-"}
@@ -592,7 +620,11 @@ def _run_hunting(args: argparse.Namespace) -> int:
         k = MPH if args.speed_units == "mph" else 1.0
         v = rec[args.speed_channel] * k
         stats = hunting_by_speed(
-            v, det.mask, rec.fs, bin_width=None if args.bin_width is None else args.bin_width * k
+            v,
+            det.mask,
+            rec.fs,
+            bin_width=None if args.bin_width is None else args.bin_width * k,
+            sustained_percent=args.sustained_percent,
         )
         data["by_speed"] = stats.to_dict()
         for s, p in zip(stats.speeds, stats.percent, strict=True):
@@ -601,6 +633,55 @@ def _run_hunting(args: argparse.Namespace) -> int:
             fig = plot_percent_hunting(stats, speed_unit=args.speed_units)
     elif args.plot:
         fig = plot_hunting(x, rec.fs, det, unit=rec.units.get(name, ""), t0=rec.t0)
+    return _finish(args, data, fig)
+
+
+def _run_damping_speed(args: argparse.Namespace) -> int:
+    from freightdyn.signals.hunting import damping_vs_speed, plot_damping_vs_speed
+
+    rec = _record(args)
+    name = _name(args, rec)
+    x = rec.channel(name)
+    k = MPH if args.speed_units == "mph" else 1.0
+    v = rec[args.speed_channel] * k
+    # Runs: the stretches over which the speed channel holds one value.
+    cuts = np.flatnonzero(np.diff(v) != 0) + 1
+    bounds = [0, *cuts.tolist(), v.size]
+    runs = [(float(v[a]), x[a:b]) for a, b in itertools.pairwise(bounds) if b - a >= 64]
+    opts: dict[str, Any] = {}
+    if args.band and args.method != "logdec":
+        opts["band"] = _band(args.band)
+    pts = damping_vs_speed(
+        runs,
+        rec.fs,
+        method=args.method,
+        threshold=args.threshold,
+        hunting_frequency=args.hunting_frequency,
+        **opts,
+    )
+    rows = []
+    for p in pts:
+        e = p.estimate
+        line = f"  {p.speed / k:8.3f} {args.speed_units}: hunting {p.percent_hunting:5.1f} %"
+        if e is None:
+            print(f"{line}  refused: {p.reason}")
+        else:
+            print(f"{line}  f = {e.frequency:.4g} Hz  ζ = {e.damping_ratio:.4g}")
+        rows.append(
+            {
+                "speed": p.speed,
+                "percent_hunting": p.percent_hunting,
+                "estimate": None if e is None else e.to_dict(),
+                "reason": p.reason,
+            }
+        )
+    data = {
+        **_header(args, rec, name),
+        "method": args.method,
+        "runs": rows,
+        "units": {"speed": "m/s", "percent_hunting": "%"},
+    }
+    fig = plot_damping_vs_speed(pts, speed_unit=args.speed_units) if args.plot else None
     return _finish(args, data, fig)
 
 
