@@ -27,6 +27,13 @@ from freightdyn.signals.damping import (
     random_decrement,
     triggers,
 )
+from freightdyn.signals.hunting import (
+    HuntingDetection,
+    HuntingStatistics,
+    damping_vs_speed,
+    detect_hunting,
+    hunting_by_speed,
+)
 from freightdyn.signals.modes import ModeShape, mode_shape
 from freightdyn.signals.records import Record, Statistics, plot_time_histories, read, statistics
 from freightdyn.signals.spectral import (
@@ -41,6 +48,8 @@ from freightdyn.signals.spectral import (
 
 __all__ = [
     "FreeDecay",
+    "HuntingDetection",
+    "HuntingStatistics",
     "ModalEstimate",
     "ModeShape",
     "RandomDecrement",
@@ -51,7 +60,10 @@ __all__ = [
     "coherence",
     "correlation",
     "csd",
+    "damping_vs_speed",
+    "detect_hunting",
     "half_power",
+    "hunting_by_speed",
     "log_decrement",
     "mode_shape",
     "plot_time_histories",
