@@ -7,6 +7,7 @@ limit cycles of known amplitude, start and end (0.5 s ramps), at the same freque
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -34,6 +35,13 @@ def _record(duration: float, bursts: list[tuple[float, float]], seed: int, amp: 
         ramp = np.clip(np.minimum(t[sel] - a, b - t[sel]) / 0.5, 0.0, 1.0)
         x[sel] += amp * ramp * np.sin(2 * np.pi * FH * t[sel])
     return np.asarray(x, dtype=np.float64)
+
+
+def _save(fig: Any, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path)
+    plt.close(fig)
 
 
 def test_bursts_found_with_their_times() -> None:
@@ -102,12 +110,12 @@ def test_hunting_plots(tmp_path: Path) -> None:
     x = _record(200.0, [(50.0, 100.0)], seed=5)
     det = detect_hunting(x, FS, threshold=4.0)
     assert det.frequency == pytest.approx(FH, rel=0.05)  # found as the PSD peak
-    plot_hunting(x, FS, det).savefig(tmp_path / "h.png")
+    _save(plot_hunting(x, FS, det), tmp_path / "h.png")
     n = det.mask.size
     st = hunting_by_speed(np.r_[np.full(n, 10.0), np.full(n, 12.0)], np.r_[det.mask, det.mask], FS)
-    plot_percent_hunting(st, speed_unit="mph").savefig(tmp_path / "bars.png")
+    _save(plot_percent_hunting(st, speed_unit="mph"), tmp_path / "bars.png")
     pts = damping_vs_speed([(10.0, _record(300.0, [], seed=6)), (12.0, _record(300.0, [], seed=7))], FS)
-    plot_damping_vs_speed(pts).savefig(tmp_path / "dv.png")
+    _save(plot_damping_vs_speed(pts), tmp_path / "dv.png")
     assert all((tmp_path / n).stat().st_size > 5000 for n in ("h.png", "bars.png", "dv.png"))
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -30,6 +31,13 @@ FS = 50.0
 def _channels(n: int = 500) -> dict[str, np.ndarray]:
     t = np.arange(n) / FS
     return {"y_front": 0.01 * np.sin(2 * np.pi * 1.4 * t), "y_rear": 0.01 * np.sin(2 * np.pi * 1.4 * t - 0.5)}
+
+
+def _save(fig: Any, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path)
+    plt.close(fig)
 
 
 def test_csv_with_time_column_and_units(tmp_path: Path) -> None:
@@ -198,10 +206,10 @@ def test_correlation_against_numpy() -> None:
 def test_plots(tmp_path: Path) -> None:
     pytest.importorskip("matplotlib")
     rec = Record(_channels(), FS, {"y_front": "m", "y_rear": "m"})
-    plot_time_histories(rec, shade=[(1.0, 2.0)]).savefig(tmp_path / "t.png")
+    _save(plot_time_histories(rec, shade=[(1.0, 2.0)]), tmp_path / "t.png")
     x = np.random.default_rng(1).standard_normal(4000)
-    plot_spectrum(psd(x, FS), mark=3.0).savefig(tmp_path / "p.png")
-    plot_transfer(transfer_function(x, np.roll(x, 2), FS)).savefig(tmp_path / "h.png")
+    _save(plot_spectrum(psd(x, FS), mark=3.0), tmp_path / "p.png")
+    _save(plot_transfer(transfer_function(x, np.roll(x, 2), FS)), tmp_path / "h.png")
     assert all((tmp_path / n).stat().st_size > 5000 for n in ("t.png", "p.png", "h.png"))
 
 

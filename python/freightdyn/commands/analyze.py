@@ -125,7 +125,12 @@ def _write_json(path: Path, data: dict[str, Any]) -> None:
 
 
 def _save_fig(fig: Any, path: Path) -> None:
-    _atomic(path, lambda tmp: fig.savefig(tmp, dpi=120))
+    from freightdyn._plotting import pyplot
+
+    try:
+        _atomic(path, lambda tmp: fig.savefig(tmp, dpi=120))
+    finally:
+        pyplot().close(fig)
     print(f"wrote {path}")
 
 
