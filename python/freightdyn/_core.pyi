@@ -44,6 +44,8 @@ __all__ = [
     "spring_slider_complex_stiffness",
     "track_modes",
     "viscous_band_harmonic_damping",
+    "wheel_rail_forces",
+    "wheel_rail_geometry_gains",
 ]
 __version__: str
 
@@ -305,3 +307,13 @@ def conicity_en15302(
     half_contact_distance: float,
     nominal_radius: float,
 ) -> float: ...
+def wheel_rail_forces(
+    model_json: str,
+    element: str,
+    states: npt.NDArray[np.float64],
+    speed: float,
+    track: npt.NDArray[np.float64] | None = None,
+) -> dict[str, npt.NDArray[np.float64]]: ...
+def wheel_rail_geometry_gains(
+    geometry_json: str, amplitude: float, excitation: str
+) -> tuple[float, float, float, float]: ...

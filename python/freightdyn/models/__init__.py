@@ -7,5 +7,13 @@
 from __future__ import annotations
 
 from freightdyn.models.description import Linearization, Model, Operating, WheelRailGeometry
+from freightdyn.models.wheel_rail import WheelRailForces, wheel_rail_forces
 
-__all__ = ["Linearization", "Model", "Operating", "WheelRailGeometry"]
+__all__ = [
+    "Linearization",
+    "Model",
+    "Operating",
+    "WheelRailForces",
+    "WheelRailGeometry",
+    "wheel_rail_forces",
+]

@@ -69,17 +69,40 @@ class WheelRailGeometry:
     contact_angle_difference: tuple[float, ...]
     roll: tuple[float, ...]
     lateral_force: tuple[float, ...]
+    right: Mapping[str, tuple[Any, ...]] | None = None
+    left: Mapping[str, tuple[Any, ...]] | None = None
 
     @classmethod
-    def from_table(cls, table: Any, *, axle_load: float) -> WheelRailGeometry:
-        """From a :class:`freightdyn.geometry.GeometryTable` at axle load ``axle_load`` [N]."""
+    def from_table(cls, table: Any, *, axle_load: float, per_wheel: bool = False) -> WheelRailGeometry:
+        """From a :class:`freightdyn.geometry.GeometryTable` at axle load ``axle_load`` [N].
+
+        With ``per_wheel`` the table also carries each wheel's contact (rolling radius, contact
+        angle, contact position relative to the wheelset centre, depth below the axle, profile
+        curvatures, two-point rows), which the nonlinear element uses; the linearisation reads
+        only the difference columns.
+        """
         w = _finite("axle_load", axle_load)
         if w <= 0.0:
             raise InvalidInputError(f"axle_load must be > 0, got {axle_load!r}")
         order = np.argsort(np.asarray(table["y"], dtype=np.float64))
 
+        def arr(name: str) -> FloatArray:
+            return np.asarray(table[name], dtype=np.float64)[order]
+
         def col(name: str, scale: float = 1.0) -> tuple[float, ...]:
-            return tuple(float(v) * scale for v in np.asarray(table[name], dtype=np.float64)[order])
+            return tuple(float(v) * scale for v in arr(name))
+
+        def wheel(side: str) -> dict[str, tuple[Any, ...]]:
+            z_axle = float(table.z_reference) - arr("rise")
+            return {
+                "rolling_radius": col(f"r_{side}"),
+                "contact_angle": col(f"delta_{side}"),
+                "contact_lateral": tuple(float(v) for v in arr(f"track_contact_y_{side}") - arr("y")),
+                "contact_vertical": tuple(float(v) for v in arr(f"rail_contact_height_{side}") - z_axle),
+                "wheel_curvature": col(f"wheel_curvature_{side}"),
+                "rail_curvature": col(f"rail_curvature_{side}"),
+                "two_point": tuple(bool(v > 1) for v in arr(f"n_contacts_{side}")),
+            }
 
         return cls(
             y=col("y"),
@@ -87,6 +110,8 @@ class WheelRailGeometry:
             contact_angle_difference=col("delta_angle_difference"),
             roll=col("roll"),
             lateral_force=col("gravitational_force_per_load", w),
+            right=wheel("right") if per_wheel else None,
+            left=wheel("left") if per_wheel else None,
         )
 
     def linearised(
@@ -94,34 +119,33 @@ class WheelRailGeometry:
     ) -> dict[str, float]:
         """The geometry numbers at amplitude (or RMS) ``amplitude`` [m], as the linearisation uses.
 
-        Returns ``conicity`` [-], ``gravitational_stiffness`` [N/m], ``contact_angle_slope``
-        [rad/m] and ``roll_slope`` [rad/m].
+        Computed by the Rust element (``geometry_gains`` in
+        ``crates/freightdyn-core/src/elements/wheel_rail/geometry.rs``). Returns ``conicity`` [-],
+        ``gravitational_stiffness`` [N/m], ``contact_angle_slope`` [rad/m] and ``roll_slope``
+        [rad/m].
         """
         a = _finite("amplitude", amplitude)
-        y = np.asarray(self.y, dtype=np.float64)
-
-        def n(col: tuple[float, ...]) -> float:
-            f = np.asarray(col, dtype=np.float64)
-            if excitation == "sinusoidal":
-                return _core.describing_function_sinusoidal(y, f, amplitude=a)
-            return _core.describing_function_gaussian(y, f, sigma=a)
-
+        lam, kg, slope, roll = _core.wheel_rail_geometry_gains(json.dumps(self.to_dict()), a, excitation)
         return {
-            "conicity": 0.5 * n(self.delta_r),
-            "gravitational_stiffness": -n(self.lateral_force),
-            "contact_angle_slope": n(self.contact_angle_difference),
-            "roll_slope": n(self.roll),
+            "conicity": lam,
+            "gravitational_stiffness": kg,
+            "contact_angle_slope": slope,
+            "roll_slope": roll,
         }
 
-    def to_dict(self) -> dict[str, list[float]]:
+    def to_dict(self) -> dict[str, Any]:
         """The element's ``geometry`` table."""
-        return {
+        out: dict[str, Any] = {
             "y": list(self.y),
             "delta_r": list(self.delta_r),
             "contact_angle_difference": list(self.contact_angle_difference),
             "roll": list(self.roll),
             "lateral_force": list(self.lateral_force),
         }
+        for side, cols in (("right", self.right), ("left", self.left)):
+            if cols is not None:
+                out[side] = {k: list(v) for k, v in cols.items()}
+        return out
 
 
 @dataclass(frozen=True)
@@ -275,6 +299,7 @@ class Model:
         contact_angle_slope: float = 0.0,
         roll_slope: float = 0.0,
         geometry: WheelRailGeometry | None = None,
+        contact: Mapping[str, Any] | None = None,
     ) -> Model:
         """Wheel/rail forces of one wheelset (linear creep of both wheels, geometry, gravity).
 
@@ -304,6 +329,11 @@ class Model:
             contact_angle_slope: d(δ_R − δ_L)/dy [rad/m].
             roll_slope: dφ_w/dy [rad/m] (φ_w positive right side down; usually ≈ −λ/l).
             geometry: tabulated constraint functions (see :class:`WheelRailGeometry`).
+            contact: data of the nonlinear force law, as the element's ``contact`` table
+                (``creep_law`` e.g. ``{"law": "shen_hedrick_elkins"}``, ``friction_coefficient``
+                [-], ``axle_load`` [N], ``material``, ``ellipse`` {a, b} [m],
+                ``creep_at_ellipse``, ``flange`` {clearance [m], stiffness [N/m]}); ``None``: the
+                linear element. See :func:`freightdyn.models.wheel_rail_forces`.
         """
         extra: dict[str, Any] = {} if torsion is None else {"torsion": dict(torsion)}
         if contact_angle_slope != 0.0:
@@ -312,6 +342,8 @@ class Model:
             extra["roll_slope"] = roll_slope
         if geometry is not None:
             extra["geometry"] = geometry.to_dict()
+        if contact is not None:
+            extra["contact"] = dict(contact)
         return self.add_element(
             "wheel_rail",
             name,

@@ -43,11 +43,9 @@
 //!
 //! The state is x = [q, q̇] and ẋ = A x with A = [[0, I], [−M⁻¹K, −M⁻¹C]].
 
-use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams};
+use crate::elements::wheel_rail::wheel_rail_gains;
 use crate::error::{CoreError, Result};
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
-use crate::model::ConstraintFunctions;
-use freightdyn_contact::geometry::quasilinear;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -152,27 +150,6 @@ fn check_operating(name: &str, amplitude: f64, frequency: f64) -> Result<()> {
         )));
     }
     Ok(())
-}
-
-/// Geometry numbers of a wheel/rail element from its constraint functions at the operating
-/// amplitude (or RMS) `amplitude` [m].
-fn geometry_gains(
-    p: &WheelRailParams,
-    g: &ConstraintFunctions,
-    excitation: Excitation,
-    amplitude: f64,
-) -> Result<WheelRailParams> {
-    let df = |f: &[f64]| match excitation {
-        Excitation::Sinusoidal => quasilinear::sinusoidal_df(&g.y, f, amplitude),
-        Excitation::Gaussian => quasilinear::gaussian_df(&g.y, f, amplitude),
-    };
-    Ok(WheelRailParams {
-        conicity: 0.5 * df(&g.delta_r)?,
-        contact_angle_slope: df(&g.contact_angle_difference)?,
-        roll_slope: df(&g.roll)?,
-        gravitational_stiffness: -df(&g.lateral_force)?,
-        ..*p
-    })
 }
 
 /// A model linearised at its operating points: M, K, and C(V) = C₀ + C₁/V, with M⁻¹K, M⁻¹C₀ and
@@ -288,20 +265,16 @@ impl CompiledModel {
                     lateral,
                     yaw,
                     torsion,
-                    params,
-                    geometry,
+                    element,
                 } => {
-                    let p = match geometry {
-                        Some(g) => {
-                            check_operating(name, amp, freq)?;
-                            geometry_gains(params, g, lin.excitation, amp).map_err(|e| {
-                                CoreError::InvalidModel(format!(
-                                    "linearisation of {name}: geometry at amplitude {amp} m: {e}"
-                                ))
-                            })?
-                        }
-                        None => *params,
-                    };
+                    if !element.is_linear() {
+                        check_operating(name, amp, freq)?;
+                    }
+                    let p = element.gains(lin.excitation, amp).map_err(|e| {
+                        CoreError::InvalidModel(format!(
+                            "linearisation of {name}: geometry at amplitude {amp} m: {e}"
+                        ))
+                    })?;
                     // K does not depend on V and C is C₁/V: the gains at V = 1 give C₁.
                     let (kw, cw) = wheel_rail_gains(&p, 1.0);
                     let mut rows = vec![lateral, yaw];
@@ -361,7 +334,8 @@ impl CompiledModel {
 mod tests {
     use super::*;
 
-    use crate::model::{CreepCoefficients, Model};
+    use crate::elements::wheel_rail::WheelRailParams;
+    use crate::model::{ConstraintFunctions, CreepCoefficients, Model};
 
     fn params() -> WheelRailParams {
         WheelRailParams {
@@ -446,6 +420,7 @@ mod tests {
             contact_angle_slope: num(p.contact_angle_slope),
             roll_slope: num(p.roll_slope),
             geometry: geometry.map(Box::new),
+            contact: None,
         });
         m
     }
@@ -461,6 +436,8 @@ mod tests {
             contact_angle_difference: y.iter().map(|v| p.contact_angle_slope * v).collect(),
             roll: y.iter().map(|v| p.roll_slope * v).collect(),
             lateral_force: y.iter().map(|v| -p.gravitational_stiffness * v).collect(),
+            right: None,
+            left: None,
             y,
         };
         let direct = wheelset_model(None, &p).compile().unwrap();
@@ -496,6 +473,8 @@ mod tests {
             contact_angle_difference: vec![0.0; 3],
             roll: vec![0.0; 3],
             lateral_force: vec![0.0; 3],
+            right: None,
+            left: None,
             y,
         };
         let mut m = wheelset_model(Some(g.clone()), &p);

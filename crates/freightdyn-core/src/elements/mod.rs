@@ -8,4 +8,4 @@ pub mod scalar;
 pub mod wheel_rail;
 
 pub use scalar::ScalarLaw;
-pub use wheel_rail::WheelRailParams;
+pub use wheel_rail::{WheelRailLaw, WheelRailParams};

@@ -2,9 +2,9 @@
 //! indices, the mass matrix. The result, [`CompiledModel`], is what every analysis consumes.
 
 use super::{check, invalid, Coordinate, Element, Model};
-use super::{ConstraintFunctions, CreepCoefficients};
+use super::CreepCoefficients;
 use crate::elements::scalar::{FrictionSurface, NormalLoad};
-use crate::elements::wheel_rail::WheelRailParams;
+use crate::elements::wheel_rail::{WheelRailLaw, WheelRailParams};
 use crate::elements::ScalarLaw;
 use crate::error::Result;
 use std::collections::HashMap;
@@ -30,11 +30,10 @@ pub enum Resolved {
         yaw: Sparse,
         /// Relative wheel rotation coordinate, if modelled.
         torsion: Option<Sparse>,
-        /// Parameters, with the creep scale applied (the geometry numbers are replaced by
-        /// describing functions of `geometry` when it is given).
-        params: WheelRailParams,
-        /// Tabulated constraint functions, if given.
-        geometry: Option<Box<ConstraintFunctions>>,
+        /// The element: its linear parameters (creep scale applied; the geometry numbers are
+        /// replaced by describing functions of its tables when it has them), its geometry and
+        /// its nonlinear force law.
+        element: Box<WheelRailLaw>,
     },
 }
 
@@ -259,6 +258,7 @@ impl Model {
                     contact_angle_slope,
                     roll_slope,
                     geometry,
+                    contact,
                     ..
                 } => {
                     let s = p("creep_scale", *creep_scale)?;
@@ -317,8 +317,13 @@ impl Model {
                             Some(t) => Some(resolve(t, &format!("{ctx} (torsion)"))?),
                             None => None,
                         },
-                        params,
-                        geometry: geometry.clone(),
+                        element: Box::new(WheelRailLaw::new(
+                            params,
+                            geometry.clone(),
+                            contact.as_deref(),
+                            s,
+                            &ctx,
+                        )?),
                     }
                 }
             };

@@ -276,7 +276,144 @@ pub enum Element {
         /// by their describing functions at the element's operating amplitude.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         geometry: Option<Box<ConstraintFunctions>>,
+        /// Data of the nonlinear force law (creep law, friction, loads, material, flange); absent:
+        /// Kalker's linear creep with the coefficients `creep`, no flange (the linear element).
+        /// The linearisation reads only the flange from it (a dead band's describing function)
+        /// and, with `creep_at_ellipse`, the centred creep coefficients.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        contact: Option<Box<WheelRailContact>>,
     },
+}
+
+/// The creep-force law of a nonlinear wheel/rail element (forces on the wheel, opposing the
+/// creepage; `docs/conventions.md`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
+pub enum CreepLaw {
+    /// Kalker's linear theory: F_x = −f11 ξ, F_y = −f22 η − f23 φ, M_z = f23 η − f33 φ.
+    #[default]
+    Linear,
+    /// Vermeulen–Johnson saturation of the linear (ξ, η) forces without spin (the Cooperrider
+    /// bogie's form): u = √((f11 ξ)² + (f22 η)²)/(μN), F = μN(u − u²/3 + u³/27) for u < 3, μN
+    /// beyond, along the linear force's direction; needs f23 = f33 = 0.
+    VermeulenJohnson,
+    /// Shen–Hedrick–Elkins: the same cubic applied to the linear forces including spin
+    /// ([`freightdyn_contact::creep::shen_hedrick_elkins`]).
+    ShenHedrickElkins,
+    /// Polach's method ([`freightdyn_contact::creep::polach`]) with reduction factors k_A, k_S
+    /// [-]; needs the contact ellipse (geometry curvatures or `ellipse`).
+    Polach {
+        /// Reduction factor in the area of adhesion k_A [-].
+        #[serde(default = "one")]
+        k_a: f64,
+        /// Reduction factor in the area of slip k_S [-].
+        #[serde(default = "one")]
+        k_s: f64,
+    },
+    /// A creep table ([`freightdyn_contact::creep::table::CreepTable`]) made by FASTSIM or the
+    /// exact theory; needs the contact ellipse. Unset grid fields take
+    /// `TableSpec::fastsim_default`'s values.
+    Table {
+        /// `"fastsim"` or `"exact"`.
+        theory: CreepTableTheory,
+        /// Ellipse ratios a/b of the table [-], increasing.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        ellipse_ratios: Option<Vec<f64>>,
+        /// Points per creepage axis (odd, 3–101).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        points: Option<usize>,
+        /// Range of the normalised creepages χ, ψ, ϕ [-].
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        range: Option<[f64; 3]>,
+        /// Elements per direction of each theory solve.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        grid: Option<usize>,
+    },
+}
+
+/// The theory that fills a creep table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CreepTableTheory {
+    /// Kalker's simplified theory FASTSIM.
+    Fastsim,
+    /// Kalker's exact theory.
+    Exact,
+}
+
+/// Elastic constants of wheel and rail (the same for both) [Pa], [-].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactMaterial {
+    /// Young's modulus E [Pa] (steel 210 GPa).
+    pub young_modulus: f64,
+    /// Poisson's ratio ν [-] (steel 0.28).
+    pub poisson_ratio: f64,
+}
+
+impl Default for ContactMaterial {
+    fn default() -> Self {
+        ContactMaterial {
+            young_modulus: 2.1e11,
+            poisson_ratio: 0.28,
+        }
+    }
+}
+
+/// Contact-ellipse semi-axes at the static wheel load [m] (a along the rolling direction); at
+/// another normal force N they scale as (N/N₀)^{1/3} (Hertz, fixed curvatures).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EllipseSemiAxes {
+    /// Semi-axis along the rolling direction a [m].
+    pub a: f64,
+    /// Semi-axis across it b [m].
+    pub b: f64,
+}
+
+/// A flange contact as a dead-band lateral spring on the wheelset (the Cooperrider bogie's form):
+/// F = −k₀·(y − δ·sign y) for |y| > δ, else 0.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlangeSpring {
+    /// Flange clearance δ [m], ≥ 0.
+    pub clearance: f64,
+    /// Lateral stiffness k₀ beyond the clearance [N/m], ≥ 0.
+    pub stiffness: f64,
+}
+
+/// Data of the nonlinear wheel/rail force law.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct WheelRailContact {
+    /// Creep-force law (default linear).
+    #[serde(default, skip_serializing_if = "is_linear_law")]
+    pub creep_law: CreepLaw,
+    /// Coefficient of friction μ [-], > 0 for the saturating laws.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_coefficient: Option<f64>,
+    /// Static axle load W [N] (each wheel carries W/2): the normal forces, the saturation and the
+    /// Hertz ellipses follow from it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axle_load: Option<f64>,
+    /// Elastic constants of wheel and rail (default steel: 210 GPa, 0.28).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<ContactMaterial>,
+    /// Contact-ellipse semi-axes at the static wheel load, used when the geometry gives no
+    /// curvatures.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ellipse: Option<EllipseSemiAxes>,
+    /// Creep coefficients from Kalker's theory at each wheel's own ellipse (times `creep_scale`)
+    /// instead of the element's `creep`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub creep_at_ellipse: bool,
+    /// Flange contact as a dead-band lateral spring.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flange: Option<FlangeSpring>,
+}
+
+fn is_linear_law(l: &CreepLaw) -> bool {
+    *l == CreepLaw::Linear
 }
 
 /// The normal load of a friction surface as a model quantity: N = N₀ + k_N·d_N [N], where d_N is
@@ -318,10 +455,153 @@ pub struct ConstraintFunctions {
     /// Lateral force of the rails on the wheelset from the normal loads Q_y(y) [N] (the axle load
     /// times the table's force per load); the gravitational stiffness is its negative slope.
     pub lateral_force: Vec<f64>,
+    /// Per-wheel columns of the right wheel (with `left`; both or neither): the nonlinear
+    /// element's contact of each wheel. Absent: both wheels from the difference columns.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub right: Option<WheelColumns>,
+    /// Per-wheel columns of the left wheel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub left: Option<WheelColumns>,
+}
+
+/// One wheel's contact vs the wheelset's lateral displacement (rows of [`ConstraintFunctions::y`];
+/// `freightdyn_contact::geometry::SideContact` and `ContactState`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelColumns {
+    /// Rolling radius r [m].
+    pub rolling_radius: Vec<f64>,
+    /// Contact angle δ [rad], positive when the normal force on the wheel points to the track
+    /// centre.
+    pub contact_angle: Vec<f64>,
+    /// Lateral position of the contact relative to the wheelset centre, track frame [m]
+    /// (`track_y − y`; > 0 on the right wheel).
+    pub contact_lateral: Vec<f64>,
+    /// Depth of the contact below the axle centre, track frame [m] (`rail_height − z_axle`).
+    pub contact_vertical: Vec<f64>,
+    /// Wheel-profile lateral curvature at the contact [1/m], Hertz sign (convex > 0); empty when
+    /// not given.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wheel_curvature: Vec<f64>,
+    /// Rail-profile lateral curvature at the contact [1/m], Hertz sign; empty when not given.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rail_curvature: Vec<f64>,
+    /// Rows with two contacts on this wheel (tread and flange); empty when not given.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub two_point: Vec<bool>,
+}
+
+impl WheelColumns {
+    fn validate(&self, ctx: &str, n: usize) -> Result<()> {
+        for (what, col, optional) in [
+            ("rolling_radius", &self.rolling_radius, false),
+            ("contact_angle", &self.contact_angle, false),
+            ("contact_lateral", &self.contact_lateral, false),
+            ("contact_vertical", &self.contact_vertical, false),
+            ("wheel_curvature", &self.wheel_curvature, true),
+            ("rail_curvature", &self.rail_curvature, true),
+        ] {
+            if optional && col.is_empty() {
+                continue;
+            }
+            if col.len() != n {
+                return Err(invalid(format!(
+                    "{ctx}: column {what} has {} rows, y has {n}",
+                    col.len()
+                )));
+            }
+            for (i, v) in col.iter().enumerate() {
+                check(&format!("{ctx}: {what}[{i}]"), *v, false)?;
+            }
+        }
+        if self.wheel_curvature.is_empty() != self.rail_curvature.is_empty() {
+            return Err(invalid(format!(
+                "{ctx}: give wheel_curvature and rail_curvature together"
+            )));
+        }
+        if !self.two_point.is_empty() && self.two_point.len() != n {
+            return Err(invalid(format!(
+                "{ctx}: column two_point has {} rows, y has {n}",
+                self.two_point.len()
+            )));
+        }
+        for (i, r) in self.rolling_radius.iter().enumerate() {
+            if *r <= 0.0 {
+                return Err(invalid(format!(
+                    "{ctx}: rolling_radius[{i}] = {r} m must be > 0"
+                )));
+            }
+        }
+        for (i, d) in self.contact_angle.iter().enumerate() {
+            if d.abs() >= 0.5 * std::f64::consts::PI {
+                return Err(invalid(format!(
+                    "{ctx}: contact_angle[{i}] = {d} rad must lie in (-pi/2, pi/2)"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// True when the curvature columns are given.
+    pub fn has_curvatures(&self) -> bool {
+        !self.wheel_curvature.is_empty()
+    }
 }
 
 impl ConstraintFunctions {
-    fn validate(&self, ctx: &str) -> Result<()> {
+    /// From a contact-geometry table at axle load `axle_load` [N] (the lateral force is the
+    /// table's force per load times it), with the per-wheel columns when `per_wheel`.
+    pub fn from_table(
+        table: &freightdyn_contact::geometry::ConstraintTable,
+        axle_load: f64,
+        per_wheel: bool,
+    ) -> ConstraintFunctions {
+        let wheel = |right: bool| {
+            let side = |s: &freightdyn_contact::geometry::ContactState| {
+                if right {
+                    s.right
+                } else {
+                    s.left
+                }
+            };
+            let col = |f: &dyn Fn(&freightdyn_contact::geometry::ContactState) -> f64| {
+                table.states.iter().map(f).collect::<Vec<f64>>()
+            };
+            WheelColumns {
+                rolling_radius: col(&|s| side(s).radius),
+                contact_angle: col(&|s| side(s).angle),
+                contact_lateral: col(&|s| side(s).track_y - s.y),
+                contact_vertical: col(&|s| side(s).rail_height - s.z_axle),
+                wheel_curvature: col(&|s| side(s).wheel_curvature_lateral),
+                rail_curvature: col(&|s| side(s).rail_curvature_lateral),
+                two_point: table.states.iter().map(|s| side(s).n_contacts > 1).collect(),
+            }
+        };
+        ConstraintFunctions {
+            y: table.y.clone(),
+            delta_r: table.delta_r.clone(),
+            contact_angle_difference: table.delta_angle_difference.clone(),
+            roll: table.roll.clone(),
+            lateral_force: table
+                .gravitational_force_per_load
+                .iter()
+                .map(|f| f * axle_load)
+                .collect(),
+            right: per_wheel.then(|| wheel(true)),
+            left: per_wheel.then(|| wheel(false)),
+        }
+    }
+
+    /// Check the table (lengths, finite values, increasing y, both wheels' columns or neither);
+    /// `ctx` names it in errors.
+    ///
+    /// # Errors
+    /// `InvalidModel` naming the offending column and row.
+    pub fn validate_table(&self, ctx: &str) -> Result<()> {
+        self.validate(ctx)
+    }
+
+    pub(crate) fn validate(&self, ctx: &str) -> Result<()> {
         let n = self.y.len();
         if n < 2 {
             return Err(invalid(format!("{ctx}: geometry needs at least 2 rows")));
@@ -353,6 +633,23 @@ impl ConstraintFunctions {
                 return Err(invalid(format!(
                     "{ctx}: geometry y must increase strictly (row {i})"
                 )));
+            }
+        }
+        match (&self.right, &self.left) {
+            (None, None) => {}
+            (Some(r), Some(l)) => {
+                r.validate(&format!("{ctx}: geometry.right"), n)?;
+                l.validate(&format!("{ctx}: geometry.left"), n)?;
+                if r.has_curvatures() != l.has_curvatures() {
+                    return Err(invalid(format!(
+                        "{ctx}: give the curvature columns for both wheels or neither"
+                    )));
+                }
+            }
+            _ => {
+                return Err(invalid(format!(
+                    "{ctx}: geometry needs per-wheel columns for both wheels or neither"
+                )))
             }
         }
         Ok(())

@@ -1,4 +1,15 @@
-//! The wheel/rail element of a wheelset: parameters and linear gains.
+//! The wheel/rail element of a wheelset: its nonlinear force law ([`law`]: per-wheel contact,
+//! normal forces, creepages with spin, creep forces by a chosen law, flange), its geometry and the
+//! describing functions of tabulated geometry ([`geometry`]), the creep laws ([`creep`]), and its
+//! linear gains ([`wheel_rail_gains`], the force law's derivatives at the centred position).
+
+pub mod creep;
+pub mod geometry;
+pub mod law;
+
+pub use creep::{vermeulen_johnson, ResolvedCreepLaw};
+pub use geometry::{geometry_gains, GeometryGains, WheelContact};
+pub use law::{ContactDetail, TrackInputs, WheelRailLaw, WheelsetForces, WheelsetState};
 
 use crate::model::CreepCoefficients;
 
@@ -52,3 +63,6 @@ pub fn wheel_rail_gains(p: &WheelRailParams, speed: f64) -> ([[f64; 3]; 3], [[f6
     ];
     (k, d)
 }
+
+#[cfg(test)]
+mod tests;

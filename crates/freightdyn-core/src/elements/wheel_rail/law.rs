@@ -1,0 +1,505 @@
+//! The nonlinear wheel/rail element: per-wheel rigid contact, normal forces, creepages with spin,
+//! creep forces by the chosen law, and the generalised forces on the wheelset's (y, ψ, ϑ).
+//!
+//! # Kinematics (frames and signs of `docs/conventions.md`)
+//!
+//! Wheel w (R: s = +1, L: s = −1) sits at its displacement relative to its own rail
+//! y_w = y − y_a − s·Δg/2 (alignment y_a, gauge widening Δg); its rolling radius r_w, contact
+//! angle δ_w, lateral arm e_w and depth h_w below the axle come from the geometry, the wheelset
+//! roll slope σ = dφ_w/dy at y − y_a. The axle turns at Ω_w = V/r₀ + s·ϑ̇/2 (the right wheel by
+//! +ϑ/2). The wheel material's slip at the contact, divided by V, gives
+//!
+//! ```text
+//!   ξ_w = 1 − Ω_w r_w/V − e_w ψ̇/V
+//!   η_w = (ẏ − h_w σ (ẏ − ẏ_a) − V ψ) / (V cos δ_w)        (the slip normal to the contact
+//!                                                           normal is zero: rigid contact)
+//!   φ_w = (ψ̇ cos δ_w − s Ω_w sin δ_w) / V
+//! ```
+//!
+//! # Forces
+//!
+//! The normal forces follow from the axle load W and the contact geometry by the statics of the
+//! rigid frictionless wheelset (vertical balance, moment about the axle centre) when the geometry
+//! gives per-wheel columns — their lateral components N_L sin δ_L − N_R sin δ_R are then the
+//! gravitational force, exactly the geometry table's F_y/W times W; otherwise the gravitational
+//! force is the element's −k_gy·y or the table's `lateral_force` column and each wheel carries
+//! W/2. The creep forces (F_x, F_y, M_z) on each wheel in its contact frame give
+//!
+//! ```text
+//!   Q_y = Σ_w F_y,w cos δ_w + F_grav + F_flange + W sin θ
+//!   Q_ψ = Σ_w (−e_w F_x,w + M_z,w cos δ_w) − k_gψ ψ
+//!   Q_ϑ = (r_L F_x,L − r_R F_x,R) / 2
+//! ```
+//!
+//! with θ = cross-level/(2l) the track's cant (positive lowering the right rail). At the centred
+//! position with δ₀ = 0 (the numbers, or tables without per-wheel columns) the Jacobian of this law
+//! with linear creep is exactly [`super::wheel_rail_gains`]; per-wheel tables with a tread
+//! angle δ₀ ≠ 0 differ from the classical linear element in terms of order δ₀² (cos δ₀ on the
+//! lateral creepage and forces).
+
+use super::creep::ResolvedCreepLaw;
+use super::geometry::{geometry_gains, normal_forces, pose, WheelContact};
+use super::WheelRailParams;
+use crate::analysis::linear::Excitation;
+use crate::elements::ScalarLaw;
+use crate::error::{CoreError, Result};
+use crate::model::{ConstraintFunctions, EllipseSemiAxes, FlangeSpring, WheelRailContact};
+use freightdyn_contact::creep::{
+    kalker_coefficients, CreepCoefficients, CreepForces, CreepMaterial, Creepage,
+};
+use freightdyn_contact::hertz_relative;
+
+/// Contact angle above which a contact counts as a flange contact [rad] (30°; treads stay below
+/// about 0.1 rad, flanges are at 60–75°).
+pub const FLANGE_ANGLE: f64 = 0.5236;
+
+/// The wheelset's state in the element's coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelsetState {
+    /// Lateral displacement y [m].
+    pub y: f64,
+    /// Yaw ψ [rad].
+    pub yaw: f64,
+    /// Relative wheel rotation ϑ [rad] (right wheel +ϑ/2; 0 without a torsion coordinate).
+    pub torsion: f64,
+    /// ẏ [m/s].
+    pub lateral_rate: f64,
+    /// ψ̇ [rad/s].
+    pub yaw_rate: f64,
+    /// ϑ̇ [rad/s].
+    pub torsion_rate: f64,
+}
+
+impl WheelsetState {
+    /// The six values [y, ψ, ϑ, ẏ, ψ̇, ϑ̇].
+    pub fn from_array(v: [f64; 6]) -> Self {
+        WheelsetState {
+            y: v[0],
+            yaw: v[1],
+            torsion: v[2],
+            lateral_rate: v[3],
+            yaw_rate: v[4],
+            torsion_rate: v[5],
+        }
+    }
+}
+
+/// Track irregularities at the wheelset (all zero by default).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TrackInputs {
+    /// Alignment: lateral displacement of the track centre line y_a [m] (positive right).
+    pub alignment: f64,
+    /// Rate of the alignment seen by the moving wheelset ẏ_a = V·dy_a/dx [m/s].
+    pub alignment_rate: f64,
+    /// Cross-level: height of the left rail over the right one [m] (positive lowers the right).
+    pub cross_level: f64,
+    /// Gauge widening Δg [m] (each rail moves out by Δg/2).
+    pub gauge: f64,
+}
+
+/// One contact's details.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactDetail {
+    /// Lateral position of the contact in the track frame [m].
+    pub lateral_position: f64,
+    /// Rolling radius [m].
+    pub rolling_radius: f64,
+    /// Contact angle δ [rad].
+    pub contact_angle: f64,
+    /// Normal force [N] (NaN when no axle load is given).
+    pub normal_force: f64,
+    /// Creepages ξ [-], η [-], φ [1/m].
+    pub creepage: Creepage,
+    /// Creep forces on the wheel in the contact frame: F_x, F_y [N], M_z [N·m].
+    pub forces: CreepForces,
+    /// Ellipse semi-axes a (rolling direction), b [m] (NaN when unknown).
+    pub semi_axes: [f64; 2],
+    /// Flange contact: a dead-band flange spring in action on this wheel, a contact angle above
+    /// [`FLANGE_ANGLE`], or a two-point row of the table.
+    pub flange: bool,
+    /// Lateral force of the rail on the wheel, track frame [N] (positive right).
+    pub lateral_force: f64,
+    /// Vertical force of the rail on the wheel, upwards [N] (NaN when no axle load is given).
+    pub vertical_force: f64,
+    /// L/V: lateral force towards the track centre over the vertical force [-].
+    pub l_over_v: f64,
+}
+
+/// The element's output at one state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelsetForces {
+    /// Generalised forces on (y, ψ, ϑ): [N], [N·m], [N·m].
+    pub generalised: [f64; 3],
+    /// Right wheel.
+    pub right: ContactDetail,
+    /// Left wheel.
+    pub left: ContactDetail,
+}
+
+/// The resolved wheel/rail element.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelRailLaw {
+    /// The linear element's parameters (creep scale applied).
+    pub params: WheelRailParams,
+    /// Tabulated constraint functions, if given.
+    pub geometry: Option<Box<ConstraintFunctions>>,
+    /// Creep law.
+    pub creep_law: ResolvedCreepLaw,
+    /// Friction coefficient μ [-] (0 when not given).
+    pub friction: f64,
+    /// Axle load W [N] (0 when not given).
+    pub axle_load: f64,
+    /// Combined material with the creep scale applied to its shear modulus.
+    pub material: CreepMaterial,
+    /// Effective (Hertz) modulus E* [Pa].
+    pub effective_modulus: f64,
+    /// Nominal ellipse at the static wheel load, if given.
+    pub ellipse: Option<EllipseSemiAxes>,
+    /// Creep coefficients from Kalker at each wheel's ellipse.
+    pub creep_at_ellipse: bool,
+    /// Dead-band flange spring.
+    pub flange: Option<FlangeSpring>,
+    /// Scale on the creep coefficients [-].
+    pub creep_scale: f64,
+}
+
+fn invalid(msg: String) -> CoreError {
+    CoreError::InvalidModel(msg)
+}
+
+fn bad(name: &'static str, value: f64, reason: &'static str) -> CoreError {
+    CoreError::InvalidInput {
+        name,
+        value,
+        reason,
+    }
+}
+
+impl WheelRailLaw {
+    /// Resolve the element from its checked linear parameters, its geometry and its contact data
+    /// (`ctx` names the element in errors).
+    ///
+    /// # Errors
+    /// `InvalidModel` for inconsistent contact data (a saturating law without μ or axle load, a
+    /// law that needs the ellipse without curvatures or `ellipse`, spin coefficients with the
+    /// Vermeulen–Johnson law, bad numbers).
+    pub fn new(
+        params: WheelRailParams,
+        geometry: Option<Box<ConstraintFunctions>>,
+        contact: Option<&WheelRailContact>,
+        creep_scale: f64,
+        ctx: &str,
+    ) -> Result<Self> {
+        let default = WheelRailContact::default();
+        let c = contact.unwrap_or(&default);
+        let pos = |what: &str, v: f64| -> Result<f64> {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(invalid(format!("{ctx}: contact.{what} = {v} must be finite and > 0")))
+            }
+        };
+        let friction = c.friction_coefficient.map(|m| pos("friction_coefficient", m)).transpose()?;
+        let axle_load = c.axle_load.map(|w| pos("axle_load", w)).transpose()?;
+        let m = c.material.unwrap_or_default();
+        let e = pos("material.young_modulus", m.young_modulus)?;
+        let nu = m.poisson_ratio;
+        if !(0.0..=0.5).contains(&nu) {
+            return Err(invalid(format!(
+                "{ctx}: contact.material.poisson_ratio = {nu} must lie in [0, 0.5]"
+            )));
+        }
+        let g = e / (2.0 * (1.0 + nu));
+        let material = CreepMaterial {
+            shear_modulus: g * creep_scale,
+            poisson_ratio: nu,
+            difference_parameter: 0.0,
+        };
+        if let Some(el) = &c.ellipse {
+            pos("ellipse.a", el.a)?;
+            pos("ellipse.b", el.b)?;
+        }
+        if let Some(f) = &c.flange {
+            for (what, v) in [("flange.clearance", f.clearance), ("flange.stiffness", f.stiffness)] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(invalid(format!("{ctx}: contact.{what} = {v} must be >= 0")));
+                }
+            }
+        }
+        let creep_law = ResolvedCreepLaw::new(&c.creep_law, nu)
+            .map_err(|err| invalid(format!("{ctx}: contact.creep_law: {err}")))?;
+        let curvatures = geometry
+            .as_ref()
+            .and_then(|g| g.right.as_ref())
+            .is_some_and(|w| w.has_curvatures());
+        let has_ellipse = c.ellipse.is_some() || (curvatures && axle_load.is_some());
+        if creep_law.saturates() && (friction.is_none() || axle_load.is_none()) {
+            return Err(invalid(format!(
+                "{ctx}: the saturating creep laws need contact.friction_coefficient and \
+                 contact.axle_load"
+            )));
+        }
+        if (creep_law.needs_ellipse() || c.creep_at_ellipse) && !has_ellipse {
+            return Err(invalid(format!(
+                "{ctx}: this creep law (or creep_at_ellipse) needs the contact ellipse: \
+                 contact.ellipse, or geometry curvature columns with contact.axle_load"
+            )));
+        }
+        if creep_law == ResolvedCreepLaw::VermeulenJohnson
+            && (params.creep.f23 != 0.0 || params.creep.f33 != 0.0)
+        {
+            return Err(invalid(format!(
+                "{ctx}: the vermeulen_johnson law has no spin terms: set f23 = f33 = 0 or use \
+                 shen_hedrick_elkins"
+            )));
+        }
+        let law = WheelRailLaw {
+            params,
+            geometry,
+            creep_law,
+            friction: friction.unwrap_or(0.0),
+            axle_load: axle_load.unwrap_or(0.0),
+            material,
+            effective_modulus: e / (2.0 * (1.0 - nu * nu)),
+            ellipse: c.ellipse,
+            creep_at_ellipse: c.creep_at_ellipse,
+            flange: c.flange,
+            creep_scale,
+        };
+        if law.creep_at_ellipse {
+            law.centred_creep()
+                .map_err(|err| invalid(format!("{ctx}: creep at the centred ellipse: {err}")))?;
+        }
+        Ok(law)
+    }
+
+    /// True when the linear gains need no operating amplitude (no tables, no flange spring).
+    pub fn is_linear(&self) -> bool {
+        self.geometry.is_none() && self.flange.is_none()
+    }
+
+    /// The linear element's parameters at amplitude (or RMS) `amplitude` [m] of the lateral
+    /// motion: the geometry's describing functions ([`geometry_gains`]), the flange spring's
+    /// (a dead band's, added to k_gy), and with `creep_at_ellipse` the centred wheels' mean Kalker
+    /// coefficients. Without tables and flange spring these are the element's own numbers.
+    ///
+    /// # Errors
+    /// Errors of the describing functions (an amplitude beyond the table).
+    pub fn gains(&self, excitation: Excitation, amplitude: f64) -> Result<WheelRailParams> {
+        let mut p = match &self.geometry {
+            Some(g) => geometry_gains(g, excitation, amplitude)?.apply(&self.params),
+            None => self.params,
+        };
+        if let Some(f) = &self.flange {
+            let (k, _) = ScalarLaw::Clearance(f.clearance, f.stiffness).equivalent_gains(
+                excitation,
+                amplitude,
+                1.0,
+            )?;
+            p.gravitational_stiffness += k;
+        }
+        if self.creep_at_ellipse {
+            p.creep = self.centred_creep()?;
+        }
+        Ok(p)
+    }
+
+    /// Mean creep coefficients of the two wheels at the centred position.
+    fn centred_creep(&self) -> Result<crate::model::CreepCoefficients> {
+        let pose = pose(
+            &self.params,
+            self.geometry.as_deref(),
+            self.axle_load > 0.0,
+            0.0,
+            0.0,
+            0.0,
+        )?;
+        let (nr, nl) = self.loads(&pose.wheels);
+        let fr = self.coefficients(&pose.wheels[0], nr)?.0;
+        let fl = self.coefficients(&pose.wheels[1], nl)?.0;
+        Ok(crate::model::CreepCoefficients {
+            f11: 0.5 * (fr.f11 + fl.f11),
+            f22: 0.5 * (fr.f22 + fl.f22),
+            f23: 0.5 * (fr.f23 + fl.f23),
+            f33: 0.5 * (fr.f33 + fl.f33),
+        })
+    }
+
+    /// Normal forces (N_R, N_L) [N]: statics with per-wheel columns, else W/2 each; NaN without
+    /// an axle load.
+    fn loads(&self, wheels: &[WheelContact; 2]) -> (f64, f64) {
+        if self.axle_load <= 0.0 {
+            return (f64::NAN, f64::NAN);
+        }
+        let per_wheel = self.geometry.as_ref().is_some_and(|g| g.right.is_some());
+        if per_wheel {
+            normal_forces(self.axle_load, &wheels[0], &wheels[1])
+        } else {
+            (0.5 * self.axle_load, 0.5 * self.axle_load)
+        }
+    }
+
+    /// One wheel's creep coefficients and ellipse semi-axes (NaN when unknown) at normal force
+    /// `n` [N].
+    fn coefficients(&self, w: &WheelContact, n: f64) -> Result<(CreepCoefficients, [f64; 2])> {
+        let ab = if w.curvature[0].is_finite() && n > 0.0 {
+            let h = hertz_relative(w.curvature[0], w.curvature[1], self.effective_modulus, n)?;
+            [h.a, h.b]
+        } else if let Some(el) = &self.ellipse {
+            let k = if n > 0.0 && self.axle_load > 0.0 {
+                (2.0 * n / self.axle_load).cbrt()
+            } else {
+                1.0
+            };
+            [el.a * k, el.b * k]
+        } else {
+            [f64::NAN; 2]
+        };
+        let given = self.params.creep;
+        let f = if self.creep_at_ellipse && ab[0].is_finite() {
+            let k = kalker_coefficients(ab[0] / ab[1], self.material.poisson_ratio)?;
+            let (g, s) = (self.material.shear_modulus, ab[0] * ab[1]);
+            CreepCoefficients {
+                f11: g * s * k.c11,
+                f22: g * s * k.c22,
+                f23: g * s * s.sqrt() * k.c23,
+                f33: g * s * s * k.c33,
+                kalker: k,
+            }
+        } else {
+            CreepCoefficients {
+                f11: given.f11,
+                f22: given.f22,
+                f23: given.f23,
+                f33: given.f33,
+                kalker: freightdyn_contact::creep::KalkerCoefficients {
+                    c11: f64::NAN,
+                    c22: f64::NAN,
+                    c23: f64::NAN,
+                    c33: f64::NAN,
+                },
+            }
+        };
+        Ok((f, ab))
+    }
+
+    /// Forces at `state`, forward speed `speed` [m/s] and track inputs `inputs`, written into
+    /// `out`. Allocation-free.
+    ///
+    /// # Errors
+    /// `InvalidInput` for a non-finite state or input, a speed that is not finite and > 0, or a
+    /// displacement beyond the geometry table; the contact crate's errors of Hertz or the creep
+    /// laws.
+    pub fn forces(
+        &self,
+        state: &WheelsetState,
+        speed: f64,
+        inputs: &TrackInputs,
+        out: &mut WheelsetForces,
+    ) -> Result<()> {
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(bad("speed", speed, "must be finite and > 0 [m/s]"));
+        }
+        for (name, v) in [
+            ("y", state.y),
+            ("yaw", state.yaw),
+            ("torsion", state.torsion),
+            ("lateral_rate", state.lateral_rate),
+            ("yaw_rate", state.yaw_rate),
+            ("torsion_rate", state.torsion_rate),
+            ("alignment", inputs.alignment),
+            ("alignment_rate", inputs.alignment_rate),
+            ("cross_level", inputs.cross_level),
+            ("gauge", inputs.gauge),
+        ] {
+            if !v.is_finite() {
+                return Err(bad(name, v, "must be finite (state [m], [rad] and their rates)"));
+            }
+        }
+        let p = &self.params;
+        let (v, r0) = (speed, p.rolling_radius);
+        let y_mid = state.y - inputs.alignment;
+        let half_gauge = 0.5 * inputs.gauge;
+        let statics = self.axle_load > 0.0;
+        let pose = pose(
+            p,
+            self.geometry.as_deref(),
+            statics,
+            y_mid - half_gauge,
+            y_mid + half_gauge,
+            y_mid,
+        )?;
+        let (nr, nl) = self.loads(&pose.wheels);
+        let roll_rate = pose.roll_slope * (state.lateral_rate - inputs.alignment_rate);
+        let mut q = [0.0; 3];
+        let grav_lateral = if pose.lateral_force.is_nan() {
+            // Lateral components of the statics' normal forces (towards the track centre).
+            [
+                -nr * pose.wheels[0].contact_angle.sin(),
+                nl * pose.wheels[1].contact_angle.sin(),
+            ]
+        } else {
+            [0.5 * pose.lateral_force; 2]
+        };
+        let mut flange_force = [0.0; 2];
+        if let Some(f) = &self.flange {
+            if y_mid.abs() > f.clearance {
+                let force = -f.stiffness * (y_mid - f.clearance * y_mid.signum());
+                flange_force[if y_mid > 0.0 { 0 } else { 1 }] = force;
+            }
+        }
+        for (i, (w, n, s)) in [(&pose.wheels[0], nr, 1.0), (&pose.wheels[1], nl, -1.0)]
+            .into_iter()
+            .enumerate()
+        {
+            let (sd, cd) = w.contact_angle.sin_cos();
+            let omega = v / r0 + s * 0.5 * state.torsion_rate;
+            let creepage = Creepage {
+                longitudinal: 1.0 - omega * w.rolling_radius / v - w.lateral_arm * state.yaw_rate / v,
+                lateral: (state.lateral_rate - w.vertical_arm * roll_rate - v * state.yaw) / (v * cd),
+                spin: (state.yaw_rate * cd - s * omega * sd) / v,
+            };
+            let lost = n <= 0.0;
+            let (f, ab) = self.coefficients(w, n)?;
+            let forces = if lost {
+                CreepForces::default()
+            } else {
+                self.creep_law
+                    .forces(&f, ab, n, self.friction, &self.material, &creepage)?
+            };
+            q[0] += forces.fy * cd;
+            q[1] += -w.lateral_arm * forces.fx + forces.mz * cd;
+            q[2] += -0.5 * s * w.rolling_radius * forces.fx;
+            let lateral = grav_lateral[i] + forces.fy * cd + flange_force[i];
+            let vertical = if n.is_nan() {
+                f64::NAN
+            } else {
+                n.max(0.0) * cd + s * forces.fy * sd
+            };
+            let d = ContactDetail {
+                lateral_position: state.y + w.lateral_arm,
+                rolling_radius: w.rolling_radius,
+                contact_angle: w.contact_angle,
+                normal_force: if lost { n.max(0.0) } else { n },
+                creepage,
+                forces,
+                semi_axes: ab,
+                flange: flange_force[i] != 0.0 || w.contact_angle > FLANGE_ANGLE || w.two_point,
+                lateral_force: lateral,
+                vertical_force: vertical,
+                l_over_v: -s * lateral / vertical,
+            };
+            if i == 0 {
+                out.right = d;
+            } else {
+                out.left = d;
+            }
+        }
+        let cant = inputs.cross_level / (2.0 * p.contact_half_spacing);
+        q[0] += grav_lateral[0] + grav_lateral[1] + flange_force[0] + flange_force[1]
+            + self.axle_load * cant.sin();
+        q[1] -= p.gravitational_yaw_stiffness * state.yaw;
+        out.generalised = q;
+        Ok(())
+    }
+}

@@ -1,0 +1,359 @@
+//! Tests of the nonlinear wheel/rail element against its linear gains, the creep module's
+//! solvers and closed forms.
+
+use super::*;
+use crate::analysis::linear::Excitation;
+use crate::model::{
+    ConstraintFunctions, CreepLaw, CreepTableTheory, EllipseSemiAxes, FlangeSpring,
+    WheelRailContact,
+};
+use crate::CoreError;
+use freightdyn_contact::creep::{fastsim_totals, CreepMaterial, FastsimInput};
+use freightdyn_contact::geometry::{ConstraintTable, Geometry, SearchOptions, Track};
+use freightdyn_contact::profile::designed::builtin;
+
+const V: f64 = 27.0;
+
+fn params() -> WheelRailParams {
+    WheelRailParams {
+        creep: CreepCoefficients {
+            f11: 9.0e6,
+            f22: 8.0e6,
+            f23: 1.5e4,
+            f33: 60.0,
+        },
+        conicity: 0.07,
+        rolling_radius: 0.42,
+        contact_half_spacing: 0.75,
+        gravitational_stiffness: 2.0e5,
+        gravitational_yaw_stiffness: -3.0e4,
+        contact_angle_slope: 9.0,
+        roll_slope: -0.09,
+    }
+}
+
+fn law(p: WheelRailParams, g: Option<ConstraintFunctions>, c: Option<WheelRailContact>) -> WheelRailLaw {
+    WheelRailLaw::new(p, g.map(Box::new), c.as_ref(), 1.0, "test").unwrap()
+}
+
+fn q(l: &WheelRailLaw, x: [f64; 6]) -> [f64; 3] {
+    let mut out = WheelsetForces::default();
+    l.forces(&WheelsetState::from_array(x), V, &TrackInputs::default(), &mut out)
+        .unwrap();
+    out.generalised
+}
+
+/// Central-difference Jacobian of Q (3) wrt the state (6) at the centred position, steps `h`.
+fn jacobian(l: &WheelRailLaw, h: [f64; 6]) -> [[f64; 6]; 3] {
+    let mut j = [[0.0; 6]; 3];
+    for c in 0..6 {
+        let mut xp = [0.0; 6];
+        let mut xm = [0.0; 6];
+        xp[c] = h[c];
+        xm[c] = -h[c];
+        let (a, b) = (q(l, xp), q(l, xm));
+        for r in 0..3 {
+            j[r][c] = (a[r] - b[r]) / (2.0 * h[c]);
+        }
+    }
+    j
+}
+
+/// Largest |J − (−[K C])| relative to the largest entry of the row [K C], over the rows.
+fn mismatch(j: &[[f64; 6]; 3], p: &WheelRailParams, rows: &[usize]) -> f64 {
+    let (k, c) = wheel_rail_gains(p, V);
+    let mut worst = 0.0f64;
+    for &r in rows {
+        let g: Vec<f64> = k[r].iter().chain(c[r].iter()).map(|v| -v).collect();
+        let scale = g.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        for col in 0..6 {
+            worst = worst.max((j[r][col] - g[col]).abs() / scale);
+        }
+    }
+    worst
+}
+
+const STEPS: [f64; 6] = [1e-7, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6];
+
+fn linear_table(p: &WheelRailParams) -> ConstraintFunctions {
+    let y: Vec<f64> = (0..81).map(|i| -0.02 + 0.0005 * i as f64).collect();
+    ConstraintFunctions {
+        delta_r: y.iter().map(|v| 2.0 * p.conicity * v).collect(),
+        contact_angle_difference: y.iter().map(|v| p.contact_angle_slope * v).collect(),
+        roll: y.iter().map(|v| p.roll_slope * v).collect(),
+        lateral_force: y.iter().map(|v| -p.gravitational_stiffness * v).collect(),
+        y,
+        right: None,
+        left: None,
+    }
+}
+
+fn tabulated(p: &WheelRailParams) -> WheelRailParams {
+    WheelRailParams {
+        conicity: 0.0,
+        gravitational_stiffness: 0.0,
+        contact_angle_slope: 0.0,
+        roll_slope: 0.0,
+        ..*p
+    }
+}
+
+#[test]
+fn linear_creep_jacobian_is_the_linear_gains() {
+    let p = params();
+    let numeric = law(p, None, None);
+    let e = mismatch(&jacobian(&numeric, STEPS), &p, &[0, 1, 2]);
+    assert!(e < 1e-6, "numeric geometry: {e:e}");
+    let table = law(tabulated(&p), Some(linear_table(&p)), None);
+    let e = mismatch(&jacobian(&table, STEPS), &p, &[0, 1, 2]);
+    assert!(e < 1e-6, "linear table: {e:e}");
+    // The element's own gains at any amplitude inside a linear table are the numbers.
+    let g = table.gains(Excitation::Sinusoidal, 0.004).unwrap();
+    assert!((g.conicity - p.conicity).abs() < 1e-12);
+    assert!((g.gravitational_stiffness - p.gravitational_stiffness).abs() < 1e-6);
+    assert_eq!(numeric.gains(Excitation::Gaussian, 0.004).unwrap(), p);
+}
+
+fn saturating(law_kind: CreepLaw) -> WheelRailContact {
+    WheelRailContact {
+        creep_law: law_kind,
+        friction_coefficient: Some(0.3),
+        axle_load: Some(1.4e5),
+        ellipse: Some(EllipseSemiAxes { a: 6.0e-3, b: 4.0e-3 }),
+        ..WheelRailContact::default()
+    }
+}
+
+#[test]
+fn saturating_laws_have_the_linear_gains_at_small_creepage() {
+    let p = params();
+    let she = law(p, None, Some(saturating(CreepLaw::ShenHedrickElkins)));
+    let e = mismatch(&jacobian(&she, STEPS), &p, &[0, 1, 2]);
+    assert!(e < 1e-6, "Shen-Hedrick-Elkins: {e:e}");
+    let no_spin = WheelRailParams {
+        creep: CreepCoefficients {
+            f23: 0.0,
+            f33: 0.0,
+            ..p.creep
+        },
+        ..p
+    };
+    let vj = law(no_spin, None, Some(saturating(CreepLaw::VermeulenJohnson)));
+    let e = mismatch(&jacobian(&vj, STEPS), &no_spin, &[0, 1, 2]);
+    assert!(e < 1e-6, "Vermeulen-Johnson: {e:e}");
+    // Polach with Kalker's coefficients at its ellipse: its lateral spin force tends to f23·φ, it
+    // has no spin moment (Q_ψ row: f23 = f33 = 0; Q_y row: f33 does not enter).
+    let m = CreepMaterial::equal(2.1e11 / 2.56, 0.28).unwrap();
+    let k = freightdyn_contact::creep::creep_coefficients(6.0e-3, 4.0e-3, &m, 1.0).unwrap();
+    let pk = WheelRailParams {
+        creep: CreepCoefficients {
+            f11: k.f11,
+            f22: k.f22,
+            f23: k.f23,
+            f33: 0.0,
+        },
+        ..p
+    };
+    let pol = law(pk, None, Some(saturating(CreepLaw::Polach { k_a: 1.0, k_s: 1.0 })));
+    let j = jacobian(&pol, STEPS);
+    let e_y = mismatch(&j, &pk, &[0, 2]);
+    let pk0 = WheelRailParams {
+        creep: CreepCoefficients { f23: 0.0, ..pk.creep },
+        ..pk
+    };
+    let e_psi = mismatch(&j, &pk0, &[1]);
+    assert!(e_y < 1e-6 && e_psi < 1e-6, "Polach: {e_y:e} {e_psi:e}");
+}
+
+#[test]
+fn vermeulen_johnson_matches_its_closed_form() {
+    // The Cooperrider form: ξR = √((ξx/φ)² + (ξy/ψ)²), u = G π a b ξR/(μN), F_R cubic, with
+    // f11 = Gπab/φ, f22 = Gπab/ψ; here G, a, b, φ, ψ chosen freely.
+    let (g, a, b, phi, psi, mu, n) = (8.2e10, 5.0e-3, 4.0e-3, 1.0 / 4.1, 1.0 / 3.6, 0.25, 6.0e4);
+    let gpab = g * std::f64::consts::PI * a * b;
+    let f = freightdyn_contact::creep::CreepCoefficients {
+        f11: gpab / phi,
+        f22: gpab / psi,
+        f23: 0.0,
+        f33: 0.0,
+        kalker: freightdyn_contact::creep::kalker_coefficients(1.0, 0.28).unwrap(),
+    };
+    for (xx, xy) in [(1e-5, 0.0), (2e-4, -1e-4), (-1e-3, 3e-3), (0.02, 0.01), (0.0, -0.05)] {
+        let xr = ((xx / phi).powi(2) + (xy / psi).powi(2)).sqrt();
+        let u = gpab * xr / (mu * n);
+        let fr = if u < 3.0 {
+            mu * n * (u - u * u / 3.0 + u * u * u / 27.0)
+        } else {
+            mu * n
+        };
+        let c = freightdyn_contact::creep::Creepage {
+            longitudinal: xx,
+            lateral: xy,
+            spin: 0.3,
+        };
+        let got = vermeulen_johnson(&f, &c, n, mu);
+        let (ex, ey) = (-fr * (xx / phi) / xr, -fr * (xy / psi) / xr);
+        assert!((got.fx - ex).abs() < 1e-9 * mu * n, "{} vs {ex}", got.fx);
+        assert!((got.fy - ey).abs() < 1e-9 * mu * n, "{} vs {ey}", got.fy);
+        assert_eq!(got.mz, 0.0);
+    }
+}
+
+#[test]
+fn flange_spring_is_a_dead_band() {
+    let zero = WheelRailParams {
+        creep: CreepCoefficients {
+            f11: 0.0,
+            f22: 0.0,
+            f23: 0.0,
+            f33: 0.0,
+        },
+        conicity: 0.0,
+        gravitational_stiffness: 0.0,
+        gravitational_yaw_stiffness: 0.0,
+        contact_angle_slope: 0.0,
+        roll_slope: 0.0,
+        ..params()
+    };
+    let (delta, k0) = (9.1e-3, 1.46e7);
+    let c = WheelRailContact {
+        flange: Some(FlangeSpring {
+            clearance: delta,
+            stiffness: k0,
+        }),
+        ..WheelRailContact::default()
+    };
+    let l = law(zero, None, Some(c));
+    for y in [-0.02, -0.0095, -0.009, 0.0, 0.005, 0.0091, 0.0093, 0.015] {
+        let expect = if y > delta {
+            -k0 * (y - delta)
+        } else if y < -delta {
+            -k0 * (y + delta)
+        } else {
+            0.0
+        };
+        let got = q(&l, [y, 0.0, 0.0, 0.0, 0.0, 0.0])[0];
+        assert!((got - expect).abs() <= 1e-9 * k0 * 1e-3, "y = {y}: {got} vs {expect}");
+        let mut out = WheelsetForces::default();
+        let st = WheelsetState { y, ..WheelsetState::default() };
+        l.forces(&st, V, &TrackInputs::default(), &mut out).unwrap();
+        assert_eq!(out.right.flange, y > delta);
+        assert_eq!(out.left.flange, y < -delta);
+    }
+    // Its describing function is the dead band's, in the gains' k_gy.
+    let g = l.gains(Excitation::Sinusoidal, 0.02).unwrap();
+    let x = delta / 0.02;
+    let expect = k0
+        * (1.0 - 2.0 / std::f64::consts::PI * (x.asin() + x * (1.0 - x * x).sqrt()));
+    assert!((g.gravitational_stiffness - expect).abs() < 1e-9 * k0);
+}
+
+fn profile_table() -> ConstraintTable {
+    let w = builtin("CONE_1_20").unwrap();
+    let r = builtin("CROWNED_RAIL").unwrap();
+    let g = Geometry::new(&w, &w, &r, &r, &Track::default(), &SearchOptions::default()).unwrap();
+    g.table_range(-0.012, 0.012, 0.0005).unwrap()
+}
+
+#[test]
+fn statics_give_the_tables_gravitational_force() {
+    let t = profile_table();
+    let w = 1.4e5;
+    let g = ConstraintFunctions::from_table(&t, w, true);
+    let c = WheelRailContact {
+        axle_load: Some(w),
+        ..WheelRailContact::default()
+    };
+    let p = WheelRailParams {
+        rolling_radius: t.states[t.len() / 2].right.radius,
+        ..tabulated(&params())
+    };
+    // Zero creep coefficients and yaw stiffness: Q_y is the normal forces' lateral components.
+    let p = WheelRailParams {
+        creep: CreepCoefficients {
+            f11: 0.0,
+            f22: 0.0,
+            f23: 0.0,
+            f33: 0.0,
+        },
+        gravitational_yaw_stiffness: 0.0,
+        ..p
+    };
+    let l = law(p, Some(g), Some(c));
+    let mut worst = 0.0f64;
+    for (i, y) in t.y.iter().enumerate() {
+        let got = q(&l, [*y, 0.0, 0.0, 0.0, 0.0, 0.0])[0];
+        let expect = w * t.gravitational_force_per_load[i];
+        worst = worst.max((got - expect).abs());
+    }
+    assert!(worst <= 1e-9 * w, "largest difference {worst} N");
+    // Beyond the table: a typed error.
+    let mut out = WheelsetForces::default();
+    let st = WheelsetState { y: 0.02, ..WheelsetState::default() };
+    let err = l.forces(&st, V, &TrackInputs::default(), &mut out).unwrap_err();
+    assert!(matches!(err, CoreError::InvalidInput { .. }), "{err}");
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let l = law(params(), None, None);
+    let mut out = WheelsetForces::default();
+    let st = WheelsetState { yaw: f64::NAN, ..WheelsetState::default() };
+    for (s, v) in [(st, V), (WheelsetState::default(), 0.0), (WheelsetState::default(), -3.0)] {
+        let err = l.forces(&s, v, &TrackInputs::default(), &mut out).unwrap_err();
+        assert!(matches!(err, CoreError::InvalidInput { .. }), "{err}");
+    }
+    let inputs = TrackInputs { gauge: f64::INFINITY, ..TrackInputs::default() };
+    assert!(l.forces(&WheelsetState::default(), V, &inputs, &mut out).is_err());
+    // Saturating laws without friction, Polach without an ellipse, VJ with spin coefficients.
+    for c in [
+        WheelRailContact { creep_law: CreepLaw::ShenHedrickElkins, ..Default::default() },
+        WheelRailContact { ellipse: None, ..saturating(CreepLaw::Polach { k_a: 1.0, k_s: 1.0 }) },
+        saturating(CreepLaw::VermeulenJohnson),
+    ] {
+        assert!(WheelRailLaw::new(params(), None, Some(&c), 1.0, "x").is_err());
+    }
+}
+
+#[test]
+fn creep_table_law_equals_the_solver_to_the_interpolation_error() {
+    // A small FASTSIM table; the element's per-wheel forces against FASTSIM at the element's own
+    // creepages, ellipse and load.
+    let c = saturating(CreepLaw::Table {
+        theory: CreepTableTheory::Fastsim,
+        ellipse_ratios: Some(vec![1.0, 2.0]),
+        points: Some(15),
+        range: Some([1.5, 1.5, 8.0]),
+        grid: Some(12),
+    });
+    let l = law(params(), None, Some(c));
+    let mut out = WheelsetForces::default();
+    let mut worst = 0.0f64;
+    for x in [
+        [2e-3, 1e-3, 0.0, 0.01, -0.02, 0.0],
+        [-4e-3, -2e-3, 0.0, -0.05, 0.03, 0.0],
+        [1e-4, 3e-4, 0.0, 0.0, 0.0, 0.0],
+    ] {
+        l.forces(&WheelsetState::from_array(x), V, &TrackInputs::default(), &mut out)
+            .unwrap();
+        for d in [out.right, out.left] {
+            let mut inp = FastsimInput::new(
+                d.semi_axes[0],
+                d.semi_axes[1],
+                d.normal_force,
+                0.3,
+                l.material,
+                d.creepage,
+            );
+            inp.nx = 12;
+            inp.ny = 12;
+            let t = fastsim_totals(&inp).unwrap();
+            let mun = 0.3 * d.normal_force;
+            worst = worst
+                .max((d.forces.fx - t.fx).abs() / mun)
+                .max((d.forces.fy - t.fy).abs() / mun);
+        }
+    }
+    eprintln!("creep table vs FASTSIM: largest |dF|/(mu N) = {worst:e}");
+    assert!(worst < 2e-2, "{worst:e}");
+}
