@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, Criterion};
 use freightdyn_contact::geometry::{Geometry, SearchOptions, Track};
-use freightdyn_contact::profile::designed::builtin;
+use freightdyn_contact::profile::builtin;
 use freightdyn_core::elements::wheel_rail::{
     TrackInputs, WheelRailLaw, WheelRailParams, WheelsetForces, WheelsetState,
 };
@@ -75,12 +75,17 @@ fn bench(c: &mut Criterion) {
             Some(g.clone()),
             Some(contact(CreepLaw::Polach { k_a: 1.0, k_s: 1.0 }, true)),
         ),
-        ("numbers_fastsim_table", params(false), None, Some(contact(fastsim, false))),
+        (
+            "numbers_fastsim_table",
+            params(false),
+            None,
+            Some(contact(fastsim, false)),
+        ),
     ];
     let mut group = c.benchmark_group("wheel_rail");
     for (name, p, geometry, ct) in cases {
-        let law = WheelRailLaw::new(p, geometry.map(Box::new), ct.as_ref(), 1.0, name)
-            .expect("element");
+        let law =
+            WheelRailLaw::new(p, geometry.map(Box::new), ct.as_ref(), 1.0, name).expect("element");
         let state = WheelsetState::from_array([3.1e-3, 1.2e-3, 0.0, 0.05, -0.02, 0.0]);
         let mut out = WheelsetForces::default();
         let inputs = TrackInputs::default();

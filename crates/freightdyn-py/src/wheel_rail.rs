@@ -87,7 +87,10 @@ fn wheel_rail_forces<'py>(
         return Err(crate::errors::to_pyerr(
             py,
             freightdyn_core::ErrorKind::InvalidInput,
-            format!("states must have 6 columns (y, yaw, torsion and their rates), got {}", shape[1]),
+            format!(
+                "states must have 6 columns (y, yaw, torsion and their rates), got {}",
+                shape[1]
+            ),
         ));
     }
     let n = shape[0];

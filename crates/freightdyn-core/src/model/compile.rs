@@ -1,8 +1,8 @@
 //! Compilation of a model description: validation, DOF numbering, coordinates resolved to DOF
 //! indices, the mass matrix. The result, [`CompiledModel`], is what every analysis consumes.
 
-use super::{check, invalid, Coordinate, Element, Model};
 use super::CreepCoefficients;
+use super::{check, invalid, Coordinate, Element, Model};
 use crate::elements::scalar::{FrictionSurface, NormalLoad};
 use crate::elements::wheel_rail::{WheelRailLaw, WheelRailParams};
 use crate::elements::ScalarLaw;

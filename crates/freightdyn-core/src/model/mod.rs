@@ -574,7 +574,11 @@ impl ConstraintFunctions {
                 contact_vertical: col(&|s| side(s).rail_height - s.z_axle),
                 wheel_curvature: col(&|s| side(s).wheel_curvature_lateral),
                 rail_curvature: col(&|s| side(s).rail_curvature_lateral),
-                two_point: table.states.iter().map(|s| side(s).n_contacts > 1).collect(),
+                two_point: table
+                    .states
+                    .iter()
+                    .map(|s| side(s).n_contacts > 1)
+                    .collect(),
             }
         };
         ConstraintFunctions {

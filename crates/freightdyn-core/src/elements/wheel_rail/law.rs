@@ -196,10 +196,15 @@ impl WheelRailLaw {
             if v.is_finite() && v > 0.0 {
                 Ok(v)
             } else {
-                Err(invalid(format!("{ctx}: contact.{what} = {v} must be finite and > 0")))
+                Err(invalid(format!(
+                    "{ctx}: contact.{what} = {v} must be finite and > 0"
+                )))
             }
         };
-        let friction = c.friction_coefficient.map(|m| pos("friction_coefficient", m)).transpose()?;
+        let friction = c
+            .friction_coefficient
+            .map(|m| pos("friction_coefficient", m))
+            .transpose()?;
         let axle_load = c.axle_load.map(|w| pos("axle_load", w)).transpose()?;
         let m = c.material.unwrap_or_default();
         let e = pos("material.young_modulus", m.young_modulus)?;
@@ -220,7 +225,10 @@ impl WheelRailLaw {
             pos("ellipse.b", el.b)?;
         }
         if let Some(f) = &c.flange {
-            for (what, v) in [("flange.clearance", f.clearance), ("flange.stiffness", f.stiffness)] {
+            for (what, v) in [
+                ("flange.clearance", f.clearance),
+                ("flange.stiffness", f.stiffness),
+            ] {
                 if !(v.is_finite() && v >= 0.0) {
                     return Err(invalid(format!("{ctx}: contact.{what} = {v} must be >= 0")));
                 }
@@ -291,11 +299,8 @@ impl WheelRailLaw {
             None => self.params,
         };
         if let Some(f) = &self.flange {
-            let (k, _) = ScalarLaw::Clearance(f.clearance, f.stiffness).equivalent_gains(
-                excitation,
-                amplitude,
-                1.0,
-            )?;
+            let (k, _) = ScalarLaw::Clearance(f.clearance, f.stiffness)
+                .equivalent_gains(excitation, amplitude, 1.0)?;
             p.gravitational_stiffness += k;
         }
         if self.creep_at_ellipse {
@@ -413,7 +418,11 @@ impl WheelRailLaw {
             ("gauge", inputs.gauge),
         ] {
             if !v.is_finite() {
-                return Err(bad(name, v, "must be finite (state [m], [rad] and their rates)"));
+                return Err(bad(
+                    name,
+                    v,
+                    "must be finite (state [m], [rad] and their rates)",
+                ));
             }
         }
         let p = &self.params;
@@ -455,8 +464,11 @@ impl WheelRailLaw {
             let (sd, cd) = w.contact_angle.sin_cos();
             let omega = v / r0 + s * 0.5 * state.torsion_rate;
             let creepage = Creepage {
-                longitudinal: 1.0 - omega * w.rolling_radius / v - w.lateral_arm * state.yaw_rate / v,
-                lateral: (state.lateral_rate - w.vertical_arm * roll_rate - v * state.yaw) / (v * cd),
+                longitudinal: 1.0
+                    - omega * w.rolling_radius / v
+                    - w.lateral_arm * state.yaw_rate / v,
+                lateral: (state.lateral_rate - w.vertical_arm * roll_rate - v * state.yaw)
+                    / (v * cd),
                 spin: (state.yaw_rate * cd - s * omega * sd) / v,
             };
             let lost = n <= 0.0;
@@ -496,7 +508,10 @@ impl WheelRailLaw {
             }
         }
         let cant = inputs.cross_level / (2.0 * p.contact_half_spacing);
-        q[0] += grav_lateral[0] + grav_lateral[1] + flange_force[0] + flange_force[1]
+        q[0] += grav_lateral[0]
+            + grav_lateral[1]
+            + flange_force[0]
+            + flange_force[1]
             + self.axle_load * cant.sin();
         q[1] -= p.gravitational_yaw_stiffness * state.yaw;
         out.generalised = q;
