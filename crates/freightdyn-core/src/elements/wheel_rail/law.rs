@@ -51,7 +51,7 @@ use freightdyn_contact::hertz_relative;
 
 /// Contact angle above which a contact counts as a flange contact [rad] (30°; treads stay below
 /// about 0.1 rad, flanges are at 60–75°).
-pub const FLANGE_ANGLE: f64 = 0.5236;
+pub const FLANGE_ANGLE: f64 = std::f64::consts::FRAC_PI_6;
 
 /// The wheelset's state in the element's coordinates.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -223,7 +223,7 @@ fn vermeulen_johnson_matches_its_closed_form() {
         let (ex, ey) = (-fr * (xx / phi) / xr, -fr * (xy / psi) / xr);
         assert!((got.fx - ex).abs() < 1e-9 * mu * n, "{} vs {ex}", got.fx);
         assert!((got.fy - ey).abs() < 1e-9 * mu * n, "{} vs {ey}", got.fy);
-        assert_eq!(got.mz, 0.0);
+        assert!(got.mz.abs() < f64::MIN_POSITIVE);
     }
 }
 
