@@ -9,7 +9,7 @@ use freightdyn_core::elements::wheel_rail::{
 use freightdyn_core::model::compile::Resolved;
 use freightdyn_core::model::{ConstraintFunctions, Model};
 use freightdyn_core::CoreError;
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
