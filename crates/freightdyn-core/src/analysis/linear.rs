@@ -42,8 +42,6 @@
 use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams};
 use crate::error::{CoreError, Result};
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
-use crate::model::ConstraintFunctions;
-use freightdyn_contact::geometry::quasilinear;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -215,27 +213,6 @@ fn check_operating(name: &str, amplitude: f64, frequency: f64) -> Result<()> {
     Ok(())
 }
 
-/// Geometry numbers of a wheel/rail element from its constraint functions at the operating
-/// amplitude (or RMS) `amplitude` [m].
-fn geometry_gains(
-    p: &WheelRailParams,
-    g: &ConstraintFunctions,
-    excitation: Excitation,
-    amplitude: f64,
-) -> Result<WheelRailParams> {
-    let df = |f: &[f64]| match excitation {
-        Excitation::Sinusoidal => quasilinear::sinusoidal_df(&g.y, f, amplitude),
-        Excitation::Gaussian => quasilinear::gaussian_df(&g.y, f, amplitude),
-    };
-    Ok(WheelRailParams {
-        conicity: 0.5 * df(&g.delta_r)?,
-        contact_angle_slope: df(&g.contact_angle_difference)?,
-        roll_slope: df(&g.roll)?,
-        gravitational_stiffness: -df(&g.lateral_force)?,
-        ..*p
-    })
-}
-
 /// A model linearised at its operating points: M, K, and C(V) = C₀ + C₁/V, with M⁻¹K, M⁻¹C₀ and
 /// M⁻¹C₁ factored once, so that matrices at many speeds cost one scaled sum each.
 #[derive(Debug, Clone, PartialEq)]
@@ -352,20 +329,16 @@ impl CompiledModel {
                     lateral,
                     yaw,
                     torsion,
-                    params,
-                    geometry,
+                    element,
                 } => {
-                    let p = match geometry {
-                        Some(g) => {
-                            check_operating(name, amp, freq)?;
-                            geometry_gains(params, g, lin.excitation, amp).map_err(|e| {
-                                CoreError::InvalidModel(format!(
-                                    "linearisation of {name}: geometry at amplitude {amp} m: {e}"
-                                ))
-                            })?
-                        }
-                        None => *params,
-                    };
+                    if !element.is_linear() {
+                        check_operating(name, amp, freq)?;
+                    }
+                    let p = element.gains(lin.excitation, amp).map_err(|e| {
+                        CoreError::InvalidModel(format!(
+                            "linearisation of {name}: geometry at amplitude {amp} m: {e}"
+                        ))
+                    })?;
                     let set =
                         |own: f64, quantity: &str| lin.override_of(name, quantity).unwrap_or(own);
                     let p = WheelRailParams {
@@ -437,7 +410,7 @@ impl CompiledModel {
 mod tests {
     use super::*;
 
-    use crate::model::{CreepCoefficients, Model};
+    use crate::model::{ConstraintFunctions, CreepCoefficients, Model};
 
     fn params() -> WheelRailParams {
         WheelRailParams {
@@ -522,6 +495,7 @@ mod tests {
             contact_angle_slope: num(p.contact_angle_slope),
             roll_slope: num(p.roll_slope),
             geometry: geometry.map(Box::new),
+            contact: None,
         });
         m
     }
@@ -537,6 +511,8 @@ mod tests {
             contact_angle_difference: y.iter().map(|v| p.contact_angle_slope * v).collect(),
             roll: y.iter().map(|v| p.roll_slope * v).collect(),
             lateral_force: y.iter().map(|v| -p.gravitational_stiffness * v).collect(),
+            right: None,
+            left: None,
             y,
         };
         let direct = wheelset_model(None, &p).compile().unwrap();
@@ -575,6 +551,8 @@ mod tests {
             roll: y.iter().map(|v| p.roll_slope * v).collect(),
             lateral_force: y.iter().map(|v| -p.gravitational_stiffness * v).collect(),
             y,
+            right: None,
+            left: None,
         };
         let tabulated = wheelset_model(Some(g), &p).compile().unwrap();
         let imposed = WheelRailParams { conicity: 0.2, ..p };
@@ -611,6 +589,8 @@ mod tests {
             contact_angle_difference: vec![0.0; 3],
             roll: vec![0.0; 3],
             lateral_force: vec![0.0; 3],
+            right: None,
+            left: None,
             y,
         };
         let mut m = wheelset_model(Some(g.clone()), &p);

@@ -18,12 +18,14 @@
 //! **Jenkins elements** need no event: their slider positions are committed after each step.
 //! A friction element whose break-out follows a normal load reads it from the current q.
 //!
-//! The wheel/rail element enters with its linear gains at the running speed (numeric geometry);
-//! a wheel/rail element with tabulated geometry needs the nonlinear element's force law and is
-//! refused here.
+//! Each wheel/rail element gives its generalised forces from its nonlinear force law
+//! ([`crate::elements::wheel_rail::WheelRailLaw::forces`]: per-wheel contact from its geometry,
+//! creep by its law). A force law that fails (a displacement beyond the geometry table, a
+//! non-finite state) makes the derivatives NaN and is kept: [`ModelSystem::take_error`] returns
+//! it, so a run can stop cleanly with its results up to there.
 
 use crate::elements::scalar::{ElementState, ScalarLaw};
-use crate::elements::wheel_rail::wheel_rail_gains;
+use crate::elements::wheel_rail::{TrackInputs, WheelRailLaw, WheelsetForces, WheelsetState};
 use crate::error::{CoreError, Result};
 use crate::integrate::SwitchedSystem;
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
@@ -72,10 +74,9 @@ impl Drive {
     }
 }
 
-struct WheelRailTerms {
-    rows: Vec<Sparse>,
-    k: [[f64; 3]; 3],
-    c: [[f64; 3]; 3],
+struct WheelRailTerms<'a> {
+    rows: [Option<&'a Sparse>; 3],
+    law: &'a WheelRailLaw,
 }
 
 #[derive(Default)]
@@ -90,6 +91,9 @@ struct Scratch {
     b: Vec<f64>,
     /// M⁻¹·J_sᵀ of each stuck slider, slider-major (n each).
     minv_j: Vec<f64>,
+    forces: WheelsetForces,
+    /// The first failure of a force law in this run.
+    error: Option<CoreError>,
 }
 
 /// A compiled model running at constant forward speed, as a [`SwitchedSystem`].
@@ -104,7 +108,8 @@ pub struct ModelSystem<'a> {
     sliders: Vec<usize>,
     /// Slip direction of each rigid slider: 0 stuck, ±1 slipping.
     direction: Vec<f64>,
-    wheel_rail: Vec<WheelRailTerms>,
+    wheel_rail: Vec<WheelRailTerms<'a>>,
+    speed: f64,
     drives: Vec<Drive>,
     scratch: RefCell<Scratch>,
 }
@@ -187,29 +192,18 @@ impl<'a> ModelSystem<'a> {
         }
         let mut scalar = Vec::new();
         let mut wheel_rail = Vec::new();
-        for (name, e) in model.element_names.iter().zip(&model.elements) {
+        for e in &model.elements {
             match e {
                 Resolved::Scalar { coordinate, law } => scalar.push((coordinate, law)),
                 Resolved::WheelRail {
                     lateral,
                     yaw,
                     torsion,
-                    params,
-                    geometry,
-                } => {
-                    if geometry.is_some() {
-                        return Err(CoreError::InvalidModel(format!(
-                            "element {name}: simulation with tabulated wheel/rail geometry needs \
-                             the nonlinear wheel/rail element"
-                        )));
-                    }
-                    let (k, c) = wheel_rail_gains(params, speed);
-                    let mut rows = vec![lateral.clone(), yaw.clone()];
-                    if let Some(t) = torsion {
-                        rows.push(t.clone());
-                    }
-                    wheel_rail.push(WheelRailTerms { rows, k, c });
-                }
+                    element,
+                } => wheel_rail.push(WheelRailTerms {
+                    rows: [Some(lateral), Some(yaw), torsion.as_ref()],
+                    law: element,
+                }),
             }
         }
         let state = scalar.iter().map(|(_, l)| l.initial_state()).collect();
@@ -229,6 +223,8 @@ impl<'a> ModelSystem<'a> {
             a: vec![0.0; k * k],
             b: vec![0.0; k],
             minv_j: vec![0.0; k * n],
+            forces: WheelsetForces::default(),
+            error: None,
         };
         Ok(ModelSystem {
             model,
@@ -239,6 +235,7 @@ impl<'a> ModelSystem<'a> {
             sliders,
             direction,
             wheel_rail,
+            speed,
             drives,
             scratch: RefCell::new(scratch),
         })
@@ -247,6 +244,12 @@ impl<'a> ModelSystem<'a> {
     /// The compiled model.
     pub fn model(&self) -> &CompiledModel {
         self.model
+    }
+
+    /// The first error a force law raised since the last call (the derivatives were NaN from
+    /// then on), taken out.
+    pub fn take_error(&self) -> Option<CoreError> {
+        self.scratch.borrow_mut().error.take()
     }
 
     /// Number of rigid sliders.
@@ -286,20 +289,28 @@ impl<'a> ModelSystem<'a> {
             }
         }
         for w in &self.wheel_rail {
-            let m = w.rows.len();
-            let mut x = [0.0; 3];
-            let mut xd = [0.0; 3];
-            for a in 0..m {
-                x[a] = dot(&w.rows[a], q);
-                xd[a] = dot(&w.rows[a], v);
-            }
-            for a in 0..m {
-                let mut f = 0.0;
-                for b in 0..m {
-                    f += w.k[a][b] * x[b] + w.c[a][b] * xd[b];
+            let mut x = [0.0; 6];
+            for (a, row) in w.rows.iter().enumerate() {
+                if let Some(row) = row {
+                    x[a] = dot(row, q);
+                    x[3 + a] = dot(row, v);
                 }
-                for &(i, c) in w.rows[a].iter() {
-                    s.q_force[i] -= c * f;
+            }
+            let state = WheelsetState::from_array(x);
+            let failed = w
+                .law
+                .forces(&state, self.speed, &TrackInputs::default(), &mut s.forces)
+                .err();
+            if let Some(e) = failed {
+                s.error.get_or_insert(e);
+                s.q_force.iter_mut().for_each(|f| *f = f64::NAN);
+                continue;
+            }
+            for (a, row) in w.rows.iter().enumerate() {
+                if let Some(row) = row {
+                    for &(i, c) in row.iter() {
+                        s.q_force[i] += c * s.forces.generalised[a];
+                    }
                 }
             }
         }
