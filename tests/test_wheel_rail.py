@@ -36,7 +36,12 @@ def wheelset(**kw: object) -> Model:
     return m
 
 
-NUMBERS = {"conicity": 0.07, "gravitational_stiffness": 2.0e5, "contact_angle_slope": 9.0, "roll_slope": -0.09}
+NUMBERS = {
+    "conicity": 0.07,
+    "gravitational_stiffness": 2.0e5,
+    "contact_angle_slope": 9.0,
+    "roll_slope": -0.09,
+}
 
 
 @pytest.mark.parametrize("contact", [None, {"creep_law": {"law": "shen_hedrick_elkins"}}])
@@ -45,7 +50,9 @@ def test_jacobian_is_the_linear_matrices(contact: dict[str, object] | None) -> N
         contact = {**contact, "friction_coefficient": 0.3, "axle_load": 1.4e5}
     m = wheelset(**NUMBERS, contact=contact)
     _, c, k = m.matrices(V, Linearization())
-    h = np.array([1e-7, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6])
+    # A saturating law is C¹ but not C² at zero creepage, so its central difference errs at O(h),
+    # not O(h²): it takes steps 100 times smaller for the same accuracy (as in the Rust test).
+    h = np.array([1e-7, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6]) * (1.0 if contact is None else 0.01)
     states = np.zeros((12, 6))
     for j in range(6):
         states[2 * j, j] = h[j]
