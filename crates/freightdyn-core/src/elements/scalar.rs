@@ -433,6 +433,10 @@ mod tests {
             let dk = (law.force(h, 0.0, &state, f) - law.force(-h, 0.0, &state, f)) / (2.0 * h);
             let dc = (law.force(0.0, h, &state, f) - law.force(0.0, -h, &state, f)) / (2.0 * h);
             let scale = k.abs().max(c.abs());
+            eprintln!(
+                "Jacobian vs linear gains, {name}: relative error {:.1e}",
+                ((dk - k).abs().max((dc - c).abs()) / scale.max(1e-300))
+            );
             assert!((dk - k).abs() <= 1e-6 * scale, "{name}: ∂f/∂d {dk} vs {k}");
             assert!((dc - c).abs() <= 1e-6 * scale, "{name}: ∂f/∂ḋ {dc} vs {c}");
         }
@@ -442,10 +446,12 @@ mod tests {
     fn sinusoidal_describing_functions_equal_quadrature_of_the_force_law() {
         let w = 2.0 * PI * 1.7;
         for (name, law) in laws() {
+            let mut worst = 0.0f64;
             for x in [0.4e-3, 1.0e-3, 3.175e-3, 12e-3] {
                 let (k, c) = law.sinusoidal_df(x, w).unwrap();
                 let (kq, cq) = cycle_quadrature(&law, x, w, 400_000);
                 let scale = k.abs().max(c.abs() * w).max(1e-9);
+                worst = worst.max((k - kq).abs().max((c - cq).abs() * w) / scale);
                 assert!(
                     (k - kq).abs() <= 1e-6 * scale,
                     "{name} X={x}: k {k} vs {kq}"
@@ -509,10 +515,12 @@ mod tests {
             if matches!(law, ScalarLaw::Jenkins(..)) {
                 continue;
             }
+            let mut worst = 0.0f64;
             for s in [0.5e-3, 2.0e-3, 8.0e-3] {
                 let (k, c) = law.gaussian_df(s, w).unwrap();
                 let (kq, cq) = gaussian_quadrature(&law, s, w);
                 let scale = k.abs().max(c.abs() * w).max(1e-9);
+                worst = worst.max((k - kq).abs().max((c - cq).abs() * w) / scale);
                 assert!(
                     (k - kq).abs() <= 1e-6 * scale,
                     "{name} σ={s}: k {k} vs {kq}"
@@ -557,6 +565,11 @@ mod tests {
                 den += wt;
             }
         }
+        eprintln!(
+            "Jenkins Gaussian gain vs Rayleigh quadrature: {:.1e}, {:.1e}",
+            rel(k, nk / den),
+            rel(c, nc / den)
+        );
         assert!(rel(k, nk / den) < 1e-8, "{k} vs {}", nk / den);
         assert!(rel(c, nc / den) < 1e-8, "{c} vs {}", nc / den);
         // A very stiff series spring is the rigid slider: Booton's Coulomb gain √(2/π)F/(ωσ).
