@@ -1,4 +1,4 @@
-"""Creep theories against the independent reference data in ../shared/refdata (skipped when absent).
+"""Creep theories against the independent reference data in tests/data/refdata.
 
 Kalker's table (``kalker_coefficients.csv``, Kalker 1990 Table E.3) and CONTACT's Hertzian creep
 curves (``contact/creep_curves_ab1.csv``: a = b = 6 mm, N = 100 kN, μ = 0.3, G = 82 GPa,
@@ -15,6 +15,9 @@ import pytest
 
 from freightdyn import creep
 
+#: Reference files and profiles in the repository (tests/data/README.md: sources, licences).
+DATA = Path(__file__).resolve().parent / "data"
+
 MUN = 0.3 * 1.0e5
 
 
@@ -23,8 +26,8 @@ def _rows(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(line for line in fh if not line.startswith("#")))
 
 
-def test_kalker_table_exact(shared_dir: Path) -> None:
-    rows = _rows(shared_dir / "refdata" / "kalker_coefficients.csv")
+def test_kalker_table_exact() -> None:
+    rows = _rows(DATA / "refdata" / "kalker_coefficients.csv")
     assert len(rows) == 57
     for r in rows:
         ab = float(r["a_over_b"])
@@ -36,8 +39,8 @@ def test_kalker_table_exact(shared_dir: Path) -> None:
 
 @pytest.mark.parametrize(("method", "bound"), [("fastsim_ell", "elliptic"), ("fastsim_par", "parabolic")])
 @pytest.mark.parametrize("flexibility", ["three", "blended"])
-def test_fastsim_against_contact(shared_dir: Path, method: str, bound: str, flexibility: str) -> None:
-    rows = [r for r in _rows(shared_dir / "refdata/contact/creep_curves_ab1.csv") if r["method"] == method]
+def test_fastsim_against_contact(method: str, bound: str, flexibility: str) -> None:
+    rows = [r for r in _rows(DATA / "refdata" / "contact" / "creep_curves_ab1.csv") if r["method"] == method]
     worst: dict[str, float] = {}
     for r in rows:
         res = creep.fastsim(
@@ -67,11 +70,11 @@ def test_fastsim_against_contact(shared_dir: Path, method: str, bound: str, flex
 
 
 @pytest.mark.parametrize("sweep_index", [("cx", 8), ("cy", 9), ("spin", 8), ("comb", 4)])
-def test_exact_sample_within_one_percent(shared_dir: Path, sweep_index: tuple[str, int]) -> None:
+def test_exact_sample_within_one_percent(sweep_index: tuple[str, int]) -> None:
     sweep, index = sweep_index
     rows = [
         r
-        for r in _rows(shared_dir / "refdata/contact/creep_curves_ab1.csv")
+        for r in _rows(DATA / "refdata" / "contact" / "creep_curves_ab1.csv")
         if r["method"] == "exact" and r["sweep"] == sweep
     ]
     r = rows[index]
@@ -92,8 +95,8 @@ def test_exact_sample_within_one_percent(shared_dir: Path, sweep_index: tuple[st
 
 
 @pytest.mark.slow
-def test_exact_all_sweeps_within_one_percent(shared_dir: Path) -> None:
-    rows = [r for r in _rows(shared_dir / "refdata/contact/creep_curves_ab1.csv") if r["method"] == "exact"]
+def test_exact_all_sweeps_within_one_percent() -> None:
+    rows = [r for r in _rows(DATA / "refdata" / "contact" / "creep_curves_ab1.csv") if r["method"] == "exact"]
     for r in rows:
         res = creep.exact(
             a=6e-3,

@@ -1,5 +1,5 @@
 """Contact geometry through the Python API and the CLI: symmetry, closed forms, the Manchester
-benchmark (when ../shared is present), quasi-linear functions, station statistics, plots."""
+benchmark (tests/data), quasi-linear functions, station statistics, plots."""
 
 from __future__ import annotations
 
@@ -26,6 +26,9 @@ from freightdyn.geometry import (
     station_statistics,
 )
 from freightdyn.profiles import Profile, builtin_profile, read_profile
+
+#: Reference files and profiles in the repository (tests/data/README.md: sources, licences).
+DATA = Path(__file__).resolve().parent / "data"
 
 S1002 = builtin_profile("S1002")
 UIC60 = builtin_profile("UIC60")
@@ -122,13 +125,13 @@ def test_station_statistics() -> None:
     assert res2.conicity[0] != pytest.approx(res.conicity[0], rel=1e-3)
 
 
-def test_mbench_flange_jump_and_radii(shared_dir: Path) -> None:
-    w = read_profile(shared_dir / "profiles" / "MBench_S1002_v3.prw").with_options(flange_back=-0.070)
-    r = read_profile(shared_dir / "profiles" / "MBench_UIC60_v3.prr")
+def test_mbench_flange_jump_and_radii() -> None:
+    w = read_profile(DATA / "profiles" / "MBench_S1002_v3.prw").with_options(flange_back=-0.070)
+    r = read_profile(DATA / "profiles" / "MBench_UIC60_v3.prr")
     t = constraint_table(wheel=w, rail=r, track=Track(cant=0.0), y_min=-0.010, y_max=0.010, y_step=0.0005)
     rows = [
         row
-        for row in _csv_rows(shared_dir / "refdata" / "contact" / "mbench_yaw0.csv")
+        for row in _csv_rows(DATA / "refdata" / "contact" / "mbench_yaw0.csv")
         if row["side"] == "left"
     ]
     ref_flange = np.array([float(row["contact_angle_deltcp_tr_rad"]) > 0.2 for row in rows])
@@ -276,12 +279,12 @@ def test_smoothing_options_agree(table: GeometryTable) -> None:
     np.testing.assert_allclose(q["r_right"][m], table["r_right"][m], atol=1e-5)
 
 
-def test_mbench_elastic_reference_point(shared_dir: Path) -> None:
+def test_mbench_elastic_reference_point() -> None:
     """The elastic reference point for 10 kN per wheel against CONTACT on all 41 rows: positions
     within 0.25 mm and rolling radii within 0.02 mm on the tread (the issue's acceptance)."""
-    w = read_profile(shared_dir / "profiles" / "MBench_S1002_v3.prw").with_options(flange_back=-0.070)
-    r = read_profile(shared_dir / "profiles" / "MBench_UIC60_v3.prr")
-    rows = _csv_rows(shared_dir / "refdata" / "contact" / "mbench_yaw0.csv")
+    w = read_profile(DATA / "profiles" / "MBench_S1002_v3.prw").with_options(flange_back=-0.070)
+    r = read_profile(DATA / "profiles" / "MBench_UIC60_v3.prr")
+    rows = _csv_rows(DATA / "refdata" / "contact" / "mbench_yaw0.csv")
     ys = sorted({float(row["y_ws_mm"]) * 1e-3 for row in rows})
     g = 82e9  # CONTACT's shear modulus [Pa], nu = 0.28
     t = constraint_table(
@@ -346,8 +349,8 @@ def test_classical_kinematics_cone_on_crowned_rail() -> None:
     assert la == pytest.approx(lb / (1.0 - lb * b["r_right"][2] / half), rel=5e-4)
 
 
-def _measured(shared_dir: Path) -> tuple[dict[str, Profile], Profile, Track]:
-    p = shared_dir / "profiles"
+def _measured() -> tuple[dict[str, Profile], Profile, Track]:
+    p = DATA / "profiles"
     rails = {
         "site_b_hr": read_profile(p / "site_b_hr.prr", canted=True),
         "avg_HR": read_profile(p / "avg_HR.BAN", mirror_y=True, canted=True),
@@ -367,11 +370,11 @@ def _measured(shared_dir: Path) -> tuple[dict[str, Profile], Profile, Track]:
     return rails, wheel, track
 
 
-def test_station_statistics_on_measured_rails(shared_dir: Path) -> None:
+def test_station_statistics_on_measured_rails() -> None:
     """16 stations: every left/right combination of the three measured North-American rails and
     the upright UIC60, with the measured average wheel on both sides, smoothed as CONTACT's
     testbank smooths these measured profiles (λ = 10 mm³ = 1e-8 m³)."""
-    rails, wheel, track = _measured(shared_dir)
+    rails, wheel, track = _measured()
     names = list(rails)
     pairs = [(a, b) for a in names for b in names]
     res = station_statistics(
@@ -412,13 +415,13 @@ def test_cli_geometry_options(tmp_path: Path) -> None:
     assert float(rows[4]["wheel_contact_x_right"]) > 0.0 > float(rows[4]["wheel_contact_x_left"])
 
 
-def test_station_statistics_with_a_measured_wheel_pair(shared_dir: Path) -> None:
+def test_station_statistics_with_a_measured_wheel_pair() -> None:
     """The same 16 stations with two different measured wheels (Car7216 left, Car7358 right;
     CONTACT's testbank settings for them: flange backs 1347.4 mm, flange back at 0, r0 = 431.8 mm).
     Mirroring the whole set (wheels and rails exchanged) must give the same conicity and stiffness
     and opposite rolling-line offsets."""
-    rails, _, _ = _measured(shared_dir)
-    p = shared_dir / "profiles"
+    rails, _, _ = _measured()
+    p = DATA / "profiles"
     w1 = read_profile(p / "Car7216_0001r.whl").with_options(flange_back=0.0)
     w2 = read_profile(p / "Car7358_0001r.whl").with_options(flange_back=0.0)
     track = Track(

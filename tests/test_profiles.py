@@ -13,6 +13,9 @@ from hypothesis import strategies as st
 from freightdyn.errors import InvalidInputError, InvalidProfileError
 from freightdyn.profiles import builtin_names, builtin_profile, load_profile, parse_profile, read_profile
 
+#: Reference files and profiles in the repository (tests/data/README.md: sources, licences).
+DATA = Path(__file__).resolve().parent / "data"
+
 HUMP = "\n".join(f"{y} {0.01 * y * y}" for y in range(-20, 21))
 
 
@@ -32,8 +35,8 @@ def test_builtins_load_and_have_their_defining_features() -> None:
     assert u.kind == "rail" and not u.canted
 
 
-def test_shared_profiles_read(shared_dir: Path) -> None:
-    for f in sorted((shared_dir / "profiles").iterdir()):
+def test_every_test_profile_reads() -> None:
+    for f in sorted((DATA / "profiles").iterdir()):
         if f.suffix == ".md":
             continue
         p = read_profile(f)
@@ -46,9 +49,9 @@ def test_shared_profiles_read(shared_dir: Path) -> None:
         else:
             # top of rail is the shallowest point and the ends lie below it
             assert p.z[0] > p.z.min() and p.z[-1] > p.z.min(), f
-    mb = read_profile(shared_dir / "profiles" / "MBench_UIC60_v3.prr")
+    mb = read_profile(DATA / "profiles" / "MBench_UIC60_v3.prr")
     assert mb.canted
-    w = read_profile(shared_dir / "profiles" / "MBench_S1002_v3.prw")
+    w = read_profile(DATA / "profiles" / "MBench_S1002_v3.prw")
     # mirror.y = 1 and inversion = 1 applied: flange at negative y, points by ascending y
     assert w.y[0] < w.y[-1] and w.y[int(np.argmax(w.z))] < 0
 

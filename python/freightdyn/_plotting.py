@@ -11,7 +11,21 @@ from types import ModuleType
 
 from freightdyn.errors import FreightDynError
 
-__all__ = ["pyplot"]
+__all__ = ["pyplot", "require_matplotlib"]
+
+#: The message when matplotlib is missing.
+MISSING = "plotting needs matplotlib: pip install 'freightdyn[plot]'"
+
+
+def require_matplotlib() -> None:
+    """Raise :class:`FreightDynError` naming the extra to install unless matplotlib can be imported.
+
+    Cheap (no import): commands call it before computing so that ``--plot`` fails up front.
+    """
+    import importlib.util
+
+    if importlib.util.find_spec("matplotlib") is None:
+        raise FreightDynError(MISSING)
 
 
 def pyplot() -> ModuleType:
@@ -19,7 +33,7 @@ def pyplot() -> ModuleType:
     try:
         import matplotlib
     except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise FreightDynError("plotting needs matplotlib: pip install 'freightdyn[plot]'") from exc
+        raise FreightDynError(MISSING) from exc
     if not os.environ.get("DISPLAY") and not os.environ.get("MPLBACKEND"):
         matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -39,6 +39,7 @@ __all__ = [
     "builtin_names",
     "builtin_profile",
     "load_profile",
+    "orientation_warnings",
     "parse_profile",
     "read_profile",
 ]
@@ -214,19 +215,80 @@ def builtin_names() -> list[tuple[str, str]]:
     return _core.profile_builtin_names()
 
 
-def load_profile(spec: str | PathLike[str], *, kind: Kind, canted: bool = False) -> Profile:
+def load_profile(
+    spec: str | PathLike[str],
+    *,
+    kind: Kind,
+    canted: bool = False,
+    length_unit: float = 1e-3,
+    mirror_y: bool = False,
+    mirror_z: Literal["auto", "yes", "no"] = "auto",
+) -> Profile:
     """Return the built-in profile ``spec`` names (unless it is an existing file), else read the file.
 
-    Raises :class:`freightdyn.errors.InvalidProfileError` if it is of the wrong kind.
+    ``length_unit`` [m per file unit], ``mirror_y`` and ``mirror_z`` are the options of
+    :func:`read_profile` and apply to files only. Raises :class:`freightdyn.errors.InvalidProfileError`
+    if it is of the wrong kind, :class:`freightdyn.errors.InvalidInputError` for reader options
+    given with a built-in profile.
     """
-    from freightdyn.errors import InvalidProfileError
+    from freightdyn.errors import InvalidInputError, InvalidProfileError
 
     path = Path(spec)
     names = {n.upper() for n, _ in builtin_names()} | {"60E1"}
     if not path.exists() and str(spec).upper() in names:
+        if mirror_y or mirror_z != "auto" or length_unit != 1e-3:
+            raise InvalidInputError(
+                f"'{spec}' is a built-in profile, already in the canonical frame: mirror and scale "
+                "options apply to profile files only"
+            )
         p = builtin_profile(str(spec))
     else:
-        p = read_profile(path, kind=kind, canted=canted)
+        p = read_profile(
+            path, kind=kind, canted=canted, length_unit=length_unit, mirror_y=mirror_y, mirror_z=mirror_z
+        )
     if p.kind != kind:
         raise InvalidProfileError(f"'{spec}' is a {p.kind} profile, a {kind} profile is needed")
     return p.with_options(canted=True) if canted else p
+
+
+#: A rail end this much deeper below the top of rail than the other end marks the measured gauge
+#: face [m] (a MiniProf rail is measured down the gauge face, the field side only a little way).
+GAUGE_FACE_DEPTH_MARGIN = 5e-3
+
+
+def orientation_warnings(profile: Profile) -> list[str]:
+    """Reasons to think ``profile`` is mirrored in y, as sentences (empty when it looks right).
+
+    In the canonical right-side frame a rail's gauge face and a wheel's flange are at the smallest
+    y (the track-centre side). A measured rail (e.g. MiniProf) reaches further down its gauge face
+    than its field side: when its last point (field side) lies more than
+    :data:`GAUGE_FACE_DEPTH_MARGIN` deeper below the top of rail than its first point, the gauge
+    face is on the field side and the file needs ``mirror_y``. A wheel whose flange (largest z)
+    lies in the field-side half is reported too (the readers mirror such wheels themselves, so
+    this concerns profiles built by hand). Full, symmetric rail heads and flangeless wheels give
+    no warning; the test is a heuristic, not a proof.
+    """
+    y, z = profile.y, profile.z
+    if y.size < 3:
+        return []
+    out = []
+    if profile.kind == "rail":
+        top = float(z.min())
+        first, last = float(z[0]) - top, float(z[-1]) - top
+        if last > first + GAUGE_FACE_DEPTH_MARGIN:
+            out.append(
+                f"rail profile {profile.name!r} looks mirrored: it reaches {last * 1e3:.1f} mm below "
+                f"the top of rail at its field-side end (y = {y[-1] * 1e3:.1f} mm) but only "
+                f"{first * 1e3:.1f} mm at its track-centre end (y = {y[0] * 1e3:.1f} mm), so its "
+                "gauge face seems to be on the field side; mirror y"
+            )
+    else:
+        k = int(np.argmax(z))
+        mid = 0.5 * float(y.min() + y.max())
+        flange = float(z[k]) - float(np.median(z))
+        if flange > 10e-3 and float(y[k]) > mid:
+            out.append(
+                f"wheel profile {profile.name!r} looks mirrored: its flange (largest z, at y = "
+                f"{y[k] * 1e3:.1f} mm) is on the field side; mirror y"
+            )
+    return out

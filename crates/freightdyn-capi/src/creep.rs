@@ -23,27 +23,27 @@ use std::ffi::c_int;
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct FdCreepPatch {
-    /// Semi-axis along the rolling direction a [m].
+    /// Semi-axis along the rolling direction a \[m\].
     pub a: f64,
-    /// Lateral semi-axis b [m].
+    /// Lateral semi-axis b \[m\].
     pub b: f64,
-    /// Normal force N [N], > 0.
+    /// Normal force N \[N\], > 0.
     pub normal_force: f64,
-    /// Coefficient of friction μ [-], >= 0.
+    /// Coefficient of friction μ \[-\], >= 0.
     pub friction: f64,
-    /// Shear modulus of the wheel G1 [Pa] (steel: 82e9).
+    /// Shear modulus of the wheel G1 \[Pa\] (steel: 82e9).
     pub shear_modulus_1: f64,
-    /// Poisson's ratio of the wheel [-] (steel: 0.28).
+    /// Poisson's ratio of the wheel \[-\] (steel: 0.28).
     pub poisson_ratio_1: f64,
-    /// Shear modulus of the rail G2 [Pa].
+    /// Shear modulus of the rail G2 \[Pa\].
     pub shear_modulus_2: f64,
-    /// Poisson's ratio of the rail [-].
+    /// Poisson's ratio of the rail \[-\].
     pub poisson_ratio_2: f64,
-    /// Longitudinal creepage ξ [-].
+    /// Longitudinal creepage ξ \[-\].
     pub longitudinal: f64,
-    /// Lateral creepage η [-].
+    /// Lateral creepage η \[-\].
     pub lateral: f64,
-    /// Spin creepage φ [1/m].
+    /// Spin creepage φ \[1/m\].
     pub spin: f64,
 }
 
@@ -51,13 +51,13 @@ pub struct FdCreepPatch {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default)]
 pub struct FdCreepForces {
-    /// Longitudinal force Fx [N].
+    /// Longitudinal force Fx \[N\].
     pub fx: f64,
-    /// Lateral force Fy [N].
+    /// Lateral force Fy \[N\].
     pub fy: f64,
-    /// Spin moment Mz [N*m].
+    /// Spin moment Mz \[N*m\].
     pub mz: f64,
-    /// Area in slip [m^2] (0 where the method has no slip area: table).
+    /// Area in slip \[m^2\] (0 where the method has no slip area: table).
     pub slip_area: f64,
 }
 
@@ -65,21 +65,21 @@ pub struct FdCreepForces {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default)]
 pub struct FdCreepCoefficients {
-    /// C11 [-].
+    /// C11 \[-\].
     pub c11: f64,
-    /// C22 [-].
+    /// C22 \[-\].
     pub c22: f64,
-    /// C23 = -C32 [-].
+    /// C23 = -C32 \[-\].
     pub c23: f64,
-    /// C33 [-].
+    /// C33 \[-\].
     pub c33: f64,
-    /// f11 = s G a b C11 [N].
+    /// f11 = s G a b C11 \[N\].
     pub f11: f64,
-    /// f22 = s G a b C22 [N].
+    /// f22 = s G a b C22 \[N\].
     pub f22: f64,
-    /// f23 = s G (ab)^(3/2) C23 [N*m].
+    /// f23 = s G (ab)^(3/2) C23 \[N*m\].
     pub f23: f64,
-    /// f33 = s G (ab)^2 C33 [N*m^2].
+    /// f33 = s G (ab)^2 C33 \[N*m^2\].
     pub f33: f64,
 }
 
@@ -96,9 +96,9 @@ pub struct FdFastsimOptions {
     /// 0: three flexibilities L1, L2, L3 (Kalker), 1: one weighted flexibility, 2: three
     /// blended into one at larger creepage (Vollebregt 2022, as CONTACT).
     pub flexibility: c_int,
-    /// 0 for Kalker's strips; >= 1 for a rectangular grid over [-w a, w a] x [-w b, w b].
+    /// 0 for Kalker's strips; >= 1 for a rectangular grid over \[-w a, w a\] x \[-w b, w b\].
     pub window: f64,
-    /// Scale factor on the creep coefficients [-] (1 for Kalker's values).
+    /// Scale factor on the creep coefficients \[-\] (1 for Kalker's values).
     pub scale: f64,
 }
 
@@ -124,13 +124,13 @@ pub struct FdExactOptions {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default)]
 pub struct FdExactInfo {
-    /// Contact area [m^2].
+    /// Contact area \[m^2\].
     pub contact_area: f64,
-    /// Adhesion area [m^2].
+    /// Adhesion area \[m^2\].
     pub adhesion_area: f64,
-    /// Approach of the bodies [m].
+    /// Approach of the bodies \[m\].
     pub approach: f64,
-    /// Last relative traction change [-].
+    /// Last relative traction change \[-\].
     pub residual: f64,
     /// Gauss-Seidel sweeps used.
     pub tangential_iterations: u32,
@@ -197,7 +197,7 @@ pub unsafe extern "C" fn fd_creep_coefficients(
     })
 }
 
-/// Kalker's dimensionless C11, C22, C23, C33 for a/b [-] and ν [-] (written to `out[0..4]`).
+/// Kalker's dimensionless C11, C22, C23, C33 for a/b \[-\] and ν \[-\] (written to `out[0..4]`).
 ///
 /// # Safety
 /// `out` must point to 4 writable doubles.
@@ -444,7 +444,7 @@ pub unsafe extern "C" fn fd_exact_with_workspace(
 
 /// Build a creep table for Poisson's ratio `poisson_ratio` over the `n_ratios` increasing
 /// ellipse ratios `ratios`, with `points` (odd) points per normalised-creepage axis over
-/// ±range[0..3], each entry solved with FASTSIM (`exact` = 0) or the exact theory on a
+/// ±range\[0..3\], each entry solved with FASTSIM (`exact` = 0) or the exact theory on a
 /// `grid` x `grid` grid. On FD_OK `*out` owns the table: free it with [`fd_creep_table_free`].
 ///
 /// # Safety

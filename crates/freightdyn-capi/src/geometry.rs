@@ -15,32 +15,32 @@ use std::ffi::c_int;
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct FdProfilePoints {
-    /// Lateral coordinates [m] (`n` values).
+    /// Lateral coordinates \[m\] (`n` values).
     pub y: *const f64,
-    /// Vertical coordinates [m] (`n` values).
+    /// Vertical coordinates \[m\] (`n` values).
     pub z: *const f64,
     /// Number of points.
     pub n: usize,
-    /// Wheels: lateral position of the flange back in profile coordinates [m]; NaN = the profile's
+    /// Wheels: lateral position of the flange back in profile coordinates \[m\]; NaN = the profile's
     /// innermost point. Ignored for rails.
     pub flange_back: f64,
     /// Rails: non-zero when the cant is already in the profile. Ignored for wheels.
     pub canted: c_int,
 }
 
-/// Track and wheelset dimensions [m, rad] (see `freightdyn_contact::geometry::Track`).
+/// Track and wheelset dimensions \[m, rad\] (see `freightdyn_contact::geometry::Track`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct FdTrack {
-    /// Gauge between the gauge points [m].
+    /// Gauge between the gauge points \[m\].
     pub gauge: f64,
-    /// Depth of the gauge points below the top of rail [m].
+    /// Depth of the gauge points below the top of rail \[m\].
     pub gauge_height: f64,
-    /// Rail inclination towards the track centre [rad].
+    /// Rail inclination towards the track centre \[rad\].
     pub cant: f64,
-    /// Flange-back distance [m].
+    /// Flange-back distance \[m\].
     pub flange_back_distance: f64,
-    /// Nominal wheel radius [m].
+    /// Nominal wheel radius \[m\].
     pub nominal_radius: f64,
 }
 
@@ -48,39 +48,39 @@ pub struct FdTrack {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default)]
 pub struct FdGeometryPoint {
-    /// Lateral displacement [m].
+    /// Lateral displacement \[m\].
     pub y: f64,
-    /// Roll [rad].
+    /// Roll \[rad\].
     pub roll: f64,
-    /// Rise of the axle over its centred position [m].
+    /// Rise of the axle over its centred position \[m\].
     pub rise: f64,
-    /// Left rolling radius [m].
+    /// Left rolling radius \[m\].
     pub r_left: f64,
-    /// Right rolling radius [m].
+    /// Right rolling radius \[m\].
     pub r_right: f64,
-    /// Left contact angle [rad].
+    /// Left contact angle \[rad\].
     pub delta_left: f64,
-    /// Right contact angle [rad].
+    /// Right contact angle \[rad\].
     pub delta_right: f64,
-    /// Contact position on the left wheel profile [m].
+    /// Contact position on the left wheel profile \[m\].
     pub wheel_contact_y_left: f64,
-    /// Contact position on the right wheel profile [m].
+    /// Contact position on the right wheel profile \[m\].
     pub wheel_contact_y_right: f64,
-    /// Contact position on the left rail profile [m].
+    /// Contact position on the left rail profile \[m\].
     pub rail_contact_y_left: f64,
-    /// Contact position on the right rail profile [m].
+    /// Contact position on the right rail profile \[m\].
     pub rail_contact_y_right: f64,
-    /// Left wheel lateral curvature [1/m] (Hertz sign).
+    /// Left wheel lateral curvature \[1/m\] (Hertz sign).
     pub wheel_curvature_left: f64,
-    /// Right wheel lateral curvature [1/m].
+    /// Right wheel lateral curvature \[1/m\].
     pub wheel_curvature_right: f64,
-    /// Left rail lateral curvature [1/m].
+    /// Left rail lateral curvature \[1/m\].
     pub rail_curvature_left: f64,
-    /// Right rail lateral curvature [1/m].
+    /// Right rail lateral curvature \[1/m\].
     pub rail_curvature_right: f64,
-    /// r_R − r_L [m].
+    /// r_R − r_L \[m\].
     pub delta_r: f64,
-    /// Lateral gravitational force per axle load [-].
+    /// Lateral gravitational force per axle load \[-\].
     pub gravitational_force_per_load: f64,
 }
 
@@ -148,7 +148,7 @@ unsafe fn profile(
     Ok(prof)
 }
 
-/// Build the constraint table for displacements `y_min`, `y_min + y_step`, … ≤ `y_max` [m].
+/// Build the constraint table for displacements `y_min`, `y_min + y_step`, … ≤ `y_max` \[m\].
 ///
 /// Returns FD_OK (and `*out` = a new table), FD_ERR_NULL_POINTER, FD_ERR_INVALID_INPUT,
 /// FD_ERR_INVALID_PROFILE (the message names the point), FD_ERR_CONTACT_NOT_FOUND,
@@ -187,7 +187,7 @@ pub unsafe extern "C" fn fd_geometry_table_new(
     }
 }
 
-/// [`fd_geometry_table_new`] for a yawed wheelset and/or the classical kinematics: `yaw` [rad]
+/// [`fd_geometry_table_new`] for a yawed wheelset and/or the classical kinematics: `yaw` \[rad\]
 /// (|yaw| ≤ 0.1, positive turns the front to the right); `classical_kinematics` non-zero uses the
 /// small-angle constraint relations in which the roll moves the wheel points only vertically
 /// (docs/validation/geometry.md). Same return codes.
@@ -247,7 +247,7 @@ pub unsafe extern "C" fn fd_geometry_table_new_options(
     })
 }
 
-/// Constraint functions at displacement `y` [m], linearly interpolated between the table rows
+/// Constraint functions at displacement `y` \[m\], linearly interpolated between the table rows
 /// (a contact jump between two rows is interpolated across). FD_ERR_INVALID_INPUT when `y` is NaN
 /// or outside the table.
 ///

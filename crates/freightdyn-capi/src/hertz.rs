@@ -5,29 +5,29 @@ use freightdyn_contact::{hertz, Curvatures, Elastic, HertzInput};
 use std::ffi::c_int;
 
 /// Inputs of [`fd_hertz`]. Curvatures are principal curvatures of each body at the contact point,
-/// positive when convex, 0 when flat, negative when concave [1/m]; x is the rolling direction.
+/// positive when convex, 0 when flat, negative when concave \[1/m\]; x is the rolling direction.
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct FdHertzInput {
-    /// Body 1 (wheel) curvature in its x–z plane [1/m].
+    /// Body 1 (wheel) curvature in its x–z plane \[1/m\].
     pub curvature_1x: f64,
-    /// Body 1 curvature in its y–z plane [1/m].
+    /// Body 1 curvature in its y–z plane \[1/m\].
     pub curvature_1y: f64,
-    /// Body 2 (rail) curvature in its x–z plane [1/m].
+    /// Body 2 (rail) curvature in its x–z plane \[1/m\].
     pub curvature_2x: f64,
-    /// Body 2 curvature in its y–z plane [1/m].
+    /// Body 2 curvature in its y–z plane \[1/m\].
     pub curvature_2y: f64,
-    /// Angle between the bodies' x principal axes [rad].
+    /// Angle between the bodies' x principal axes \[rad\].
     pub angle: f64,
-    /// Young's modulus of body 1 [Pa].
+    /// Young's modulus of body 1 \[Pa\].
     pub young_modulus_1: f64,
-    /// Poisson's ratio of body 1 [-].
+    /// Poisson's ratio of body 1 \[-\].
     pub poisson_ratio_1: f64,
-    /// Young's modulus of body 2 [Pa].
+    /// Young's modulus of body 2 \[Pa\].
     pub young_modulus_2: f64,
-    /// Poisson's ratio of body 2 [-].
+    /// Poisson's ratio of body 2 \[-\].
     pub poisson_ratio_2: f64,
-    /// Normal load [N], > 0.
+    /// Normal load \[N\], > 0.
     pub normal_force: f64,
 }
 
@@ -35,21 +35,21 @@ pub struct FdHertzInput {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default)]
 pub struct FdHertzResult {
-    /// Semi-axis along the rolling direction (the relative principal axis nearest body 1's x) [m].
+    /// Semi-axis along the rolling direction (the relative principal axis nearest body 1's x) \[m\].
     pub a: f64,
-    /// Semi-axis across it [m].
+    /// Semi-axis across it \[m\].
     pub b: f64,
-    /// Angle from body 1's x axis to the a axis [rad].
+    /// Angle from body 1's x axis to the a axis \[rad\].
     pub axis_angle: f64,
-    /// Maximum pressure [Pa].
+    /// Maximum pressure \[Pa\].
     pub max_pressure: f64,
-    /// Mean pressure [Pa].
+    /// Mean pressure \[Pa\].
     pub mean_pressure: f64,
-    /// Approach of distant points [m].
+    /// Approach of distant points \[m\].
     pub approach: f64,
-    /// a / b [-].
+    /// a / b \[-\].
     pub ellipse_ratio: f64,
-    /// Effective modulus E* [Pa].
+    /// Effective modulus E* \[Pa\].
     pub effective_modulus: f64,
 }
 

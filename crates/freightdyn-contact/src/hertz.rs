@@ -16,7 +16,7 @@
 //! neither the circle (k → 0) nor slender ellipses (k' → 0) lose accuracy. 1/E* = (1 − ν₁²)/E₁ +
 //! (1 − ν₂²)/E₂.
 //!
-//! Units: lengths [m], curvatures [1/m], forces [N], moduli and pressures [Pa], angles [rad].
+//! Units: lengths \[m\], curvatures \[1/m\], forces \[N\], moduli and pressures \[Pa\], angles \[rad\].
 //! Sign convention: a curvature is positive when the surface is convex (centre of curvature inside
 //! the body), negative when concave (a flange throat); a flat direction has curvature 0.
 
@@ -27,9 +27,9 @@ use std::f64::consts::{FRAC_PI_4, PI};
 /// Isotropic linear-elastic constants of one body.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Elastic {
-    /// Young's modulus E [Pa].
+    /// Young's modulus E \[Pa\].
     pub young_modulus: f64,
-    /// Poisson's ratio ν [-].
+    /// Poisson's ratio ν \[-\].
     pub poisson_ratio: f64,
 }
 
@@ -63,36 +63,36 @@ impl Elastic {
         Ok(())
     }
 
-    /// Shear modulus G = E / (2(1 + ν)) [Pa].
+    /// Shear modulus G = E / (2(1 + ν)) \[Pa\].
     pub fn shear_modulus(&self) -> f64 {
         self.young_modulus / (2.0 * (1.0 + self.poisson_ratio))
     }
 
-    /// Plane-strain compliance (1 − ν²)/E [1/Pa].
+    /// Plane-strain compliance (1 − ν²)/E \[1/Pa\].
     fn compliance(&self) -> f64 {
         (1.0 - self.poisson_ratio * self.poisson_ratio) / self.young_modulus
     }
 }
 
-/// Effective (contact) modulus E* [Pa]: 1/E* = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂.
+/// Effective (contact) modulus E* \[Pa\]: 1/E* = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂.
 pub fn effective_modulus(body1: &Elastic, body2: &Elastic) -> Result<f64> {
     body1.validate("young_modulus", "poisson_ratio")?;
     body2.validate("young_modulus_2", "poisson_ratio_2")?;
     Ok(1.0 / (body1.compliance() + body2.compliance()))
 }
 
-/// Principal curvatures of one surface at the contact point [1/m], in that body's own principal
+/// Principal curvatures of one surface at the contact point \[1/m\], in that body's own principal
 /// axes: `x` along the rolling direction, `y` across it. Convex positive.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Curvatures {
-    /// Curvature in the body's x–z principal plane [1/m].
+    /// Curvature in the body's x–z principal plane \[1/m\].
     pub x: f64,
-    /// Curvature in the body's y–z principal plane [1/m].
+    /// Curvature in the body's y–z principal plane \[1/m\].
     pub y: f64,
 }
 
 impl Curvatures {
-    /// From principal radii [m]: ±∞ means flat, negative means concave; zero is rejected.
+    /// From principal radii \[m\]: ±∞ means flat, negative means concave; zero is rejected.
     pub fn from_radii(radius_x: f64, radius_y: f64) -> Result<Self> {
         Ok(Curvatures {
             x: radius_to_curvature("radius_x", radius_x)?,
@@ -115,17 +115,17 @@ fn radius_to_curvature(name: &'static str, r: f64) -> Result<f64> {
 /// Everything the Hertz problem needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HertzInput {
-    /// Principal curvatures of body 1 (the wheel, say) [1/m].
+    /// Principal curvatures of body 1 (the wheel, say) \[1/m\].
     pub body1: Curvatures,
-    /// Principal curvatures of body 2 (the rail) [1/m].
+    /// Principal curvatures of body 2 (the rail) \[1/m\].
     pub body2: Curvatures,
-    /// Angle from body 1's x principal axis to body 2's x principal axis [rad] (0 for wheel on rail).
+    /// Angle from body 1's x principal axis to body 2's x principal axis \[rad\] (0 for wheel on rail).
     pub angle: f64,
     /// Elastic constants of body 1.
     pub material1: Elastic,
     /// Elastic constants of body 2.
     pub material2: Elastic,
-    /// Normal load pressing the bodies together [N], > 0.
+    /// Normal load pressing the bodies together \[N\], > 0.
     pub normal_force: f64,
 }
 
@@ -133,34 +133,34 @@ pub struct HertzInput {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HertzContact {
     /// Semi-axis along the relative principal direction nearest body 1's x axis (the rolling
-    /// direction) [m].
+    /// direction) \[m\].
     pub a: f64,
-    /// Semi-axis across it [m].
+    /// Semi-axis across it \[m\].
     pub b: f64,
-    /// Angle from body 1's x axis to the `a` axis [rad], in [−π/4, π/4].
+    /// Angle from body 1's x axis to the `a` axis \[rad\], in \[−π/4, π/4\].
     pub axis_angle: f64,
-    /// Maximum (central) pressure p₀ [Pa].
+    /// Maximum (central) pressure p₀ \[Pa\].
     pub max_pressure: f64,
-    /// Mean pressure N/(π a b) [Pa].
+    /// Mean pressure N/(π a b) \[Pa\].
     pub mean_pressure: f64,
-    /// Approach of distant points of the two bodies δ [m].
+    /// Approach of distant points of the two bodies δ \[m\].
     pub approach: f64,
-    /// Ellipse ratio a/b [-].
+    /// Ellipse ratio a/b \[-\].
     pub ellipse_ratio: f64,
-    /// Relative curvature term A along the `a` axis, h = A·ξ² + B·η² [1/m].
+    /// Relative curvature term A along the `a` axis, h = A·ξ² + B·η² \[1/m\].
     pub curvature_a: f64,
-    /// Relative curvature term B along the `b` axis [1/m].
+    /// Relative curvature term B along the `b` axis \[1/m\].
     pub curvature_b: f64,
-    /// Effective modulus E* [Pa].
+    /// Effective modulus E* \[Pa\].
     pub effective_modulus: f64,
-    /// Classical Hertz coefficient m: major semi-axis = m·(3N/(4E*(A+B)))^{1/3} [-].
+    /// Classical Hertz coefficient m: major semi-axis = m·(3N/(4E*(A+B)))^{1/3} \[-\].
     pub coefficient_m: f64,
-    /// Classical Hertz coefficient n: minor semi-axis = n·(3N/(4E*(A+B)))^{1/3} [-].
+    /// Classical Hertz coefficient n: minor semi-axis = n·(3N/(4E*(A+B)))^{1/3} \[-\].
     pub coefficient_n: f64,
 }
 
-/// Relative curvature terms (A along the axis nearest body 1's x, B across it) [1/m] and the angle
-/// of that axis from body 1's x axis [rad], for two bodies whose principal axes differ by `angle`.
+/// Relative curvature terms (A along the axis nearest body 1's x, B across it) \[1/m\] and the angle
+/// of that axis from body 1's x axis \[rad\], for two bodies whose principal axes differ by `angle`.
 pub fn relative_curvatures(
     body1: &Curvatures,
     body2: &Curvatures,
@@ -257,8 +257,8 @@ pub fn ellipse_axis_ratio(curvature_ratio: f64) -> Result<f64> {
     })
 }
 
-/// Hertz contact for relative curvature terms A along x and B along y [1/m] (h = A x² + B y²),
-/// effective modulus E* [Pa] and normal load N [N]; the ellipse axes lie along x and y.
+/// Hertz contact for relative curvature terms A along x and B along y \[1/m\] (h = A x² + B y²),
+/// effective modulus E* \[Pa\] and normal load N \[N\]; the ellipse axes lie along x and y.
 pub fn hertz_relative(
     curvature_x: f64,
     curvature_y: f64,

@@ -1,5 +1,5 @@
 //! Wheel/rail contact for freightdyn: profiles, contact geometry, Hertz normal contact and creep
-//! force theories. Pure Rust; SI units throughout ([m], [N], [Pa], [rad], [s]).
+//! force theories. Pure Rust; SI units throughout (\[m\], \[N\], \[Pa\], \[rad\], \[s\]).
 
 pub mod creep;
 pub mod elliptic;

@@ -1,6 +1,6 @@
-//! Creep theories against the independent reference data in `../shared/refdata/` (Kalker's
-//! table as transcribed there, CONTACT's creep curves). Each test skips, saying so, when the
-//! folder is absent (a user's fresh clone).
+//! Creep theories against the independent reference data in `tests/data/refdata/` (Kalker's
+//! table as transcribed there, CONTACT's creep curves; `tests/data/README.md` gives the sources).
+//! Missing data is a failure, not a skip.
 
 use freightdyn_contact::creep::fastsim::{
     fastsim_totals, FastsimInput, Flexibility, Grid, TractionBound,
@@ -9,14 +9,15 @@ use freightdyn_contact::creep::{kalker_coefficients, CreepMaterial, Creepage};
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-fn refdata() -> Option<PathBuf> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/refdata");
-    if p.is_dir() {
-        Some(p)
-    } else {
-        eprintln!("SKIPPED: reference data folder {} is absent", p.display());
-        None
-    }
+/// The repository's reference data folder (`tests/data/refdata`); panics, naming it, when absent.
+fn refdata() -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/refdata");
+    assert!(
+        p.is_dir(),
+        "reference data folder {} is missing",
+        p.display()
+    );
+    p
 }
 
 /// Rows of a CSV file with `#` comment lines, as maps from column name to text.
@@ -49,7 +50,7 @@ fn num(row: &HashMap<String, String>, k: &str) -> f64 {
 
 #[test]
 fn table_path_reproduces_kalker_table_exactly() {
-    let Some(dir) = refdata() else { return };
+    let dir = refdata();
     let rows = read_csv(&dir.join("kalker_coefficients.csv"));
     assert_eq!(rows.len(), 57);
     for r in &rows {
@@ -110,8 +111,8 @@ fn fastsim_differences(
     method: &str,
     bound: TractionBound,
     flexibility: Flexibility,
-) -> Option<HashMap<String, f64>> {
-    let dir = refdata()?;
+) -> HashMap<String, f64> {
+    let dir = refdata();
     let rows = read_csv(&dir.join("contact/creep_curves_ab1.csv"));
     let mut worst: HashMap<String, f64> = HashMap::new();
     for r in rows.iter().filter(|r| r["method"] == method) {
@@ -125,7 +126,7 @@ fn fastsim_differences(
         *w = w.max(dx).max(dy);
     }
     eprintln!("{method} {flexibility:?}: worst |dF|/(mu N) per sweep: {worst:?}");
-    Some(worst)
+    worst
 }
 
 #[test]
@@ -136,9 +137,7 @@ fn fastsim_pure_sweeps_match_contact_within_one_percent_of_mu_n() {
         ("fastsim_ell", TractionBound::Elliptic),
         ("fastsim_par", TractionBound::Parabolic),
     ] {
-        let Some(w) = fastsim_differences(method, bound, Flexibility::Three) else {
-            return;
-        };
+        let w = fastsim_differences(method, bound, Flexibility::Three);
         assert!(w["cx"] < 0.01, "{method} cx {w:?}");
         assert!(w["cy"] < 0.01, "{method} cy {w:?}");
     }
@@ -153,13 +152,11 @@ fn blended_fastsim_against_contact() {
         ("fastsim_ell", TractionBound::Elliptic),
         ("fastsim_par", TractionBound::Parabolic),
     ] {
-        let Some(w) = fastsim_differences(method, bound, Flexibility::Blended) else {
-            return;
-        };
+        let w = fastsim_differences(method, bound, Flexibility::Blended);
         for (sweep, v) in &w {
             assert!(*v < 0.01, "{method} {sweep}: {v} ({w:?})");
         }
-        let three = fastsim_differences(method, bound, Flexibility::Three).unwrap();
+        let three = fastsim_differences(method, bound, Flexibility::Three);
         assert!(
             w["comb"] < 0.5 * three["comb"],
             "{method}: blending must close most of the gap"
@@ -170,7 +167,7 @@ fn blended_fastsim_against_contact() {
 #[test]
 #[ignore = "diagnostic listing, run by hand"]
 fn list_fastsim_differences() {
-    let Some(dir) = refdata() else { return };
+    let dir = refdata();
     let rows = read_csv(&dir.join("contact/creep_curves_ab1.csv"));
     for r in rows.iter().filter(|r| r["method"] == "fastsim_ell") {
         let t = fastsim_totals(&reference_input(r, TractionBound::Elliptic, 80)).unwrap();
@@ -196,7 +193,7 @@ fn list_fastsim_differences() {
 #[ignore = "study: the exact solver on CONTACT's 80 x 80 grid; run with --release --ignored"]
 fn exact_against_contact_80x80() {
     use freightdyn_contact::creep::exact::{exact, ExactInput};
-    let Some(dir) = refdata() else { return };
+    let dir = refdata();
     let rows = read_csv(&dir.join("contact/creep_curves_ab1.csv"));
     let step: usize = std::env::var("FD_STEP")
         .ok()

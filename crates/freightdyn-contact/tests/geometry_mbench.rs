@@ -1,15 +1,18 @@
 //! Manchester contact benchmark (S1002 on UIC60 canted 1:40 inside the file, gauge 1435 mm at
 //! 14 mm, flange backs 1360 mm, r0 = 460 mm) against CONTACT's results in
-//! `../shared/refdata/contact/mbench_yaw0.csv`. Skips (passes with a note) when `../shared` is absent.
+//! `tests/data/refdata/contact/mbench_yaw0.csv` (in the repository; `tests/data/README.md` gives
+//! the sources). Missing data is a failure, not a skip.
 
 use freightdyn_contact::geometry::{ElasticOptions, Geometry, SearchOptions, Track};
 use freightdyn_contact::profile::{read_path, ProfileKind, ReadOptions};
 use freightdyn_contact::Elastic;
 use std::path::PathBuf;
 
-fn shared() -> Option<PathBuf> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared");
-    p.is_dir().then_some(p)
+/// The repository's test data folder (`tests/data`); panics, naming it, when it is absent.
+fn data() -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    assert!(p.is_dir(), "test data folder {} is missing", p.display());
+    p
 }
 
 struct Ref {
@@ -69,10 +72,7 @@ fn reference(dir: &std::path::Path) -> Vec<Ref> {
 
 #[test]
 fn manchester_benchmark_yaw0() {
-    let Some(dir) = shared() else {
-        eprintln!("../shared is absent: Manchester benchmark skipped");
-        return;
-    };
+    let dir = data();
     let o = ReadOptions::default();
     let w = read_path(
         &dir.join("profiles/MBench_S1002_v3.prw"),
@@ -164,10 +164,7 @@ fn manchester_benchmark_yaw0() {
 /// CONTACT on all 41 rows.
 #[test]
 fn manchester_benchmark_elastic_reference_point() {
-    let Some(dir) = shared() else {
-        eprintln!("../shared is absent: Manchester benchmark skipped");
-        return;
-    };
+    let dir = data();
     let o = ReadOptions::default();
     let mut w = read_path(
         &dir.join("profiles/MBench_S1002_v3.prw"),

@@ -130,11 +130,10 @@ proptest! {
 
 #[test]
 fn corrupted_measured_files_never_panic() {
-    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/profiles");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        eprintln!("../shared is absent: corrupted-file fuzzing skipped");
-        return;
-    };
+    let dir =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/profiles");
+    let entries = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("test profiles folder {} is missing: {e}", dir.display()));
     let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
     let mut next = || {
         state ^= state << 13;

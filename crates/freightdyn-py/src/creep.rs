@@ -553,7 +553,7 @@ impl PyCreepTable {
         ))
     }
 
-    /// Poisson's ratio of the table [-].
+    /// Poisson's ratio of the table \[-\].
     #[getter]
     fn poisson_ratio(&self) -> f64 {
         self.table.spec().poisson_ratio

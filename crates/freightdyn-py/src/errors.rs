@@ -71,7 +71,7 @@ where
     }
 }
 
-/// How often a running computation checks Python for Ctrl-C [ms].
+/// How often a running computation checks Python for Ctrl-C \[ms\].
 const SIGNAL_POLL_MS: u64 = 20;
 
 /// Run `body` on a worker thread with the GIL released while this (Python's) thread polls for

@@ -268,7 +268,7 @@ fn friction_simulate<'py>(
     }
 }
 
-/// Equivalent viscous damping 4F/(πωX) [N·s/m].
+/// Equivalent viscous damping 4F/(πωX) \[N·s/m\].
 #[pyfunction]
 #[pyo3(signature = (*, breakout_force, amplitude, angular_frequency))]
 fn coulomb_harmonic_damping(
@@ -282,7 +282,7 @@ fn coulomb_harmonic_damping(
     })
 }
 
-/// Gaussian equivalent damping √(2/π)·F/σ_v [N·s/m].
+/// Gaussian equivalent damping √(2/π)·F/σ_v \[N·s/m\].
 #[pyfunction]
 #[pyo3(signature = (*, breakout_force, velocity_rms))]
 fn coulomb_gaussian_damping(
@@ -295,7 +295,7 @@ fn coulomb_gaussian_damping(
     })
 }
 
-/// Describing-function damping of the viscous band [N·s/m].
+/// Describing-function damping of the viscous band \[N·s/m\].
 #[pyfunction]
 #[pyo3(signature = (*, breakout_force, band_velocity, velocity_amplitude))]
 fn viscous_band_harmonic_damping(
@@ -309,7 +309,7 @@ fn viscous_band_harmonic_damping(
     })
 }
 
-/// Complex stiffness (storage, loss) of a spring–slider element [N/m].
+/// Complex stiffness (storage, loss) of a spring–slider element \[N/m\].
 #[pyfunction]
 #[pyo3(signature = (*, stiffness, breakout_force, amplitude))]
 fn spring_slider_complex_stiffness(

@@ -65,7 +65,7 @@ fn profile_dict<'py>(py: Python<'py>, p: Profile) -> PyResult<Bound<'py, PyDict>
     Ok(d)
 }
 
-/// Read a profile file (format by extension); returns a dict (name, kind, y, z [m], lines, ...).
+/// Read a profile file (format by extension); returns a dict (name, kind, y, z \[m\], lines, ...).
 #[pyfunction]
 #[pyo3(signature = (path, *, kind=None, length_unit=1e-3, mirror_y=false, mirror_z="auto", canted=false))]
 fn profile_read<'py>(
@@ -207,8 +207,8 @@ type WheelArg<'py> = (
 );
 type RailArg<'py> = (PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>, bool);
 
-/// The constraint table of a wheelset on a track at lateral displacements `ys` [m]; returns a dict
-/// of numpy columns (SI) plus scalars (see `freightdyn.geometry`). With `wheel_load` [N] the
+/// The constraint table of a wheelset on a track at lateral displacements `ys` \[m\]; returns a dict
+/// of numpy columns (SI) plus scalars (see `freightdyn.geometry`). With `wheel_load` \[N\] the
 /// elastic contact reference points are added as `elastic_*` columns.
 #[pyfunction]
 #[pyo3(signature = (*, wheel_left, wheel_right, rail_left, rail_right, ys, gauge, gauge_height, cant, flange_back_distance, nominal_radius, method="spline", smoothing=0.0, segment=0.002, penalty=1e-6, step=5e-5, two_point_tolerance=1e-5, jump_threshold=2e-3, yaw=0.0, classical_kinematics=false, wheel_load=None, young_modulus=2.1e11, poisson_ratio=0.28, patch_separation=8e-3))]

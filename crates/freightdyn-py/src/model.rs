@@ -48,7 +48,7 @@ fn model_from_toml(py: Python<'_>, toml_text: &str) -> PyResult<String> {
     })
 }
 
-/// Linearised M, C(V), K(V) at one speed [m/s], each an n×n array.
+/// Linearised M, C(V), K(V) at one speed \[m/s\], each an n×n array.
 #[pyfunction]
 #[allow(clippy::type_complexity)]
 fn model_matrices<'py>(
@@ -72,7 +72,7 @@ fn model_matrices<'py>(
     Ok((shape(lm.mass)?, shape(lm.damping)?, shape(lm.stiffness)?))
 }
 
-/// State matrices A(V) for every speed [m/s], an array of shape (len(speeds), 2n, 2n).
+/// State matrices A(V) for every speed \[m/s\], an array of shape (len(speeds), 2n, 2n).
 #[pyfunction]
 fn model_state_matrices<'py>(
     py: Python<'py>,
@@ -107,7 +107,7 @@ fn c64s(v: &[C64]) -> Vec<Complex64> {
 const CHUNK: usize = 64;
 
 /// Eigenvalues (s, m), eigenvectors (s, m, m; columns are modes) and residuals (s, m) at every
-/// speed [m/s], tracked across speeds if `track`. Interruptible between chunks of speeds.
+/// speed \[m/s\], tracked across speeds if `track`. Interruptible between chunks of speeds.
 #[pyfunction]
 #[allow(clippy::type_complexity)]
 fn model_modes<'py>(
@@ -180,7 +180,7 @@ fn track_modes<'py>(
     )
 }
 
-/// Linear critical speed: None, or (speed [m/s], bracket [m/s], (Re λ, Im λ) [1/s], shape (n,)).
+/// Linear critical speed: None, or (speed \[m/s\], bracket \[m/s\], (Re λ, Im λ) \[1/s\], shape (n,)).
 #[pyfunction]
 #[allow(clippy::type_complexity)]
 fn model_critical_speed<'py>(

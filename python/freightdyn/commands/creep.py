@@ -1,10 +1,12 @@
 """The ``creep`` subcommand: creep forces of one contact patch, for one case or a CSV of cases.
 
 ``freightdyn creep --theory {linear,fastsim,exact,table,shen-hedrick-elkins,polach} --a A --b B
---normal-force N --mu MU --shear-modulus G --poisson NU [--shear-modulus-2 G2 --poisson-2 NU2]
+--normal-force N --mu MU [--shear-modulus G --poisson-ratio NU] [--shear-modulus-2 G2 --poisson-ratio-2 NU2]
 [--grid NX NY] (--cx CX --cy CY --spin PHI | --cases cases.csv --out out.csv)``
 
-Lengths [m], spin [1/m], forces [N], moments [N·m], moduli [Pa]. The output forces ``fx, fy`` and
+Lengths [m], spin [1/m], forces [N], moments [N·m], moduli [Pa]; the moduli default to steel
+(G = 82 GPa, ν = 0.28). ``--poisson`` / ``--poisson-2`` are deprecated spellings of
+``--poisson-ratio`` / ``--poisson-ratio-2`` (the name ``hertz`` uses). The output forces ``fx, fy`` and
 moment ``mz`` act on the wheel and oppose the creepage (docs/conventions.md). ``cases.csv`` has
 the columns ``cx, cy, spin``; the output repeats them and adds ``fx, fy, mz``.
 """
@@ -18,10 +20,36 @@ import sys
 
 import numpy as np
 
-from freightdyn.creep import CreepCurve, CreepTable, combined_material, creep_forces
+from freightdyn.commands._help import Formatter
+from freightdyn.creep import (
+    STEEL_POISSON_RATIO,
+    STEEL_SHEAR_MODULUS,
+    CreepCurve,
+    CreepTable,
+    combined_material,
+    creep_forces,
+)
 from freightdyn.errors import InvalidInputError
 
 __all__ = ["register"]
+
+class _Deprecated(argparse.Action):
+    """Store the value; when given by its deprecated spelling, say which one to use instead."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: object,
+        option_string: str | None = None,
+    ) -> None:
+        if option_string is not None and option_string != self.option_strings[0]:
+            print(
+                f"freightdyn creep: warning: {option_string} is deprecated, use {self.option_strings[0]}",
+                file=sys.stderr,
+            )
+        setattr(namespace, self.dest, values)
+
 
 CHOICES = ("linear", "fastsim", "exact", "table", "shen-hedrick-elkins", "polach")
 
@@ -33,25 +61,56 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="creep forces of a contact patch (linear, FASTSIM, exact, table, SHE, Polach)",
         description=(
             "Creep forces on the wheel for Kalker's creepages. Lengths in m, spin in 1/m, forces in "
-            "N, moduli in Pa. Forces act on the wheel and oppose the creepage."
+            "N, moduli in Pa (steel by default). Forces act on the wheel and oppose the creepage."
         ),
+        epilog=(
+            "Example: freightdyn creep --theory fastsim --a 0.006 --b 0.006 --normal-force 1e5 "
+            "--mu 0.3 --cy 0.001"
+        ),
+        formatter_class=Formatter,
     )
     p.add_argument("--theory", choices=CHOICES, required=True, help="creep theory or law")
     p.add_argument("--a", type=float, required=True, help="semi-axis along the rolling direction [m]")
     p.add_argument("--b", type=float, required=True, help="lateral semi-axis [m]")
     p.add_argument("--normal-force", type=float, required=True, help="normal force N [N]")
     p.add_argument("--mu", type=float, required=True, help="coefficient of friction [-]")
-    p.add_argument("--shear-modulus", type=float, required=True, help="shear modulus of the wheel [Pa]")
-    p.add_argument("--poisson", type=float, required=True, help="Poisson's ratio of the wheel [-]")
-    p.add_argument("--shear-modulus-2", type=float, default=None, help="shear modulus of the rail [Pa]")
-    p.add_argument("--poisson-2", type=float, default=None, help="Poisson's ratio of the rail [-]")
+    p.add_argument(
+        "--shear-modulus",
+        type=float,
+        default=STEEL_SHEAR_MODULUS,
+        help="shear modulus of the wheel [Pa] (default %(default)s: steel)",
+    )
+    p.add_argument(
+        "--poisson-ratio",
+        "--poisson",
+        dest="poisson_ratio",
+        action=_Deprecated,
+        type=float,
+        default=STEEL_POISSON_RATIO,
+        help="Poisson's ratio of the wheel [-] (default %(default)s: steel; --poisson is deprecated)",
+    )
+    p.add_argument(
+        "--shear-modulus-2",
+        type=float,
+        default=None,
+        help="shear modulus of the rail [Pa] (default: as the wheel)",
+    )
+    p.add_argument(
+        "--poisson-ratio-2",
+        "--poisson-2",
+        dest="poisson_ratio_2",
+        action=_Deprecated,
+        type=float,
+        default=None,
+        help="Poisson's ratio of the rail [-] (default: as the wheel; --poisson-2 is deprecated)",
+    )
     p.add_argument(
         "--grid",
         type=int,
         nargs=2,
         metavar=("NX", "NY"),
         default=None,
-        help="grid for fastsim (default 20 20), exact (default 40 40) and table solves",
+        help="grid for fastsim (default 20 20), exact (default 40 40) and table (default 20) solves",
     )
     p.add_argument("--cx", type=float, default=None, help="longitudinal creepage ξ [-]")
     p.add_argument("--cy", type=float, default=None, help="lateral creepage η [-]")
@@ -85,9 +144,9 @@ def _compute(args: argparse.Namespace, cx: np.ndarray, cy: np.ndarray, cs: np.nd
     if args.theory == "table":
         mat = combined_material(
             shear_modulus=args.shear_modulus,
-            poisson_ratio=args.poisson,
+            poisson_ratio=args.poisson_ratio,
             shear_modulus_2=args.shear_modulus_2,
-            poisson_ratio_2=args.poisson_2,
+            poisson_ratio_2=args.poisson_ratio_2,
         )
         ratio = args.a / args.b if args.b > 0 else float("nan")
         lo, hi = min(0.2, ratio), max(5.0, ratio)
@@ -115,9 +174,9 @@ def _compute(args: argparse.Namespace, cx: np.ndarray, cy: np.ndarray, cs: np.nd
         lateral=cy,
         spin=cs,
         shear_modulus=args.shear_modulus,
-        poisson_ratio=args.poisson,
+        poisson_ratio=args.poisson_ratio,
         shear_modulus_2=args.shear_modulus_2,
-        poisson_ratio_2=args.poisson_2,
+        poisson_ratio_2=args.poisson_ratio_2,
         grid=tuple(grid),
     )
 

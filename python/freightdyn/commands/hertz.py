@@ -11,6 +11,7 @@ import argparse
 import json
 import math
 
+from freightdyn.commands._help import Formatter
 from freightdyn import units
 from freightdyn.contact import STEEL_POISSON_RATIO, STEEL_YOUNG_MODULUS, hertz
 
@@ -27,6 +28,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``hertz`` subcommand."""
     p = sub.add_parser(
         "hertz",
+        formatter_class=Formatter,
         help="Hertz contact ellipse and pressure of a wheel on a rail",
         description=(
             "Hertz normal contact of a wheel on a rail. Radii in metres (inf for flat, negative for "

@@ -39,7 +39,7 @@
 //! spin in rad/mm beside the dimensionless creepages; we write that unit as ℓ = 1 mm to
 //! reproduce it. (Formulas as documented in CONTACT's source, `m_hertz::simpflex`.)
 //!
-//! Discretisation (ours): `ny` strips of equal width across [−b, b]; each strip is cut into
+//! Discretisation (ours): `ny` strips of equal width across \[−b, b\]; each strip is cut into
 //! `nx` elements of equal length 2a(y)/nx, a(y) = a√(1 − y²/b²); the traction is evaluated at
 //! element centres, integrating the rigid slip exactly from one centre to the next (the first
 //! step is half an element long), so that the adhesion solution is exact at every centre and
@@ -54,7 +54,7 @@
 //! nothing (its state is a few numbers per strip), for integrators and the C ABI. Both are pure
 //! functions, safe to call from several threads at once.
 //!
-//! Units: lengths [m], forces [N], moments [N·m], pressures and tractions [Pa], spin [1/m].
+//! Units: lengths \[m\], forces \[N\], moments \[N·m\], pressures and tractions \[Pa\], spin \[1/m\].
 //! Forces act on body 1 (the wheel) and oppose the creepage (docs/conventions.md).
 
 use super::{kalker_coefficients, CreepMaterial, Creepage};
@@ -101,14 +101,14 @@ pub enum Grid {
     /// (Kalker's discretisation; no partial elements at the edge).
     #[default]
     Strips,
-    /// A rectangular `nx` × `ny` grid of equal elements over [−w·a, w·a] × [−w·b, w·b], w ≥ 1;
+    /// A rectangular `nx` × `ny` grid of equal elements over \[−w·a, w·a\] × \[−w·b, w·b\], w ≥ 1;
     /// an element belongs to the contact when its centre lies inside the ellipse, and each row is
     /// integrated from its first contact element with one full step from zero traction, the
     /// spin's lateral term taken at x + dx/6 (CONTACT's FACPHI = 1/6). This is the grid and
     /// scheme of CONTACT's Hertzian cases (w = max(nx/(nx − 4), ny/(ny − 4)) there) and of our
     /// exact solver, for comparing like with like.
     Rectangular {
-        /// Window factor w ≥ 1 [-].
+        /// Window factor w ≥ 1 \[-\].
         window: f64,
     },
 }
@@ -116,17 +116,17 @@ pub enum Grid {
 /// Everything FASTSIM needs for one contact patch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FastsimInput {
-    /// Semi-axis along the rolling direction a [m].
+    /// Semi-axis along the rolling direction a \[m\].
     pub a: f64,
-    /// Lateral semi-axis b [m].
+    /// Lateral semi-axis b \[m\].
     pub b: f64,
-    /// Normal force N [N], > 0.
+    /// Normal force N \[N\], > 0.
     pub normal_force: f64,
-    /// Coefficient of friction μ [-], ≥ 0.
+    /// Coefficient of friction μ \[-\], ≥ 0.
     pub friction: f64,
-    /// Combined material of the two bodies (G [Pa], ν [-]).
+    /// Combined material of the two bodies (G \[Pa\], ν \[-\]).
     pub material: CreepMaterial,
-    /// Creepages ξ [-], η [-], φ [1/m].
+    /// Creepages ξ \[-\], η \[-\], φ \[1/m\].
     pub creepage: Creepage,
     /// Elements per strip in the rolling direction (1…[`MAX_GRID`]).
     pub nx: usize,
@@ -136,7 +136,7 @@ pub struct FastsimInput {
     pub bound: TractionBound,
     /// Flexibility model.
     pub flexibility: Flexibility,
-    /// Scale factor on Kalker's creep coefficients [-] (flexibilities are divided by it), > 0.
+    /// Scale factor on Kalker's creep coefficients \[-\] (flexibilities are divided by it), > 0.
     pub scale: f64,
     /// Discretisation.
     pub grid: Grid,
@@ -173,15 +173,15 @@ impl FastsimInput {
 /// Totals of a FASTSIM solution.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FastsimTotals {
-    /// Longitudinal force on the wheel Fx [N].
+    /// Longitudinal force on the wheel Fx \[N\].
     pub fx: f64,
-    /// Lateral force on the wheel Fy [N].
+    /// Lateral force on the wheel Fy \[N\].
     pub fy: f64,
-    /// Spin moment on the wheel about the contact centre Mz [N·m].
+    /// Spin moment on the wheel about the contact centre Mz \[N·m\].
     pub mz: f64,
-    /// Area of the elements in slip [m²].
+    /// Area of the elements in slip \[m²\].
     pub slip_area: f64,
-    /// Area of all elements, ≈ πab [m²].
+    /// Area of all elements, ≈ πab \[m²\].
     pub contact_area: f64,
 }
 
@@ -195,23 +195,23 @@ pub struct FastsimResult {
     pub nx: usize,
     /// Strips.
     pub ny: usize,
-    /// Element centres, rolling direction [m].
+    /// Element centres, rolling direction \[m\].
     pub x: Vec<f64>,
-    /// Element centres, lateral [m].
+    /// Element centres, lateral \[m\].
     pub y: Vec<f64>,
-    /// Element areas [m²].
+    /// Element areas \[m²\].
     pub area: Vec<f64>,
-    /// Normal pressure [Pa].
+    /// Normal pressure \[Pa\].
     pub pn: Vec<f64>,
-    /// Tangential traction on the wheel, x [Pa].
+    /// Tangential traction on the wheel, x \[Pa\].
     pub px: Vec<f64>,
-    /// Tangential traction on the wheel, y [Pa].
+    /// Tangential traction on the wheel, y \[Pa\].
     pub py: Vec<f64>,
     /// True where the element slips, false where it adheres.
     pub slip: Vec<bool>,
 }
 
-/// Flexibilities (L1, L2, L3) [m/Pa] of Kalker's simplified theory for the input.
+/// Flexibilities (L1, L2, L3) \[m/Pa\] of Kalker's simplified theory for the input.
 ///
 /// # Errors
 /// [`ContactError::InvalidInput`] as [`fastsim`].
@@ -507,11 +507,11 @@ fn solve_rectangular(
     tot
 }
 
-/// FASTSIM totals without allocating: Fx, Fy [N], Mz [N·m] on the wheel and the slip area.
+/// FASTSIM totals without allocating: Fx, Fy \[N\], Mz \[N·m\] on the wheel and the slip area.
 ///
 /// # Errors
 /// [`ContactError::InvalidInput`] for non-positive a, b, N, G or scale, μ < 0, non-finite
-/// creepages, ν outside [0, 0.5] or a grid dimension outside 1…[`MAX_GRID`].
+/// creepages, ν outside \[0, 0.5\] or a grid dimension outside 1…[`MAX_GRID`].
 pub fn fastsim_totals(input: &FastsimInput) -> Result<FastsimTotals> {
     solve(input, &mut NoSink)
 }

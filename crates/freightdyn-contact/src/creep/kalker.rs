@@ -39,16 +39,16 @@
 use crate::error::{finite, ContactError, Result};
 use std::f64::consts::PI;
 
-/// Kalker's dimensionless creep coefficients [-] (C32 = −C23).
+/// Kalker's dimensionless creep coefficients \[-\] (C32 = −C23).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KalkerCoefficients {
-    /// Longitudinal coefficient C11 [-].
+    /// Longitudinal coefficient C11 \[-\].
     pub c11: f64,
-    /// Lateral coefficient C22 [-].
+    /// Lateral coefficient C22 \[-\].
     pub c22: f64,
-    /// Lateral/spin coupling coefficient C23 = −C32 [-].
+    /// Lateral/spin coupling coefficient C23 = −C32 \[-\].
     pub c23: f64,
-    /// Spin coefficient C33 [-].
+    /// Spin coefficient C33 \[-\].
     pub c33: f64,
 }
 
@@ -196,7 +196,7 @@ fn in_nu(row: &Row, nu: f64) -> f64 {
     1.0 / (l0 / row[0] + l1 / row[1] + l2 / row[2])
 }
 
-/// Linear interpolation in g ∈ [0.1, 1] of the column `table`, then in ν.
+/// Linear interpolation in g ∈ \[0.1, 1\] of the column `table`, then in ν.
 fn in_table(table: &[Row; 10], g: f64, nu: f64) -> f64 {
     let mut pos = ((g - 0.1) / 0.1).clamp(0.0, 9.0);
     if (pos - pos.round()).abs() < 1e-9 {
@@ -266,12 +266,12 @@ fn check(a_over_b: f64, nu: f64) -> Result<()> {
     Ok(())
 }
 
-/// Kalker's coefficients C11, C22, C23, C33 [-] for the ellipse ratio a/b [-] (a along the
-/// rolling direction) and the combined Poisson's ratio ν ∈ [0, 0.5] [-], from Table E.3 with the
+/// Kalker's coefficients C11, C22, C23, C33 \[-\] for the ellipse ratio a/b \[-\] (a along the
+/// rolling direction) and the combined Poisson's ratio ν ∈ \[0, 0.5\] \[-\], from Table E.3 with the
 /// interpolation and slender-ellipse continuation described in the module docs.
 ///
 /// # Errors
-/// [`ContactError::InvalidInput`] for a non-finite or non-positive a/b or ν outside [0, 0.5].
+/// [`ContactError::InvalidInput`] for a non-finite or non-positive a/b or ν outside \[0, 0.5\].
 pub fn kalker_coefficients(a_over_b: f64, poisson_ratio: f64) -> Result<KalkerCoefficients> {
     check(a_over_b, poisson_ratio)?;
     let nu = poisson_ratio;

@@ -62,7 +62,7 @@ fn check_creepage(c: &Creepage) -> Result<()> {
 }
 
 /// Linear creep forces (coefficients `f`) saturated by Shen, Hedrick and Elkins' use of the
-/// Johnson–Vermeulen cubic; N [N] normal force, μ [-] friction.
+/// Johnson–Vermeulen cubic; N \[N\] normal force, μ \[-\] friction.
 ///
 /// # Errors
 /// [`ContactError::InvalidInput`] for N ≤ 0, μ < 0 or non-finite creepages.
@@ -102,9 +102,9 @@ pub fn shen_hedrick_elkins(
 /// Parameters of Polach's method beyond the contact itself.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PolachParams {
-    /// Reduction factor in the area of adhesion k_A [-] (1 for the original 1999 method).
+    /// Reduction factor in the area of adhesion k_A \[-\] (1 for the original 1999 method).
     pub k_a: f64,
-    /// Reduction factor in the area of slip k_S [-] (1 for the original method).
+    /// Reduction factor in the area of slip k_S \[-\] (1 for the original method).
     pub k_s: f64,
 }
 
@@ -114,11 +114,11 @@ impl Default for PolachParams {
     }
 }
 
-/// Polach's creep forces for an ellipse a [m] (rolling direction) × b [m], normal force N [N],
-/// friction μ [-], combined material and creepages; Mz = 0.
+/// Polach's creep forces for an ellipse a \[m\] (rolling direction) × b \[m\], normal force N \[N\],
+/// friction μ \[-\], combined material and creepages; Mz = 0.
 ///
 /// # Errors
-/// [`ContactError::InvalidInput`] for non-positive a, b, N, G or k's, μ < 0, ν outside [0, 0.5]
+/// [`ContactError::InvalidInput`] for non-positive a, b, N, G or k's, μ < 0, ν outside \[0, 0.5\]
 /// or non-finite creepages.
 pub fn polach(
     a: f64,

@@ -3,8 +3,8 @@
 //! use ([`laws`]).
 //!
 //! Conventions (docs/conventions.md): SI units; the contact frame has x along the rolling
-//! direction, y lateral, z into body 2 (the rail); creepages are Kalker's ξ [-], η [-] and spin
-//! φ [1/m] of body 1 (the wheel) relative to body 2; forces Fx, Fy [N] and the moment Mz [N·m]
+//! direction, y lateral, z into body 2 (the rail); creepages are Kalker's ξ \[-\], η \[-\] and spin
+//! φ \[1/m\] of body 1 (the wheel) relative to body 2; forces Fx, Fy \[N\] and the moment Mz \[N·m\]
 //! about the contact centre act **on body 1 (the wheel)** and oppose the creepage, so that at
 //! small creepage Fx = −G c² C11 ξ.
 //!
@@ -35,27 +35,27 @@ use crate::error::{finite, positive, ContactError, Result};
 /// Combined elastic constants of two bodies for the tangential problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CreepMaterial {
-    /// Combined shear modulus G, 2/G = 1/G₁ + 1/G₂ [Pa] (steel: 82 GPa).
+    /// Combined shear modulus G, 2/G = 1/G₁ + 1/G₂ \[Pa\] (steel: 82 GPa).
     pub shear_modulus: f64,
-    /// Combined Poisson's ratio ν = G(ν₁/G₁ + ν₂/G₂)/2 [-] (steel: 0.28).
+    /// Combined Poisson's ratio ν = G(ν₁/G₁ + ν₂/G₂)/2 \[-\] (steel: 0.28).
     pub poisson_ratio: f64,
-    /// Kalker's difference parameter K = (G/4)((1−2ν₁)/G₁ − (1−2ν₂)/G₂) [-]; 0 for equal bodies.
+    /// Kalker's difference parameter K = (G/4)((1−2ν₁)/G₁ − (1−2ν₂)/G₂) \[-\]; 0 for equal bodies.
     pub difference_parameter: f64,
 }
 
 impl CreepMaterial {
-    /// Two bodies of one material, shear modulus G [Pa] and Poisson's ratio ν [-].
+    /// Two bodies of one material, shear modulus G \[Pa\] and Poisson's ratio ν \[-\].
     ///
     /// # Errors
-    /// [`ContactError::InvalidInput`] if G is not finite and > 0 or ν is outside [0, 0.5].
+    /// [`ContactError::InvalidInput`] if G is not finite and > 0 or ν is outside \[0, 0.5\].
     pub fn equal(shear_modulus: f64, poisson_ratio: f64) -> Result<Self> {
         Self::combine(shear_modulus, poisson_ratio, shear_modulus, poisson_ratio)
     }
 
-    /// Combine body 1 (G₁ [Pa], ν₁ [-]) and body 2 (G₂ [Pa], ν₂ [-]).
+    /// Combine body 1 (G₁ \[Pa\], ν₁ \[-\]) and body 2 (G₂ \[Pa\], ν₂ \[-\]).
     ///
     /// # Errors
-    /// [`ContactError::InvalidInput`] if a modulus is not finite and > 0 or a ν is outside [0, 0.5].
+    /// [`ContactError::InvalidInput`] if a modulus is not finite and > 0 or a ν is outside \[0, 0.5\].
     pub fn combine(g1: f64, nu1: f64, g2: f64, nu2: f64) -> Result<Self> {
         positive("shear_modulus", g1)?;
         positive("shear_modulus_2", g2)?;
@@ -85,21 +85,21 @@ fn poisson(name: &'static str, nu: f64) -> Result<f64> {
 /// Dimensional creep coefficients of a contact ellipse (Kalker's, times a user scale factor).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CreepCoefficients {
-    /// f11 = s·G·a·b·C11 [N] (Fx = −f11·ξ).
+    /// f11 = s·G·a·b·C11 \[N\] (Fx = −f11·ξ).
     pub f11: f64,
-    /// f22 = s·G·a·b·C22 [N] (Fy = −f22·η − f23·φ).
+    /// f22 = s·G·a·b·C22 \[N\] (Fy = −f22·η − f23·φ).
     pub f22: f64,
-    /// f23 = s·G·(ab)^{3/2}·C23 [N·m] (Mz = f23·η − f33·φ).
+    /// f23 = s·G·(ab)^{3/2}·C23 \[N·m\] (Mz = f23·η − f33·φ).
     pub f23: f64,
-    /// f33 = s·G·(ab)²·C33 [N·m²].
+    /// f33 = s·G·(ab)²·C33 \[N·m²\].
     pub f33: f64,
-    /// The dimensionless coefficients used [-].
+    /// The dimensionless coefficients used \[-\].
     pub kalker: KalkerCoefficients,
 }
 
 /// Creep coefficients f11 = s·G·a·b·C11, f22 = s·G·a·b·C22, f23 = s·G·(ab)^{3/2}·C23,
-/// f33 = s·G·(ab)²·C33 for semi-axes `a` (rolling direction) and `b` [m], the combined material,
-/// and a scale factor s [-] (1 for Kalker's values; the 1981 report notes that field values may
+/// f33 = s·G·(ab)²·C33 for semi-axes `a` (rolling direction) and `b` \[m\], the combined material,
+/// and a scale factor s \[-\] (1 for Kalker's values; the 1981 report notes that field values may
 /// be 20–100 % of them).
 ///
 /// # Errors
@@ -132,25 +132,25 @@ pub fn creep_coefficients(
     })
 }
 
-/// Creepages of one contact: Kalker's ξ [-], η [-] and spin φ [1/m].
+/// Creepages of one contact: Kalker's ξ \[-\], η \[-\] and spin φ \[1/m\].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Creepage {
-    /// Longitudinal creepage ξ [-].
+    /// Longitudinal creepage ξ \[-\].
     pub longitudinal: f64,
-    /// Lateral creepage η [-].
+    /// Lateral creepage η \[-\].
     pub lateral: f64,
-    /// Spin creepage φ [1/m].
+    /// Spin creepage φ \[1/m\].
     pub spin: f64,
 }
 
 /// Total creep forces on body 1 (the wheel).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CreepForces {
-    /// Longitudinal force Fx [N].
+    /// Longitudinal force Fx \[N\].
     pub fx: f64,
-    /// Lateral force Fy [N].
+    /// Lateral force Fy \[N\].
     pub fy: f64,
-    /// Spin moment Mz about the contact centre [N·m].
+    /// Spin moment Mz about the contact centre \[N·m\].
     pub mz: f64,
 }
 

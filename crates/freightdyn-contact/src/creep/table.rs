@@ -11,7 +11,7 @@
 //!
 //! (Kalker 1990, §1.4; the scaling follows from the slip equation s = w − ∂u/∂x with
 //! u ~ c·p/G and p ~ μN/c²). The table stores F/(μN) on a grid in ln(a/b) and in the three
-//! normalised creepages, with grid points at χ = χ_max·t|t| for t uniform in [−1, 1] (dense
+//! normalised creepages, with grid points at χ = χ_max·t|t| for t uniform in \[−1, 1\] (dense
 //! near zero, where the linear theory needs accuracy), and interpolates with Catmull–Rom cubics
 //! on the creepage axes and linearly in ln(a/b). Beyond
 //! the creepage range the creepages are scaled back onto the table's boundary along their own
@@ -37,13 +37,13 @@ pub enum TableTheory {
 pub struct TableSpec {
     /// Theory used for the entries.
     pub theory: TableTheory,
-    /// Poisson's ratio ν [-] of the table.
+    /// Poisson's ratio ν \[-\] of the table.
     pub poisson_ratio: f64,
-    /// Ellipse ratios a/b [-], increasing, at least one.
+    /// Ellipse ratios a/b \[-\], increasing, at least one.
     pub ellipse_ratios: Vec<f64>,
     /// Points per creepage axis (odd, ≥ 3), so that zero is a grid point.
     pub points: usize,
-    /// Range of the normalised creepages χ, ψ, ϕ [-]: ±these values.
+    /// Range of the normalised creepages χ, ψ, ϕ \[-\]: ±these values.
     pub range: [f64; 3],
     /// Grid of each theory solve (elements per direction).
     pub grid: usize,
@@ -172,7 +172,7 @@ impl CreepTable {
         &self.spec
     }
 
-    /// Normalised forces (Fx/(μN), Fy/(μN), Mz/(μNc)) [-] at a/b and normalised creepages.
+    /// Normalised forces (Fx/(μN), Fy/(μN), Mz/(μNc)) \[-\] at a/b and normalised creepages.
     ///
     /// # Errors
     /// [`ContactError::InvalidInput`] for a/b outside the table or non-finite creepages.
@@ -255,8 +255,8 @@ impl CreepTable {
         Ok(out)
     }
 
-    /// Creep forces on the wheel for one contact: semi-axes a, b [m], N [N], μ [-], combined
-    /// shear modulus G [Pa] (the table's ν applies) and creepages.
+    /// Creep forces on the wheel for one contact: semi-axes a, b \[m\], N \[N\], μ \[-\], combined
+    /// shear modulus G \[Pa\] (the table's ν applies) and creepages.
     ///
     /// # Errors
     /// [`ContactError::InvalidInput`] for bad input or a/b outside the table.

@@ -42,13 +42,13 @@ use crate::hertz::{effective_modulus, hertz_relative, Elastic};
 /// Options of the elastic reference point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ElasticOptions {
-    /// Vertical wheel load on each wheel [N] (the benchmark: 10 kN).
+    /// Vertical wheel load on each wheel \[N\] (the benchmark: 10 kN).
     pub wheel_load: f64,
     /// Wheel material.
     pub wheel: Elastic,
     /// Rail material.
     pub rail: Elastic,
-    /// Interpenetration regions closer than this (laterally) form one patch [m] (CONTACT's D_SEP,
+    /// Interpenetration regions closer than this (laterally) form one patch \[m\] (CONTACT's D_SEP,
     /// 8 mm in the Manchester benchmark).
     pub patch_separation: f64,
 }
@@ -67,27 +67,27 @@ impl Default for ElasticOptions {
 /// The elastic contact of one wheel: the reference point of its main patch.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ElasticContact {
-    /// Vertical approach of the wheel beyond rigid touching [m].
+    /// Vertical approach of the wheel beyond rigid touching \[m\].
     pub approach: f64,
-    /// Normal approach of the main patch (vertical approach × cos δ at its deepest point) [m].
+    /// Normal approach of the main patch (vertical approach × cos δ at its deepest point) \[m\].
     pub normal_approach: f64,
-    /// Normal force of the main patch [N].
+    /// Normal force of the main patch \[N\].
     pub normal_force: f64,
-    /// Reference point in wheel-profile coordinates (canonical) [m].
+    /// Reference point in wheel-profile coordinates (canonical) \[m\].
     pub wheel_y: f64,
-    /// Wheel-profile z of the reference point [m] (it lies inside the undeformed wheel).
+    /// Wheel-profile z of the reference point \[m\] (it lies inside the undeformed wheel).
     pub wheel_z: f64,
-    /// Rolling radius at the reference point, r0 + wheel_z [m].
+    /// Rolling radius at the reference point, r0 + wheel_z \[m\].
     pub radius: f64,
-    /// Reference point on the rail, the rail profile's own coordinates [m].
+    /// Reference point on the rail, the rail profile's own coordinates \[m\].
     pub rail_y: f64,
-    /// Rail-profile z of the reference point, own coordinates [m].
+    /// Rail-profile z of the reference point, own coordinates \[m\].
     pub rail_z: f64,
-    /// Lateral position of the reference point in the track frame [m].
+    /// Lateral position of the reference point in the track frame \[m\].
     pub track_y: f64,
-    /// Weighted contact angle of the main patch [rad] (docs/conventions.md).
+    /// Weighted contact angle of the main patch \[rad\] (docs/conventions.md).
     pub angle: f64,
-    /// Lateral extent of the main patch's interpenetration, along the track y [m].
+    /// Lateral extent of the main patch's interpenetration, along the track y \[m\].
     pub width: f64,
     /// Number of patches on this wheel.
     pub n_patches: u32,
@@ -96,11 +96,11 @@ pub struct ElasticContact {
 /// The elastic state of the wheelset at one lateral displacement.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ElasticState {
-    /// Lateral displacement [m].
+    /// Lateral displacement \[m\].
     pub y: f64,
-    /// Roll [rad], balancing the two sides' approaches.
+    /// Roll \[rad\], balancing the two sides' approaches.
     pub roll: f64,
-    /// Axle-centre vertical position [m] (down), including the approach.
+    /// Axle-centre vertical position \[m\] (down), including the approach.
     pub z_axle: f64,
     /// Left wheel.
     pub left: ElasticContact,
@@ -113,11 +113,11 @@ struct Node {
     yt: f64,
     yr: f64,
     gap: f64,
-    /// Rail slope dz/dy at the node (contact angle atan(−dz)) [-].
+    /// Rail slope dz/dy at the node (contact angle atan(−dz)) \[-\].
     dz: f64,
-    /// cos of the contact angle [-].
+    /// cos of the contact angle \[-\].
     cos: f64,
-    /// Rolling radius of the node [m].
+    /// Rolling radius of the node \[m\].
     radius: f64,
 }
 
@@ -167,17 +167,17 @@ fn nodes(g: &Geometry, s: &Side, y: f64, roll: f64) -> (Vec<Node>, f64) {
     (out, gmin)
 }
 
-/// Largest vertical approach searched [m] (2 mm: far beyond any wheel load).
+/// Largest vertical approach searched \[m\] (2 mm: far beyond any wheel load).
 const MAX_APPROACH: f64 = 2e-3;
 
-/// Normal force [N] of a Hertz contact with relative curvatures a, b [1/m] at normal approach
-/// `delta` [m] (N ∝ δ^{3/2}).
+/// Normal force \[N\] of a Hertz contact with relative curvatures a, b \[1/m\] at normal approach
+/// `delta` \[m\] (N ∝ δ^{3/2}).
 fn hertz_force(a: f64, b: f64, e_star: f64, delta: f64) -> Result<f64> {
     let unit = hertz_relative(a, b, e_star, 1.0)?;
     Ok((delta / unit.approach).powf(1.5))
 }
 
-/// The patches at vertical approach `d` [m] over `gmin` and their forces.
+/// The patches at vertical approach `d` \[m\] over `gmin` and their forces.
 fn patches(ns: &[Node], gmin: f64, d: f64, sep: f64, e_star: f64) -> Result<Vec<Patch>> {
     let pen = |n: &Node| d - (n.gap - gmin);
     // connected runs of positive interpenetration
@@ -248,7 +248,7 @@ fn vertical_load(ps: &[Patch]) -> f64 {
 }
 
 impl Geometry {
-    /// Vertical approach [m] of one side at a pose that carries the wheel load, and the side's
+    /// Vertical approach \[m\] of one side at a pose that carries the wheel load, and the side's
     /// elastic contact (axle heights relative to z_c = 0; `z_axle` is filled in by the caller).
     fn elastic_side(
         &self,
@@ -374,7 +374,7 @@ impl Geometry {
         Ok((gmin, d, contact))
     }
 
-    /// The elastic contact reference points at lateral displacement `y` [m] for a wheel load (see
+    /// The elastic contact reference points at lateral displacement `y` \[m\] for a wheel load (see
     /// the module docs of `elastic`): starts from the rigid solution and balances the roll with
     /// both sides' approaches.
     pub fn solve_elastic(
@@ -418,7 +418,7 @@ impl Geometry {
         })
     }
 
-    /// [`Geometry::solve_elastic`] at every y of `ys` [m] (in order, each row starting from the
+    /// [`Geometry::solve_elastic`] at every y of `ys` \[m\] (in order, each row starting from the
     /// previous roll).
     pub fn table_elastic(&self, ys: &[f64], opts: &ElasticOptions) -> Result<Vec<ElasticState>> {
         let mut out = Vec::with_capacity(ys.len());

@@ -85,15 +85,15 @@ use crate::profile::{Profile, ProfileKind};
 /// Track and wheelset dimensions.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Track {
-    /// Gauge between the gauge points [m] (1.435).
+    /// Gauge between the gauge points \[m\] (1.435).
     pub gauge: f64,
-    /// Depth of the gauge points below the top of rail [m] (0.014 in Europe, 0.015875 in North America).
+    /// Depth of the gauge points below the top of rail \[m\] (0.014 in Europe, 0.015875 in North America).
     pub gauge_height: f64,
-    /// Rail inclination towards the track centre [rad] (atan(1/40) ≈ 0.025; 0 for canted profiles).
+    /// Rail inclination towards the track centre \[rad\] (atan(1/40) ≈ 0.025; 0 for canted profiles).
     pub cant: f64,
-    /// Distance between the wheels' flange backs [m] (1.360).
+    /// Distance between the wheels' flange backs \[m\] (1.360).
     pub flange_back_distance: f64,
-    /// Nominal rolling radius r0 [m] (0.46): radius at wheel-profile z = 0.
+    /// Nominal rolling radius r0 \[m\] (0.46): radius at wheel-profile z = 0.
     pub nominal_radius: f64,
 }
 
@@ -114,16 +114,16 @@ impl Default for Track {
 pub struct SearchOptions {
     /// Smoothing of all four profiles.
     pub smoothing: Smoothing,
-    /// Lateral grid step of the tabulated profiles [m].
+    /// Lateral grid step of the tabulated profiles \[m\].
     pub step: f64,
     /// Scan stride of the coarse search (in grid steps).
     pub coarse_stride: usize,
-    /// Two local gap minima on one wheel closer than this to each other in gap [m] count as two
+    /// Two local gap minima on one wheel closer than this to each other in gap \[m\] count as two
     /// contacts (10 µm, the order of the elastic approach).
     pub two_point_tolerance: f64,
-    /// Minimum lateral separation of two contacts on one wheel [m].
+    /// Minimum lateral separation of two contacts on one wheel \[m\].
     pub two_point_separation: f64,
-    /// A change of the wheel contact position between consecutive table rows larger than this [m]
+    /// A change of the wheel contact position between consecutive table rows larger than this \[m\]
     /// is reported as a contact jump.
     pub jump_threshold: f64,
     /// Classical small-angle constraint kinematics (see the module docs): the wheelset roll moves
@@ -149,48 +149,48 @@ impl Default for SearchOptions {
 /// One wheel's contact at a pose.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SideContact {
-    /// Contact position on the wheel, canonical wheel-profile coordinates [m].
+    /// Contact position on the wheel, canonical wheel-profile coordinates \[m\].
     pub wheel_y: f64,
-    /// Wheel-profile z at the contact [m] (rolling radius = r0 + wheel_z).
+    /// Wheel-profile z at the contact \[m\] (rolling radius = r0 + wheel_z).
     pub wheel_z: f64,
-    /// Contact position on the rail, the rail profile's own (input, canonical) coordinates [m].
+    /// Contact position on the rail, the rail profile's own (input, canonical) coordinates \[m\].
     pub rail_y: f64,
-    /// Rail-profile z at the contact, own coordinates [m].
+    /// Rail-profile z at the contact, own coordinates \[m\].
     pub rail_z: f64,
     /// Contact height: depth of the contact below the track's rail-top reference, measured along the
-    /// track vertical [m].
+    /// track vertical \[m\].
     pub rail_height: f64,
-    /// Lateral position of the contact in the track frame [m].
+    /// Lateral position of the contact in the track frame \[m\].
     pub track_y: f64,
-    /// Rolling radius [m].
+    /// Rolling radius \[m\].
     pub radius: f64,
-    /// Contact angle δ [rad] (docs/conventions.md).
+    /// Contact angle δ \[rad\] (docs/conventions.md).
     pub angle: f64,
-    /// Wheel lateral (profile) curvature at the contact [1/m], Hertz sign (convex > 0).
+    /// Wheel lateral (profile) curvature at the contact \[1/m\], Hertz sign (convex > 0).
     pub wheel_curvature_lateral: f64,
-    /// Wheel rolling-direction curvature cos δ / r [1/m].
+    /// Wheel rolling-direction curvature cos δ / r \[1/m\].
     pub wheel_curvature_rolling: f64,
-    /// Rail lateral (profile) curvature at the contact [1/m], Hertz sign.
+    /// Rail lateral (profile) curvature at the contact \[1/m\], Hertz sign.
     pub rail_curvature_lateral: f64,
     /// Number of contacts on this wheel (1, or 2 for tread + flange).
     pub n_contacts: u32,
-    /// Position on the wheel of the second contact when `n_contacts` = 2 [m] (else NaN).
+    /// Position on the wheel of the second contact when `n_contacts` = 2 \[m\] (else NaN).
     pub second_wheel_y: f64,
     /// Longitudinal position of the contact on the wheel, ahead of the axle in the wheelset frame
-    /// [m] (0 without yaw; ≈ r·tan δ·tan ψ on the right wheel, see the module docs).
+    /// \[m\] (0 without yaw; ≈ r·tan δ·tan ψ on the right wheel, see the module docs).
     pub wheel_x: f64,
-    /// Longitudinal position of the contact in the track frame, relative to the wheelset centre [m].
+    /// Longitudinal position of the contact in the track frame, relative to the wheelset centre \[m\].
     pub track_x: f64,
 }
 
 /// The wheelset's state at one lateral displacement.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactState {
-    /// Lateral displacement [m].
+    /// Lateral displacement \[m\].
     pub y: f64,
-    /// Roll angle φ [rad] (positive lowers the right side).
+    /// Roll angle φ \[rad\] (positive lowers the right side).
     pub roll: f64,
-    /// Axle-centre vertical position z_c [m] (down) at which both wheels touch.
+    /// Axle-centre vertical position z_c \[m\] (down) at which both wheels touch.
     pub z_axle: f64,
     /// Left wheel.
     pub left: SideContact,
@@ -205,11 +205,11 @@ struct Side {
     b: f64,
     /// y_r = σ·y_t − a.
     a: f64,
-    /// Rail rotation applied (to map back to its own coordinates) [rad].
+    /// Rail rotation applied (to map back to its own coordinates) \[rad\].
     rail_rot: f64,
-    /// Smallest and largest wheel-profile z of the sampled wheel [m].
+    /// Smallest and largest wheel-profile z of the sampled wheel \[m\].
     wheel_z_range: (f64, f64),
-    /// Per wheel node: lateral arm b + y_w and vertical arm r0 + z_w [m] (hot path).
+    /// Per wheel node: lateral arm b + y_w and vertical arm r0 + z_w \[m\] (hot path).
     arms: Vec<(f64, f64)>,
     sign: f64,
 }
@@ -223,9 +223,9 @@ pub struct Geometry {
     right: Side,
     track: Track,
     opts: SearchOptions,
-    /// Reference axle height at y = 0 [m].
+    /// Reference axle height at y = 0 \[m\].
     z0: f64,
-    /// Wheelset yaw ψ [rad] (docs/conventions.md: positive turns the front to the right).
+    /// Wheelset yaw ψ \[rad\] (docs/conventions.md: positive turns the front to the right).
     yaw: f64,
     /// sin ψ, cos ψ.
     yaw_sin_cos: (f64, f64),
@@ -245,7 +245,7 @@ struct Trig {
     cyaw: f64,
 }
 
-/// Largest wheelset yaw accepted [rad].
+/// Largest wheelset yaw accepted \[rad\].
 pub const MAX_YAW: f64 = 0.1;
 
 /// Gauge point of a track-aligned rail: most centre-side point (smallest y) not deeper than
@@ -284,15 +284,15 @@ fn gauge_point(p: &Profile, depth: f64) -> Result<f64> {
 }
 
 /// Candidate minima whose coarse gap is within this of the smallest are searched during the
-/// roll iteration [m].
+/// roll iteration \[m\].
 const WINDOW_MARGIN: f64 = 2e-5;
 
 /// Largest error of a coarse-scan gap against the refined minimum of its basin that the search
-/// allows for when choosing basins to refine [m] (≈ ½·κ·(stride·step)² for relative curvatures
+/// allows for when choosing basins to refine \[m\] (≈ ½·κ·(stride·step)² for relative curvatures
 /// up to 150 1/m).
 const COARSE_ERROR: f64 = 5e-5;
 
-/// The roll iteration stops when the two wheels' gaps agree to this [m] (1e-13 m).
+/// The roll iteration stops when the two wheels' gaps agree to this \[m\] (1e-13 m).
 const ROLL_TOLERANCE: f64 = 1e-13;
 
 /// Walk from node `start` downhill on the gap to a local minimum of the nodal gaps: returns the node,
@@ -465,7 +465,7 @@ impl Geometry {
         ]
     }
 
-    /// The same wheelset yawed by ψ [rad] (|ψ| ≤ [`MAX_YAW`]; docs/conventions.md: positive turns
+    /// The same wheelset yawed by ψ \[rad\] (|ψ| ≤ [`MAX_YAW`]; docs/conventions.md: positive turns
     /// the front to the right); the reference height of the rise is taken at y = 0 with that yaw.
     pub fn with_yaw(mut self, yaw: f64) -> Result<Geometry> {
         crate::error::finite("yaw", yaw)?;
@@ -483,7 +483,7 @@ impl Geometry {
         Ok(self)
     }
 
-    /// The wheelset yaw ψ [rad].
+    /// The wheelset yaw ψ \[rad\].
     pub fn yaw(&self) -> f64 {
         self.yaw
     }
@@ -554,8 +554,8 @@ impl Geometry {
     }
 
     /// Vertical gap between wheel and rail at every wheel-profile grid node for a solved state
-    /// (`right` selects the wheel): (wheel-profile y [m], gap [m], rail-profile y in the
-    /// track-aligned rail frame [m]); gap = +inf where the wheel is not over the rail.
+    /// (`right` selects the wheel): (wheel-profile y \[m\], gap \[m\], rail-profile y in the
+    /// track-aligned rail frame \[m\]); gap = +inf where the wheel is not over the rail.
     pub fn gap_profile(&self, state: &ContactState, right: bool) -> Vec<(f64, f64, f64)> {
         let s = if right { &self.right } else { &self.left };
         let t = self.trig(state.roll);
@@ -571,7 +571,7 @@ impl Geometry {
             .collect()
     }
 
-    /// Axle height at y = 0 [m] (reference of the rise).
+    /// Axle height at y = 0 \[m\] (reference of the rise).
     pub fn z_reference(&self) -> f64 {
         self.z0
     }
@@ -899,7 +899,7 @@ impl Geometry {
         Ok(b)
     }
 
-    /// The rigid contacts at lateral displacement `y` [m] with the roll prescribed [rad] (no roll
+    /// The rigid contacts at lateral displacement `y` \[m\] with the roll prescribed \[rad\] (no roll
     /// balance): each wheel's contact is its own minimum vertical gap at that pose; `z_axle` is the
     /// mean of the two wheels' touching heights (they differ by the roll imbalance). For comparing
     /// contact positions at another tool's roll.
@@ -921,8 +921,8 @@ impl Geometry {
         })
     }
 
-    /// Solve the rigid contact at lateral displacement `y` [m], starting the roll iteration at
-    /// `roll_guess` [rad].
+    /// Solve the rigid contact at lateral displacement `y` \[m\], starting the roll iteration at
+    /// `roll_guess` \[rad\].
     pub fn solve(&self, y: f64, roll_guess: f64) -> Result<ContactState> {
         self.solve_hinted(y, roll_guess, None).map(|v| v.0)
     }
@@ -1055,7 +1055,7 @@ impl Geometry {
         }
     }
 
-    /// The constraint table at the lateral displacements `ys` [m] (any order; solved in the given
+    /// The constraint table at the lateral displacements `ys` \[m\] (any order; solved in the given
     /// order with the previous roll as the starting guess).
     pub fn table(&self, ys: &[f64]) -> Result<ConstraintTable> {
         let mut rows = Vec::with_capacity(ys.len());
@@ -1075,7 +1075,7 @@ impl Geometry {
         ))
     }
 
-    /// The table on a uniform grid y_min, y_min + step, …, ≤ y_max [m].
+    /// The table on a uniform grid y_min, y_min + step, …, ≤ y_max \[m\].
     pub fn table_range(&self, y_min: f64, y_max: f64, step: f64) -> Result<ConstraintTable> {
         let ys = grid(y_min, y_max, step)?;
         // solve outwards from the position nearest 0 so that the roll guesses stay close
@@ -1126,7 +1126,7 @@ impl Geometry {
     }
 }
 
-/// Uniform grid from `lo` to `hi` [m] with `step` [m] (checked; at most 10⁶ points).
+/// Uniform grid from `lo` to `hi` \[m\] with `step` \[m\] (checked; at most 10⁶ points).
 pub fn grid(lo: f64, hi: f64, step: f64) -> Result<Vec<f64>> {
     crate::error::finite("y_min", lo)?;
     crate::error::finite("y_max", hi)?;
@@ -1154,39 +1154,39 @@ pub fn grid(lo: f64, hi: f64, step: f64) -> Result<Vec<f64>> {
 pub struct ConstraintTable {
     /// The solved states.
     pub states: Vec<ContactState>,
-    /// Lateral displacement y [m].
+    /// Lateral displacement y \[m\].
     pub y: Vec<f64>,
-    /// Roll φ [rad].
+    /// Roll φ \[rad\].
     pub roll: Vec<f64>,
-    /// Vertical rise of the axle over its centred position (positive up) [m].
+    /// Vertical rise of the axle over its centred position (positive up) \[m\].
     pub rise: Vec<f64>,
-    /// Rolling-radius difference Δr = r_R − r_L [m].
+    /// Rolling-radius difference Δr = r_R − r_L \[m\].
     pub delta_r: Vec<f64>,
-    /// Contact-angle difference δ_R − δ_L [rad].
+    /// Contact-angle difference δ_R − δ_L \[rad\].
     pub delta_angle_difference: Vec<f64>,
-    /// Local conicity dΔr/dy / 2 [-] (central differences).
+    /// Local conicity dΔr/dy / 2 \[-\] (central differences).
     pub conicity_local: Vec<f64>,
-    /// Secant conicity Δr / (2y) [-] (the local value at y = 0).
+    /// Secant conicity Δr / (2y) \[-\] (the local value at y = 0).
     pub conicity_secant: Vec<f64>,
-    /// Lateral gravitational force of the rails on the wheelset per axle load F_y/W [-], from the
+    /// Lateral gravitational force of the rails on the wheelset per axle load F_y/W \[-\], from the
     /// statics of the rigid frictionless wheelset (≈ (tan δ_L − tan δ_R)/2; equals −d(rise)/dy).
     pub gravitational_force_per_load: Vec<f64>,
-    /// Lateral gravitational stiffness per axle load −d(F_y/W)/dy [1/m].
+    /// Lateral gravitational stiffness per axle load −d(F_y/W)/dy \[1/m\].
     pub gravitational_stiffness_lateral: Vec<f64>,
-    /// Yaw gravitational stiffness per axle load −(e_L tan δ_L + e_R tan δ_R)/2 [m], e the
+    /// Yaw gravitational stiffness per axle load −(e_L tan δ_L + e_R tan δ_R)/2 \[m\], e the
     /// lateral arms of the contacts from the wheelset centre (negative: destabilising).
     pub gravitational_stiffness_yaw: Vec<f64>,
     /// Rows where the left wheel's contact jumps from the previous row.
     pub jump_left: Vec<bool>,
     /// Rows where the right wheel's contact jumps from the previous row.
     pub jump_right: Vec<bool>,
-    /// Rolling-line offset: the displacement where Δr = 0 nearest y = 0 [m] (NaN if none).
+    /// Rolling-line offset: the displacement where Δr = 0 nearest y = 0 \[m\] (NaN if none).
     pub rolling_line_offset: f64,
 }
 
 /// Lateral force of the rails on the rigid, frictionless wheelset per axle load, from the statics of
 /// the two normal forces, the axle load at the axle centre and a lateral holding force there
-/// (force balance in y and z, moment about x) [-].
+/// (force balance in y and z, moment about x) \[-\].
 fn lateral_force_per_load(s: &ContactState) -> f64 {
     let (sl, cl) = s.left.angle.sin_cos();
     let (sr, cr) = s.right.angle.sin_cos();

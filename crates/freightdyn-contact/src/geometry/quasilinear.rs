@@ -4,9 +4,9 @@
 //!
 //! - **Sinusoidal-input describing function** (Gelb & Vander Velde, *Multiple-input describing
 //!   functions*, 1968): for y = A sin θ the first harmonic gain
-//!   N(A) = 1/(πA) ∫₀^{2π} f(A sin θ) sin θ dθ [unit of f per m]; for f = k·y it is k.
+//!   N(A) = 1/(πA) ∫₀^{2π} f(A sin θ) sin θ dθ \[unit of f per m\]; for f = k·y it is k.
 //! - **Gaussian-input (random) describing function**: for zero-mean Gaussian y with RMS σ the
-//!   least-squares linear gain N(σ) = E[y f(y)]/σ².
+//!   least-squares linear gain N(σ) = E\[y f(y)\]/σ².
 //! - **Equivalent conicity, harmonic linearisation**: λ_h(A) = N_Δr(A)/2.
 //! - **Equivalent conicity, EN 15302 (integration)**: the kinematic (Klingel) equation
 //!   y'' = −Δr(y)/(2·e0·r0) along the track distance x, with 2e0 the lateral distance of the
@@ -72,7 +72,7 @@ fn within(y: &[f64], lo: f64, hi: f64, name: &'static str, value: f64) -> Result
     Ok(())
 }
 
-/// Sinusoidal-input describing function N(A) of the table f(y) [f-unit/m].
+/// Sinusoidal-input describing function N(A) of the table f(y) \[f-unit/m\].
 pub fn sinusoidal_df(y: &[f64], f: &[f64], amplitude: f64) -> Result<f64> {
     check_table(y, f)?;
     crate::error::positive("amplitude", amplitude)?;
@@ -87,7 +87,7 @@ pub fn sinusoidal_df(y: &[f64], f: &[f64], amplitude: f64) -> Result<f64> {
     Ok(sum * 2.0 * std::f64::consts::PI / m as f64 / (std::f64::consts::PI * amplitude))
 }
 
-/// Gaussian-input describing function N(σ) = E[y f(y)]/σ² of the table f(y) [f-unit/m]; the
+/// Gaussian-input describing function N(σ) = E\[y f(y)\]/σ² of the table f(y) \[f-unit/m\]; the
 /// table must cover ±4σ (the density beyond carries 6e-5 of the probability and is dropped).
 pub fn gaussian_df(y: &[f64], f: &[f64], sigma: f64) -> Result<f64> {
     check_table(y, f)?;
@@ -114,13 +114,13 @@ pub fn gaussian_df(y: &[f64], f: &[f64], sigma: f64) -> Result<f64> {
     Ok(num / den)
 }
 
-/// Equivalent conicity by harmonic linearisation λ_h(A) = N_Δr(A)/2 [-].
+/// Equivalent conicity by harmonic linearisation λ_h(A) = N_Δr(A)/2 \[-\].
 pub fn harmonic_conicity(y: &[f64], delta_r: &[f64], amplitude: f64) -> Result<f64> {
     Ok(0.5 * sinusoidal_df(y, delta_r, amplitude)?)
 }
 
-/// Equivalent conicity by integrating the kinematic equation (EN 15302 method) [-], see the
-/// module docs. `half_contact_distance` e0 [m], `nominal_radius` r0 [m].
+/// Equivalent conicity by integrating the kinematic equation (EN 15302 method) \[-\], see the
+/// module docs. `half_contact_distance` e0 \[m\], `nominal_radius` r0 \[m\].
 pub fn en15302_conicity(
     y: &[f64],
     delta_r: &[f64],

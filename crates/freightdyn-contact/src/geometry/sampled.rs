@@ -26,15 +26,15 @@ use crate::error::{ContactError, Result};
 use crate::profile::spline::{Curve, Smoothing};
 use crate::profile::{Profile, ProfileKind};
 
-/// Steepest surface kept for the contact search [rad] (85°); flange backs and rail side faces
+/// Steepest surface kept for the contact search \[rad\] (85°); flange backs and rail side faces
 /// beyond it cannot carry a contact in a quasi-static geometry table.
 pub const MAX_SLOPE_ANGLE: f64 = 85.0 * std::f64::consts::PI / 180.0;
 
-/// Largest step back in y [m] that the contact branch treats as measurement noise (1 mm; the
+/// Largest step back in y \[m\] that the contact branch treats as measurement noise (1 mm; the
 /// measured Car*.whl wheels have a 0.6 mm spike at the flange tip).
 pub const NOISE_BACKTRACK: f64 = 1e-3;
 
-/// Default lateral grid step of the tabulated profile [m] (0.05 mm).
+/// Default lateral grid step of the tabulated profile \[m\] (0.05 mm).
 pub const DEFAULT_STEP: f64 = 5e-5;
 
 /// A profile tabulated as a function of y (see the module docs).
@@ -42,24 +42,24 @@ pub const DEFAULT_STEP: f64 = 5e-5;
 pub struct SampledProfile {
     /// Wheel or rail.
     pub kind: ProfileKind,
-    /// First node [m].
+    /// First node \[m\].
     pub y0: f64,
-    /// Node spacing [m].
+    /// Node spacing \[m\].
     pub step: f64,
-    /// z at the nodes [m].
+    /// z at the nodes \[m\].
     pub z: Vec<f64>,
-    /// dz/dy at the nodes [-].
+    /// dz/dy at the nodes \[-\].
     pub dz: Vec<f64>,
-    /// d²z/dy² at the nodes [1/m].
+    /// d²z/dy² at the nodes \[1/m\].
     pub ddz: Vec<f64>,
-    /// 1 / step [1/m].
+    /// 1 / step \[1/m\].
     inv_step: f64,
     /// z, dz·step, and the Hermite coefficients c2, c3 per interval (hot path of the search).
     cubic: Vec<[f64; 4]>,
 }
 
 impl SampledProfile {
-    /// Prepare `profile` with the given smoothing and grid step [m].
+    /// Prepare `profile` with the given smoothing and grid step \[m\].
     pub fn new(profile: &Profile, smoothing: &Smoothing, step: f64) -> Result<SampledProfile> {
         if !(step.is_finite() && (1e-6..=1e-3).contains(&step)) {
             return Err(ContactError::InvalidInput {
@@ -215,12 +215,12 @@ impl SampledProfile {
         })
     }
 
-    /// Lateral range [m] covered by the table.
+    /// Lateral range \[m\] covered by the table.
     pub fn range(&self) -> (f64, f64) {
         (self.y0, self.y0 + self.step * (self.z.len() - 1) as f64)
     }
 
-    /// Node position [m].
+    /// Node position \[m\].
     #[inline]
     pub fn node(&self, i: usize) -> f64 {
         self.y0 + self.step * i as f64
@@ -277,7 +277,7 @@ impl SampledProfile {
         Some((f, df))
     }
 
-    /// d²z/dy² at y [1/m] (linear between nodes, clamped to the table).
+    /// d²z/dy² at y \[1/m\] (linear between nodes, clamped to the table).
     pub fn second_derivative(&self, y: f64) -> f64 {
         let u = ((y - self.y0) / self.step).clamp(0.0, (self.z.len() - 1) as f64);
         let k = (u as usize).min(self.z.len() - 2);
@@ -285,7 +285,7 @@ impl SampledProfile {
         self.ddz[k] * (1.0 - t) + self.ddz[k + 1] * t
     }
 
-    /// Signed curvature of the surface across the profile at y [1/m], positive when convex as seen
+    /// Signed curvature of the surface across the profile at y \[1/m\], positive when convex as seen
     /// from the other body (Hertz convention): rail κ = z''/(1+z'²)^{3/2}, wheel κ = −z''/(1+z'²)^{3/2}.
     pub fn curvature(&self, y: f64) -> f64 {
         let d = self.eval(y).map(|v| v.1).unwrap_or(0.0);

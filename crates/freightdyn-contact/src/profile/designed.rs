@@ -25,7 +25,7 @@
 use super::{Profile, ProfileKind};
 use crate::error::{ContactError, Result};
 
-/// Section bounds of S1002 [mm] (from the flange back to the field side): H, G, F, E, D, C, B, A.
+/// Section bounds of S1002 \[mm\] (from the flange back to the field side): H, G, F, E, D, C, B, A.
 pub const S1002_BOUNDS: [f64; 9] = [
     -70.0,
     -62.764705882,
@@ -93,7 +93,7 @@ pub struct S1002Coefficients {
     pub h: [f64; 3],
 }
 
-/// S1002 height F(s) [mm] over the tape circle at lateral position s [mm] (−70 ≤ s ≤ 60).
+/// S1002 height F(s) \[mm\] over the tape circle at lateral position s \[mm\] (−70 ≤ s ≤ 60).
 pub fn s1002_height_mm(s: f64) -> f64 {
     let k = &S1002_SECTIONS;
     let b = &S1002_BOUNDS;
@@ -122,7 +122,7 @@ pub fn s1002_height_mm(s: f64) -> f64 {
     }
 }
 
-/// The S1002 wheel, sampled every `step` [m] (0.1 mm if `None`) from −70 to +60 mm.
+/// The S1002 wheel, sampled every `step` \[m\] (0.1 mm if `None`) from −70 to +60 mm.
 pub fn s1002(step: Option<f64>) -> Result<Profile> {
     let h = step.unwrap_or(1e-4) * 1e3;
     if !(h.is_finite() && h > 1e-3 && h <= 5.0) {
@@ -145,9 +145,9 @@ pub fn s1002(step: Option<f64>) -> Result<Profile> {
     Ok(p)
 }
 
-/// Points of a symmetric rail head made of tangent arcs `radii[i]` [m], arc i ending at half-width
-/// `ends[i]` [m] (all but the last), the last arc ending tangent to a head side of inclination
-/// `side_slope` (dz/dy, e.g. 20 for 1:20), the side continued down to depth `depth` [m].
+/// Points of a symmetric rail head made of tangent arcs `radii[i]` \[m\], arc i ending at half-width
+/// `ends[i]` \[m\] (all but the last), the last arc ending tangent to a head side of inclination
+/// `side_slope` (dz/dy, e.g. 20 for 1:20), the side continued down to depth `depth` \[m\].
 fn arc_head(
     name: &str,
     radii: &[f64],
@@ -234,11 +234,11 @@ pub fn uic60() -> Result<Profile> {
 /// Parameters of the parametric crowned rail head (a parametric approximation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CrownedRail {
-    /// Crown radius [m] (default 0.254 = 10 in).
+    /// Crown radius \[m\] (default 0.254 = 10 in).
     pub crown_radius: f64,
-    /// Gauge-corner radius [m] (default 0.0254 = 1 in).
+    /// Gauge-corner radius \[m\] (default 0.0254 = 1 in).
     pub corner_radius: f64,
-    /// Head width [m] (default 0.0746 = 2 15/16 in).
+    /// Head width \[m\] (default 0.0746 = 2 15/16 in).
     pub head_width: f64,
     /// Head side inclination dz/dy (default 20, i.e. 1:20 from vertical).
     pub side_slope: f64,
@@ -294,21 +294,21 @@ pub fn crowned_rail(p: &CrownedRail) -> Result<Profile> {
 /// Parameters of the parametric conical wheel with a flange (a parametric approximation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConicalWheel {
-    /// Tread taper dz/dy (0.05 for 1:20, 0.025 for 1:40) [-].
+    /// Tread taper dz/dy (0.05 for 1:20, 0.025 for 1:40) \[-\].
     pub taper: f64,
-    /// Flank angle to the axle [rad] (default 75°).
+    /// Flank angle to the axle \[rad\] (default 75°).
     pub flange_angle: f64,
-    /// Height of the flange top over the tape circle [m] (default 0.0254).
+    /// Height of the flange top over the tape circle \[m\] (default 0.0254).
     pub flange_height: f64,
-    /// Throat radius [m] (default 0.0159 = 5/8 in).
+    /// Throat radius \[m\] (default 0.0159 = 5/8 in).
     pub throat_radius: f64,
-    /// Radius between the flank and the flange top [m] (default 0.008).
+    /// Radius between the flank and the flange top \[m\] (default 0.008).
     pub tip_radius: f64,
-    /// Flange thickness measured 10 mm above the tape circle from the back face [m] (default 0.030).
+    /// Flange thickness measured 10 mm above the tape circle from the back face \[m\] (default 0.030).
     pub flange_thickness: f64,
-    /// Lateral position of the flange back from the tape circle [m] (default −0.070).
+    /// Lateral position of the flange back from the tape circle \[m\] (default −0.070).
     pub flange_back: f64,
-    /// Field-side end of the tread [m] (default 0.060).
+    /// Field-side end of the tread \[m\] (default 0.060).
     pub tread_end: f64,
 }
 

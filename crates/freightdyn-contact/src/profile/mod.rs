@@ -6,7 +6,7 @@
 //! **canonical right-side frame** (the frame CONTACT calls "right-side profile", consistent with
 //! `docs/conventions.md`):
 //!
-//! - lengths in metres [m];
+//! - lengths in metres \[m\];
 //! - lateral `y` positive **towards the field side** (for the right wheel/rail this is the track's
 //!   +y; the left wheel/rail use the mirror image, so their field side is the track's −y);
 //! - vertical `z` positive **down** (the track's z);
@@ -67,10 +67,10 @@ impl ProfileKind {
 
 /// Smallest number of points any profile must have (a cubic spline and the contact search need 4).
 pub const MIN_POINTS: usize = 4;
-/// Smallest plausible extent of a profile [m]: 5 mm (CONTACT uses the same bounds to detect unit
+/// Smallest plausible extent of a profile \[m\]: 5 mm (CONTACT uses the same bounds to detect unit
 /// errors).
 pub const MIN_EXTENT: f64 = 0.005;
-/// Largest plausible extent of a profile [m]: 500 mm.
+/// Largest plausible extent of a profile \[m\]: 500 mm.
 pub const MAX_EXTENT: f64 = 0.5;
 
 /// A validated wheel or rail profile in the canonical right-side frame (see the module docs).
@@ -80,16 +80,16 @@ pub struct Profile {
     pub kind: ProfileKind,
     /// Name (file name or built-in name).
     pub name: String,
-    /// Lateral coordinates [m], towards the field side.
+    /// Lateral coordinates \[m\], towards the field side.
     pub y: Vec<f64>,
-    /// Vertical coordinates [m], positive down.
+    /// Vertical coordinates \[m\], positive down.
     pub z: Vec<f64>,
     /// 1-based source line of each point (0 for generated points).
     pub lines: Vec<usize>,
     /// Rail only: true when the rail cant is already built into the coordinates (the rail must
     /// then not be rotated again by the track cant).
     pub canted: bool,
-    /// Wheel only: lateral position of the flange back in profile coordinates [m], when known
+    /// Wheel only: lateral position of the flange back in profile coordinates \[m\], when known
     /// (S1002: −0.070 m; MiniProf wheels: ≈ 0).
     pub flange_back: Option<f64>,
 }
@@ -102,7 +102,7 @@ fn describe(lines: &[usize], i: usize) -> String {
 }
 
 impl Profile {
-    /// Build and validate a profile from canonical coordinates [m] (see the module docs).
+    /// Build and validate a profile from canonical coordinates \[m\] (see the module docs).
     ///
     /// Rejected with [`ContactError::InvalidProfile`] naming the point (and line when known):
     /// non-finite coordinates, fewer than [`MIN_POINTS`] points, coincident consecutive points,
@@ -216,7 +216,7 @@ impl Profile {
         p
     }
 
-    /// The profile rotated about the x axis by `angle` [rad] (positive lowers the +y side:
+    /// The profile rotated about the x axis by `angle` \[rad\] (positive lowers the +y side:
     /// z' = z·cos + y·sin, y' = y·cos − z·sin), e.g. to cant an upright rail: a right rail inclined
     /// towards the track centre by a cant c (1:40 → c = atan(1/40)) is `rotated(-c)`.
     pub fn rotated(&self, angle: f64) -> Profile {

@@ -1,5 +1,5 @@
 //! Profile file readers: plain CSV / 2-column tables, MiniProf `.ban` / `.whl`, SIMPACK (CONTACT)
-//! `.prr` / `.prw`. Formats as described in `../shared/profiles/README.md` (CONTACT User guide,
+//! `.prr` / `.prw`. Formats as described in `tests/data/profiles/README_CONTACT.md` (CONTACT User guide,
 //! "Inputs regarding wheel and rail profiles").
 //!
 //! Every reader returns a validated [`Profile`] in the canonical frame of [`crate::profile`]:
@@ -67,7 +67,7 @@ impl Format {
 /// Options of the readers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReadOptions {
-    /// CSV only: metres per file length unit (1e-3 for mm, 0.0254 for inches, 1 for m) [m].
+    /// CSV only: metres per file length unit (1e-3 for mm, 0.0254 for inches, 1 for m) \[m\].
     pub length_unit: f64,
     /// Mirror y (after the file's own options).
     pub mirror_y: bool,
@@ -373,7 +373,7 @@ pub fn read_miniprof_ban(text: &str, name: &str, opts: &ReadOptions) -> Result<P
 }
 
 /// Read a MiniProf wheel `.whl` file: header lines up to the `(Sd/Sh/qR)` marker, then points
-/// (lateral, vertical, [extra]) in mm.
+/// (lateral, vertical, \[extra\]) in mm.
 pub fn read_miniprof_whl(text: &str, name: &str, opts: &ReadOptions) -> Result<Profile> {
     let mut raw = Raw::new();
     let has_marker = text.contains("(Sd/Sh/qR)");

@@ -8,11 +8,11 @@
 //!   holds the divided-difference weights 1/h_{i−1}, −1/h_{i−1} − 1/h_i, 1/h_i and R is the
 //!   tridiagonal (h_{i−1} + h_i)/3, h_i/6. The pentadiagonal system is solved by a banded
 //!   Cholesky factorisation. λ = 0 gives the natural interpolating cubic spline. λ has units
-//!   [m³] when s and f are in metres (CONTACT's λ in mm³ is 1e-9 of it).
+//!   \[m³\] when s and f are in metres (CONTACT's λ in mm³ is 1e-9 of it).
 //! - **Piecewise fourth-order polynomials** fitted by least squares over sub-intervals of equal
 //!   length, as the report's WHRAIL did (Law & Cooperrider 1981, ch. 2: "a series of fourth-order
 //!   polynomials over sub-intervals of the profile"). Each piece is a quartic in the local
-//!   t ∈ [0, 1]; value and slope are made continuous at the sub-interval ends by heavily weighted
+//!   t ∈ \[0, 1\]; value and slope are made continuous at the sub-interval ends by heavily weighted
 //!   constraint equations (weight 1e4 per data point: the joints agree to ~1e-4 of the local misfit), so the fit can follow the curvature
 //!   jumps of designed profiles (arc to arc); smoothing control is the sub-interval length and a
 //!   penalty κ on the jump of the second derivative at the joints (κ → ∞ approaches a C² fit).
@@ -27,16 +27,16 @@ use crate::error::{ContactError, Result};
 /// Which fit to use.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Smoothing {
-    /// Cubic smoothing spline with parameter λ [m³] (0 = interpolation).
+    /// Cubic smoothing spline with parameter λ \[m³\] (0 = interpolation).
     CubicSpline {
-        /// Smoothing parameter λ [m³].
+        /// Smoothing parameter λ \[m³\].
         lambda: f64,
     },
     /// Continuous piecewise quartic least-squares fit.
     Quartic {
-        /// Sub-interval length [m] (the report used a few millimetres).
+        /// Sub-interval length \[m\] (the report used a few millimetres).
         segment: f64,
-        /// Second-difference penalty on the coefficients [-] (small, e.g. 1e-6, for a plain fit).
+        /// Second-difference penalty on the coefficients \[-\] (small, e.g. 1e-6, for a plain fit).
         penalty: f64,
     },
 }

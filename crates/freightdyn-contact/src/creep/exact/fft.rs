@@ -159,7 +159,7 @@ struct Block {
     ly: usize,
     fwd_y: Arc<dyn Fft<f64>>,
     inv_y: Arc<dyn Fft<f64>>,
-    /// Transforms of (A_xx + A_yy)/2 and (A_xx − A_yy)/2 + i·A_xy, layout [ix·ly + jy], scaled
+    /// Transforms of (A_xx + A_yy)/2 and (A_xx − A_yy)/2 + i·A_xy, layout \[ix·ly + jy\], scaled
     /// by 1/(n1·ly).
     ka: Vec<Complex<f64>>,
     kb: Vec<Complex<f64>>,
@@ -229,7 +229,7 @@ impl TangentialFft {
     }
 
     /// Forward 2-D transform of `buf` (row-major n1 × ly, rows ≥ `rows` zero) into `tbuf`
-    /// (transposed, [ix·ly + jy]).
+    /// (transposed, \[ix·ly + jy\]).
     fn forward(&mut self, bi: usize, rows: usize) {
         let (n1, ly) = (self.n1, self.blocks[bi].ly);
         Self::run(&self.fwd_x, &mut self.buf[..rows * n1], &mut self.scratch);

@@ -27,7 +27,7 @@
 //! tangential force sinks into the body, Johnson eq. 3.86c). x, y: field point minus source
 //! point; u_n: the separation, positive in the direction of the pressure on body 1.
 //!
-//! Integrating over a rectangle [x₁, x₂] × [y₁, y₂] of the offset from the element uses the
+//! Integrating over a rectangle \[x₁, x₂\] × \[y₁, y₂\] of the offset from the element uses the
 //! antiderivatives (∂²F/∂x∂y = f)
 //!
 //! ```text
@@ -124,25 +124,25 @@ pub struct Influence {
     pub nx: usize,
     /// Elements in y.
     pub ny: usize,
-    /// Normal displacement per unit pressure [m/Pa], index `offset(di, dj)`.
+    /// Normal displacement per unit pressure \[m/Pa\], index `offset(di, dj)`.
     pub nn: Vec<f64>,
-    /// u_x per unit p_x [m/Pa].
+    /// u_x per unit p_x \[m/Pa\].
     pub xx: Vec<f64>,
-    /// u_y per unit p_y [m/Pa].
+    /// u_y per unit p_y \[m/Pa\].
     pub yy: Vec<f64>,
-    /// u_x per unit p_y (= u_y per unit p_x) [m/Pa].
+    /// u_x per unit p_y (= u_y per unit p_x) \[m/Pa\].
     pub xy: Vec<f64>,
-    /// Coupling: u_x per unit p_n, −(K/(πG))∫x/ρ² [m/Pa]; zero when K = 0. The separation
+    /// Coupling: u_x per unit p_n, −(K/(πG))∫x/ρ² \[m/Pa\]; zero when K = 0. The separation
     /// per unit p_x is its transpose, −`xn` at the offset (di, dj) (Betti).
     pub xn: Vec<f64>,
-    /// Coupling: u_y per unit p_n, −(K/(πG))∫y/ρ² [m/Pa]; the separation per unit p_y is −`yn`.
+    /// Coupling: u_y per unit p_n, −(K/(πG))∫y/ρ² \[m/Pa\]; the separation per unit p_y is −`yn`.
     pub yn: Vec<f64>,
 }
 
 impl Influence {
-    /// Coefficients for elements dx × dy [m] (x decreasing with the index i, as in our grids:
-    /// field minus source offset is (−(iₜ − iₛ)dx, (jₜ − jₛ)dy)), combined G [Pa], ν [-] and
-    /// Kalker's difference parameter K [-].
+    /// Coefficients for elements dx × dy \[m\] (x decreasing with the index i, as in our grids:
+    /// field minus source offset is (−(iₜ − iₛ)dx, (jₜ − jₛ)dy)), combined G \[Pa\], ν \[-\] and
+    /// Kalker's difference parameter K \[-\].
     pub fn new(nx: usize, ny: usize, dx: f64, dy: f64, g: f64, nu: f64, k: f64) -> Self {
         let mut s = Influence::default();
         s.rebuild(nx, ny, dx, dy, g, nu, k);

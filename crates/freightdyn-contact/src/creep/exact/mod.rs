@@ -59,7 +59,7 @@
 //! 1715–1735), which about halves the number of sweeps; the discrete problem, its fixed point
 //! and the stopping rule (the change of one plain sweep) are unchanged.
 //!
-//! Units: lengths [m], tractions [Pa], forces [N], moments [N·m], spin [1/m]. Forces act on
+//! Units: lengths \[m\], tractions \[Pa\], forces \[N\], moments \[N·m\], spin \[1/m\]. Forces act on
 //! body 1 (the wheel) and oppose the creepage.
 
 // Grid kernels index several parallel arrays by element number.
@@ -87,28 +87,28 @@ pub enum NormalPressure {
 /// Input of the exact solver for one Hertzian contact patch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExactInput {
-    /// Semi-axis along the rolling direction a [m].
+    /// Semi-axis along the rolling direction a \[m\].
     pub a: f64,
-    /// Lateral semi-axis b [m].
+    /// Lateral semi-axis b \[m\].
     pub b: f64,
-    /// Normal force N [N], > 0.
+    /// Normal force N \[N\], > 0.
     pub normal_force: f64,
-    /// Coefficient of friction μ [-], ≥ 0.
+    /// Coefficient of friction μ \[-\], ≥ 0.
     pub friction: f64,
-    /// Combined material (G [Pa], ν [-], K [-]).
+    /// Combined material (G \[Pa\], ν \[-\], K \[-\]).
     pub material: CreepMaterial,
-    /// Creepages ξ [-], η [-], φ [1/m].
+    /// Creepages ξ \[-\], η \[-\], φ \[1/m\].
     pub creepage: Creepage,
     /// Elements in x (rolling direction), 5…512.
     pub nx: usize,
     /// Elements in y, 5…512.
     pub ny: usize,
-    /// The grid covers [−w·a, w·a] × [−w·b, w·b]; `None` takes CONTACT's
+    /// The grid covers \[−w·a, w·a\] × \[−w·b, w·b\]; `None` takes CONTACT's
     /// w = max(nx/(nx − 4), ny/(ny − 4)), which leaves two free element rows on each side.
     pub window: Option<f64>,
     /// Normal pressure model.
     pub pressure: NormalPressure,
-    /// Relative tolerance of the iterations [-] (default 1e-7).
+    /// Relative tolerance of the iterations \[-\] (default 1e-7).
     pub tolerance: f64,
     /// Largest number of Gauss–Seidel sweeps (default 2000).
     pub max_iterations: usize,
@@ -159,23 +159,23 @@ pub struct ExactResult {
     pub nx: usize,
     /// Grid size in y.
     pub ny: usize,
-    /// Element size dx [m].
+    /// Element size dx \[m\].
     pub dx: f64,
-    /// Element size dy [m].
+    /// Element size dy \[m\].
     pub dy: f64,
-    /// Element centres x [m].
+    /// Element centres x \[m\].
     pub x: Vec<f64>,
-    /// Element centres y [m].
+    /// Element centres y \[m\].
     pub y: Vec<f64>,
-    /// Normal pressure [Pa].
+    /// Normal pressure \[Pa\].
     pub pn: Vec<f64>,
-    /// Tangential traction on the wheel, x [Pa].
+    /// Tangential traction on the wheel, x \[Pa\].
     pub px: Vec<f64>,
-    /// Tangential traction on the wheel, y [Pa].
+    /// Tangential traction on the wheel, y \[Pa\].
     pub py: Vec<f64>,
-    /// Slip per distance rolled, x [-].
+    /// Slip per distance rolled, x \[-\].
     pub sx: Vec<f64>,
-    /// Slip per distance rolled, y [-].
+    /// Slip per distance rolled, y \[-\].
     pub sy: Vec<f64>,
     /// [`EXTERIOR`], [`ADHESION`] or [`SLIP`] per element.
     pub state: Vec<u8>,
@@ -234,7 +234,7 @@ fn validate(i: &ExactInput) -> Result<()> {
     Ok(())
 }
 
-/// Relative curvatures (A_h, B_h) [1/m] of the gap h = A_h x² + B_h y² whose Hertz ellipse has
+/// Relative curvatures (A_h, B_h) \[1/m\] of the gap h = A_h x² + B_h y² whose Hertz ellipse has
 /// semi-axes a (x) and b (y) under the load N with effective modulus E* = G/(1 − ν).
 pub fn hertz_gap_curvatures(a: f64, b: f64, normal_force: f64, e_star: f64) -> (f64, f64) {
     let (major, minor) = if a >= b { (a, b) } else { (b, a) };
@@ -274,15 +274,15 @@ fn apply(inf: &Influence, coef: &[f64], p: &[f64], u: &mut [f64]) {
     }
 }
 
-/// Coupling of unequal materials: the tangential displacement (u_x, u_y) [m] of body 1
-/// relative to body 2 caused by the pressure p_n [Pa], u = −(K/(πG)) ∫ (x, y)/ρ² p_n.
+/// Coupling of unequal materials: the tangential displacement (u_x, u_y) \[m\] of body 1
+/// relative to body 2 caused by the pressure p_n \[Pa\], u = −(K/(πG)) ∫ (x, y)/ρ² p_n.
 fn tangential_from_pressure(inf: &Influence, pn: &[f64], ux: &mut [f64], uy: &mut [f64]) {
     apply(inf, &inf.xn, pn, ux);
     apply(inf, &inf.yn, pn, uy);
 }
 
-/// Coupling of unequal materials: the separation u_n [m] caused by the tangential traction
-/// (p_x, p_y) [Pa] on body 1, u_n = +(K/(πG)) ∫ (x p_x + y p_y)/ρ² (the transpose of
+/// Coupling of unequal materials: the separation u_n \[m\] caused by the tangential traction
+/// (p_x, p_y) \[Pa\] on body 1, u_n = +(K/(πG)) ∫ (x p_x + y p_y)/ρ² (the transpose of
 /// [`tangential_from_pressure`], Betti). `tmp` is scratch of the same length.
 fn normal_from_traction(inf: &Influence, px: &[f64], py: &[f64], un: &mut [f64], tmp: &mut [f64]) {
     apply(inf, &inf.xn, px, un);
@@ -959,19 +959,19 @@ fn slip_traction(rx: f64, ry: f64, bx: f64, by: f64, g: f64) -> (f64, f64) {
 /// Totals of one exact solve (the fields stay in the [`ExactWorkspace`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ExactSummary {
-    /// Longitudinal force on the wheel Fx [N].
+    /// Longitudinal force on the wheel Fx \[N\].
     pub fx: f64,
-    /// Lateral force on the wheel Fy [N].
+    /// Lateral force on the wheel Fy \[N\].
     pub fy: f64,
-    /// Spin moment on the wheel about the contact centre Mz [N·m].
+    /// Spin moment on the wheel about the contact centre Mz \[N·m\].
     pub mz: f64,
-    /// Area of contact [m²].
+    /// Area of contact \[m²\].
     pub contact_area: f64,
-    /// Area of adhesion [m²].
+    /// Area of adhesion \[m²\].
     pub adhesion_area: f64,
-    /// Area of slip [m²].
+    /// Area of slip \[m²\].
     pub slip_area: f64,
-    /// Approach of the bodies δ [m] (0 with [`NormalPressure::Hertz`]).
+    /// Approach of the bodies δ \[m\] (0 with [`NormalPressure::Hertz`]).
     pub approach: f64,
     /// Iterations of the normal solver (summed over the outer loop).
     pub normal_iterations: usize,
@@ -979,7 +979,7 @@ pub struct ExactSummary {
     pub tangential_iterations: usize,
     /// Outer normal–tangential iterations (1 for equal materials).
     pub outer_iterations: usize,
-    /// Largest traction change of the last sweep relative to the largest traction [-].
+    /// Largest traction change of the last sweep relative to the largest traction \[-\].
     pub residual: f64,
 }
 
@@ -1014,12 +1014,12 @@ impl ExactWorkspace {
         Self::default()
     }
 
-    /// Normal pressure of the last solve [Pa] (row-major as [`ExactResult`]).
+    /// Normal pressure of the last solve \[Pa\] (row-major as [`ExactResult`]).
     pub fn pressure(&self) -> &[f64] {
         &self.pn
     }
 
-    /// Tangential traction on the wheel of the last solve, (x, y) [Pa].
+    /// Tangential traction on the wheel of the last solve, (x, y) \[Pa\].
     pub fn traction(&self) -> (&[f64], &[f64]) {
         (&self.tang.px, &self.tang.py)
     }
@@ -1377,7 +1377,7 @@ fn solve(input: &ExactInput, ws: &mut ExactWorkspace, mode: Sweep) -> Result<Exa
 /// order in the element size; [`exact_kalker_coefficients_extrapolated`] removes that term.
 ///
 /// # Errors
-/// [`ContactError::InvalidInput`] for a/b ≤ 0, ν outside [0, 0.5] or n < 8;
+/// [`ContactError::InvalidInput`] for a/b ≤ 0, ν outside \[0, 0.5\] or n < 8;
 /// [`ContactError::Convergence`] from the solver.
 pub fn exact_kalker_coefficients(
     a_over_b: f64,
