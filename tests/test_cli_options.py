@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import csv
 import re
 from pathlib import Path
@@ -106,7 +107,9 @@ def test_orientation_check_on_every_test_profile(name: str) -> None:
         assert orientation_warnings(read_profile(f, mirror_y=True)) == []
 
 
-def test_geometry_per_side_options_and_builtin_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_geometry_per_side_options_and_builtin_errors(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     base = ["geometry", "--wheel", "S1002", "--out", str(tmp_path / "t.csv")]
     # the right rail inherits the left's options unless given its own
     args = [*base, "--rail", str(RAIL), "--rail-right", str(RAIL), "--rail-mirror-y", "--rail-canted"]
@@ -160,14 +163,11 @@ def test_creep_has_steel_defaults_and_one_name_for_poissons_ratio(capsys: pytest
     assert old.out == new.out and "deprecated" in old.err and "--poisson-ratio" in old.err
 
 
-def _options_with_defaults(sub: object) -> None:
-    pass
-
-
 def test_help_of_every_command_shows_every_default() -> None:
     parser = _parser()
-    subs = next(a for a in parser._actions if a.dest == "command").choices  # type: ignore[union-attr]
-    assert subs is not None
+    choices = next(a for a in parser._actions if a.dest == "command").choices
+    assert isinstance(choices, dict)
+    subs: dict[str, argparse.ArgumentParser] = choices
     for name, p in subs.items():
         text = p.format_help()
         assert p.description, name
@@ -222,7 +222,19 @@ def test_other_commands_run_with_their_defaults(tmp_path: Path, capsys: pytest.C
     assert main(["hertz"]) == 0
     assert main(["profiles"]) == 0
     assert main(["geometry", "--wheel", "S1002", "--rail", "UIC60", "--out", str(tmp_path / "g.csv")]) == 0
-    args = ["creep", "--theory", "linear", "--a", "0.006", "--b", "0.004", "--normal-force", "1e5", "--mu", "0.3"]
+    args = [
+        "creep",
+        "--theory",
+        "linear",
+        "--a",
+        "0.006",
+        "--b",
+        "0.004",
+        "--normal-force",
+        "1e5",
+        "--mu",
+        "0.3",
+    ]
     assert main(args) == 0
     assert "warning" not in capsys.readouterr().err
 
@@ -265,11 +277,15 @@ def test_options_that_do_not_apply_are_errors(tmp_path: Path, capsys: pytest.Cap
         assert err.count("\n") == 1 and "Traceback" not in err, err
 
 
-def test_vehicle_toml_and_validation_builder_parameters(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_vehicle_toml_and_validation_builder_parameters(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     f = tmp_path / "ws.toml"
     builders.restrained_wheelset(conicity=0.1).save(f)
     from_file = _critical(["--vehicle", str(f), "--tolerance", "0.001"], capsys)
-    from_set = _critical(["--vehicle", "wickens-wheelset", "--set", "conicity=0.1", "--tolerance", "0.001"], capsys)
+    from_set = _critical(
+        ["--vehicle", "wickens-wheelset", "--set", "conicity=0.1", "--tolerance", "0.001"], capsys
+    )
     assert from_file == from_set
     assert Model.load(f).name == "restrained_wheelset"
 
@@ -284,8 +300,22 @@ def test_tolerance_and_csv_speeds_follow_units(tmp_path: Path, capsys: pytest.Ca
     assert float(m.group(1)) == pytest.approx(86.0744 / MPH, abs=0.01)
     assert float(m.group(2)) <= 0.005
     csv_path = tmp_path / "modes.csv"
-    assert main(["stability", "--vehicle", "wickens-wheelset", "--speeds", "10:30:10", "--units", "mph",
-                 "--out", str(csv_path)]) == 0
+    assert (
+        main(
+            [
+                "stability",
+                "--vehicle",
+                "wickens-wheelset",
+                "--speeds",
+                "10:30:10",
+                "--units",
+                "mph",
+                "--out",
+                str(csv_path),
+            ]
+        )
+        == 0
+    )
     rows = list(csv.DictReader(csv_path.open()))
     assert [float(r["speed_mph"]) for r in rows[::4]] == [10.0, 20.0, 30.0]
 
@@ -303,7 +333,30 @@ def test_plot_without_matplotlib_fails_before_computing(
     monkeypatch.setattr("freightdyn.commands.stability.eigen", lambda *a, **k: called.append(1))
     assert main(["stability", "--vehicle", "wickens-wheelset", "--plot", str(tmp_path / "f.png")]) == 2
     assert "pip install 'freightdyn[plot]'" in capsys.readouterr().err and not called
-    assert main(["geometry", "--wheel", "S1002", "--rail", "UIC60", "--out", str(tmp_path / "g.csv"),
-                 "--plot", str(tmp_path / "g.png")]) == 2
+    assert (
+        main(
+            [
+                "geometry",
+                "--wheel",
+                "S1002",
+                "--rail",
+                "UIC60",
+                "--out",
+                str(tmp_path / "g.csv"),
+                "--plot",
+                str(tmp_path / "g.png"),
+            ]
+        )
+        == 2
+    )
     assert _plotting.MISSING in capsys.readouterr().err
     assert not (tmp_path / "g.csv").exists()
+
+
+def test_getting_started_toml_is_wickens_wheelset(capsys: pytest.CaptureFixture[str]) -> None:
+    # The file the user guide explains key by key: the builder's restrained wheelset, whose
+    # critical speed is Wickens' closed form 86.0744 m/s (test_stability.py).
+    f = Path(__file__).resolve().parents[1] / "docs" / "examples" / "wheelset.toml"
+    assert _critical(["--vehicle", str(f), "--tolerance", "0.001"], capsys) == pytest.approx(
+        86.0744, abs=1e-3
+    )

@@ -130,9 +130,7 @@ def test_mbench_flange_jump_and_radii() -> None:
     r = read_profile(DATA / "profiles" / "MBench_UIC60_v3.prr")
     t = constraint_table(wheel=w, rail=r, track=Track(cant=0.0), y_min=-0.010, y_max=0.010, y_step=0.0005)
     rows = [
-        row
-        for row in _csv_rows(DATA / "refdata" / "contact" / "mbench_yaw0.csv")
-        if row["side"] == "left"
+        row for row in _csv_rows(DATA / "refdata" / "contact" / "mbench_yaw0.csv") if row["side"] == "left"
     ]
     ref_flange = np.array([float(row["contact_angle_deltcp_tr_rad"]) > 0.2 for row in rows])
     ours_flange = t["delta_left"] > 0.2

@@ -33,6 +33,7 @@ from freightdyn.errors import InvalidInputError
 
 __all__ = ["register"]
 
+
 class _Deprecated(argparse.Action):
     """Store the value; when given by its deprecated spelling, say which one to use instead."""
 

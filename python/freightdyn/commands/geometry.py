@@ -61,7 +61,9 @@ def _scale(text: str) -> float:
 
 def _profile_options(p: argparse.ArgumentParser, side: str, kind: str, right: bool) -> None:
     """Reader options of one profile (``side`` = wheel, rail, wheel-right or rail-right)."""
-    g = p.add_argument_group(f"{side} profile file options" + (" (default: as the left one)" if right else ""))
+    g = p.add_argument_group(
+        f"{side} profile file options" + (" (default: as the left one)" if right else "")
+    )
     inherit = " (default: as --" + side.removesuffix("-right") + ")" if right else ""
     g.add_argument(
         f"--{side}-mirror-y",
@@ -103,8 +105,11 @@ def _profile_options(p: argparse.ArgumentParser, side: str, kind: str, right: bo
             metavar="Y",
             help="lateral position of the flange back in the wheel profile's own coordinates [m] "
             "(before mirroring; "
-            + ("default: as --wheel-flange-back-position)" if right else "default: the built-in value, "
-               "else the profile's innermost point)"),
+            + (
+                "default: as --wheel-flange-back-position)"
+                if right
+                else "default: the built-in value, else the profile's innermost point)"
+            ),
         )
 
 
@@ -231,7 +236,12 @@ def _contacts_at_ends(table: GeometryTable, flags: dict[str, str]) -> list[str]:
     """Warnings for contact points within :data:`END_TOLERANCE` of a profile's first or last point."""
     wl, wr, rl, rr = table.profiles
     out = []
-    for body, prof, side in (("wheel", wl, "left"), ("wheel", wr, "right"), ("rail", rl, "left"), ("rail", rr, "right")):
+    for body, prof, side in (
+        ("wheel", wl, "left"),
+        ("wheel", wr, "right"),
+        ("rail", rl, "left"),
+        ("rail", rr, "right"),
+    ):
         yc = table[f"{body}_contact_y_{side}"]
         lo, hi = float(prof.y.min()), float(prof.y.max())
         at_end = (np.abs(yc - lo) < END_TOLERANCE) | (np.abs(yc - hi) < END_TOLERANCE)

@@ -11,8 +11,8 @@ import argparse
 import json
 import math
 
-from freightdyn.commands._help import Formatter
 from freightdyn import units
+from freightdyn.commands._help import Formatter
 from freightdyn.contact import STEEL_POISSON_RATIO, STEEL_YOUNG_MODULUS, hertz
 
 __all__ = ["register"]

@@ -12,8 +12,8 @@ import argparse
 import sys
 
 from freightdyn.commands._help import Formatter
-from freightdyn.errors import FreightDynError
 from freightdyn.commands.geometry import _scale
+from freightdyn.errors import FreightDynError
 from freightdyn.profiles import builtin_names, orientation_warnings, read_profile
 
 __all__ = ["register"]

@@ -34,7 +34,7 @@ from freightdyn.errors import InvalidInputError
 from freightdyn.models import Linearization, Model, builders, freight, presets
 from freightdyn.units import MPH
 
-__all__ = ["CAR_OPTIONS", "CARS", "DEFAULT_CONFIG", "VEHICLES", "register"]
+__all__ = ["CARS", "CAR_OPTIONS", "DEFAULT_CONFIG", "VEHICLES", "register"]
 
 
 def _flat(config: int) -> freight.FreightCarParams:
@@ -197,8 +197,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     src = p.add_mutually_exclusive_group()
     src.add_argument(
         "--vehicle",
-        help=f"built-in model ({', '.join((*CARS, *VEHICLES))}) or a model file (.toml) "
-        "(default: ln-hopper)",
+        help=f"built-in model ({', '.join((*CARS, *VEHICLES))}) or a model file (.toml) (default: ln-hopper)",
     )
     src.add_argument("--model-file", type=Path, help="model description (TOML), as --vehicle FILE")
     p.add_argument(
@@ -241,9 +240,7 @@ def _common(p: argparse.ArgumentParser) -> None:
             "b small amplitude and low frequency, c as b with high conicity (freight cars only)"
         ),
     )
-    g = p.add_argument_group(
-        "freight-car parameters (ln-hopper, flat-car; default: the preset's value)"
-    )
+    g = p.add_argument_group("freight-car parameters (ln-hopper, flat-car; default: the preset's value)")
     for opt, (_, text) in CAR_OPTIONS.items():
         g.add_argument(f"--{opt}", type=float, default=None, metavar="X", help=text)
     g.add_argument(
