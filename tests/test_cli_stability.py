@@ -27,7 +27,7 @@ def test_stability_command_writes_csv_and_plot(tmp_path: Path, capsys: pytest.Ca
     with out_csv.open() as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 6 * 4
-    assert float(rows[0]["speed"]) == pytest.approx(10 * 0.44704)
+    assert float(rows[0]["speed_mph"]) == pytest.approx(10.0)  # speeds in --units
     assert fig.stat().st_size > 10_000
 
 

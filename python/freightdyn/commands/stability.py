@@ -343,13 +343,21 @@ def _speed_column(unit: str) -> str:
 def _run_critical(args: argparse.Namespace) -> int:
     model = _model(args)
     f = _speed_factor(args.units)
+    lin = _lin(args)
+    if eigen(model, [args.v_min * f], lin).eigenvalues.real.max() > 0.0:
+        # A result, not an error: e.g. a truck with no restraint hunts at every speed.
+        print(
+            f"{model.name}: already unstable at --v-min = {args.v_min:g} {args.units}: the critical "
+            "speed is below the search range"
+        )
+        return 0
     cs = critical_speed(
         model,
         v_min=args.v_min * f,
         v_max=args.v_max * f,
         step=(args.v_max - args.v_min) * f / 100.0,
         tolerance=args.tolerance * f,
-        linearization=_lin(args),
+        linearization=lin,
     )
     if cs is None:
         print(f"{model.name}: stable from {args.v_min:g} to {args.v_max:g} {args.units}")
