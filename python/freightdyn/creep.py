@@ -660,7 +660,7 @@ def plot_creep_curves(
 def plot_traction(result: ExactResult) -> Any:
     """Traction distribution and adhesion/slip map of one exact-theory solution; returns the figure.
 
-    Left: |p|/(μ·p_n) with the traction vectors; right: the adhesion (1) and slip (2) areas.
+    Left: ‖p‖/(μ·p_n) with the traction vectors; right: the adhesion (1) and slip (2) areas.
     """
     plt = pyplot()
     nx, ny = result.nx, result.ny

@@ -296,7 +296,7 @@ def constraint_table(
         two_point_tolerance: gap difference below which a second local minimum on one wheel is a
             second contact [m].
         jump_threshold: wheel-contact move between rows reported as a jump [m].
-        yaw: wheelset yaw ψ [rad], |ψ| ≤ 0.1 (positive turns the front to the right).
+        yaw: wheelset yaw ψ [rad], abs(ψ) ≤ 0.1 (positive turns the front to the right).
         classical_kinematics: small-angle constraint relations without the roll's lateral shift
             of the contact points (default: exact rotation).
         wheel_load: vertical load per wheel [N]; adds the elastic reference-point columns

@@ -4,7 +4,7 @@ For each speed V the Rust core (``crates/freightdyn-core/src/model/modal.rs``) f
 matrix A(V) of x = [q, q̇] and solves its eigenproblem (balancing, Hessenberg reduction, Francis
 QR and back substitution in ``model/modal/real_eigen.rs``, checked against faer in the tests), giving
 eigenvalues λ = σ ± iω_d [1/s] and unit-norm right eigenvectors. Reported per mode: frequency
-|ω_d|/(2π) [Hz], damping ratio ζ = −σ/|λ| [-], time constant −1/σ [s] (overdamped modes), and
+abs(ω_d)/(2π) [Hz], damping ratio ζ = −σ/abs(λ) [-], time constant −1/σ [s] (overdamped modes), and
 the displacement part of the eigenvector normalised to a largest entry of 1 (amplitudes and phases
 per DOF).
 
@@ -56,12 +56,12 @@ class Modes:
 
     @property
     def frequency(self) -> FloatArray:
-        """Damped natural frequency |Im λ|/(2π) [Hz], shape (s, 2n)."""
+        """Damped natural frequency abs(Im λ)/(2π) [Hz], shape (s, 2n)."""
         return np.abs(self.eigenvalues.imag) / (2.0 * np.pi)
 
     @property
     def damping_ratio(self) -> FloatArray:
-        """Damping ratio ζ = −Re λ / |λ| [-] (1 for overdamped real roots), shape (s, 2n)."""
+        """Damping ratio ζ = −Re λ / abs(λ) [-] (1 for overdamped real roots), shape (s, 2n)."""
         mag = np.abs(self.eigenvalues)
         ratio: FloatArray = np.where(mag > 0.0, -self.eigenvalues.real / np.where(mag > 0.0, mag, 1.0), 0.0)
         return ratio
