@@ -51,47 +51,47 @@ typedef struct FdGeometryTable FdGeometryTable;
 
 // One Hertzian contact patch and its creepages.
 typedef struct {
-  // Semi-axis along the rolling direction a [m].
+  // Semi-axis along the rolling direction a \[m\].
   double a;
-  // Lateral semi-axis b [m].
+  // Lateral semi-axis b \[m\].
   double b;
-  // Normal force N [N], > 0.
+  // Normal force N \[N\], > 0.
   double normal_force;
-  // Coefficient of friction μ [-], >= 0.
+  // Coefficient of friction μ \[-\], >= 0.
   double friction;
-  // Shear modulus of the wheel G1 [Pa] (steel: 82e9).
+  // Shear modulus of the wheel G1 \[Pa\] (steel: 82e9).
   double shear_modulus_1;
-  // Poisson's ratio of the wheel [-] (steel: 0.28).
+  // Poisson's ratio of the wheel \[-\] (steel: 0.28).
   double poisson_ratio_1;
-  // Shear modulus of the rail G2 [Pa].
+  // Shear modulus of the rail G2 \[Pa\].
   double shear_modulus_2;
-  // Poisson's ratio of the rail [-].
+  // Poisson's ratio of the rail \[-\].
   double poisson_ratio_2;
-  // Longitudinal creepage ξ [-].
+  // Longitudinal creepage ξ \[-\].
   double longitudinal;
-  // Lateral creepage η [-].
+  // Lateral creepage η \[-\].
   double lateral;
-  // Spin creepage φ [1/m].
+  // Spin creepage φ \[1/m\].
   double spin;
 } FdCreepPatch;
 
 // Kalker's coefficients and the dimensional creep coefficients of a patch.
 typedef struct {
-  // C11 [-].
+  // C11 \[-\].
   double c11;
-  // C22 [-].
+  // C22 \[-\].
   double c22;
-  // C23 = -C32 [-].
+  // C23 = -C32 \[-\].
   double c23;
-  // C33 [-].
+  // C33 \[-\].
   double c33;
-  // f11 = s G a b C11 [N].
+  // f11 = s G a b C11 \[N\].
   double f11;
-  // f22 = s G a b C22 [N].
+  // f22 = s G a b C22 \[N\].
   double f22;
-  // f23 = s G (ab)^(3/2) C23 [N*m].
+  // f23 = s G (ab)^(3/2) C23 \[N*m\].
   double f23;
-  // f33 = s G (ab)^2 C33 [N*m^2].
+  // f33 = s G (ab)^2 C33 \[N*m^2\].
   double f33;
 } FdCreepCoefficients;
 
@@ -106,21 +106,21 @@ typedef struct {
   // 0: three flexibilities L1, L2, L3 (Kalker), 1: one weighted flexibility, 2: three
   // blended into one at larger creepage (Vollebregt 2022, as CONTACT).
   int flexibility;
-  // 0 for Kalker's strips; >= 1 for a rectangular grid over [-w a, w a] x [-w b, w b].
+  // 0 for Kalker's strips; >= 1 for a rectangular grid over \[-w a, w a\] x \[-w b, w b\].
   double window;
-  // Scale factor on the creep coefficients [-] (1 for Kalker's values).
+  // Scale factor on the creep coefficients \[-\] (1 for Kalker's values).
   double scale;
 } FdFastsimOptions;
 
 // Forces on the wheel.
 typedef struct {
-  // Longitudinal force Fx [N].
+  // Longitudinal force Fx \[N\].
   double fx;
-  // Lateral force Fy [N].
+  // Lateral force Fy \[N\].
   double fy;
-  // Spin moment Mz [N*m].
+  // Spin moment Mz \[N*m\].
   double mz;
-  // Area in slip [m^2] (0 where the method has no slip area: table).
+  // Area in slip \[m^2\] (0 where the method has no slip area: table).
   double slip_area;
 } FdCreepForces;
 
@@ -142,13 +142,13 @@ typedef struct {
 
 // Extra outputs of [`fd_exact`].
 typedef struct {
-  // Contact area [m^2].
+  // Contact area \[m^2\].
   double contact_area;
-  // Adhesion area [m^2].
+  // Adhesion area \[m^2\].
   double adhesion_area;
-  // Approach of the bodies [m].
+  // Approach of the bodies \[m\].
   double approach;
-  // Last relative traction change [-].
+  // Last relative traction change \[-\].
   double residual;
   // Gauss-Seidel sweeps used.
   uint32_t tangential_iterations;
@@ -158,113 +158,113 @@ typedef struct {
 
 // One profile as point arrays.
 typedef struct {
-  // Lateral coordinates [m] (`n` values).
+  // Lateral coordinates \[m\] (`n` values).
   const double *y;
-  // Vertical coordinates [m] (`n` values).
+  // Vertical coordinates \[m\] (`n` values).
   const double *z;
   // Number of points.
   size_t n;
-  // Wheels: lateral position of the flange back in profile coordinates [m]; NaN = the profile's
+  // Wheels: lateral position of the flange back in profile coordinates \[m\]; NaN = the profile's
   // innermost point. Ignored for rails.
   double flange_back;
   // Rails: non-zero when the cant is already in the profile. Ignored for wheels.
   int canted;
 } FdProfilePoints;
 
-// Track and wheelset dimensions [m, rad] (see `freightdyn_contact::geometry::Track`).
+// Track and wheelset dimensions \[m, rad\] (see `freightdyn_contact::geometry::Track`).
 typedef struct {
-  // Gauge between the gauge points [m].
+  // Gauge between the gauge points \[m\].
   double gauge;
-  // Depth of the gauge points below the top of rail [m].
+  // Depth of the gauge points below the top of rail \[m\].
   double gauge_height;
-  // Rail inclination towards the track centre [rad].
+  // Rail inclination towards the track centre \[rad\].
   double cant;
-  // Flange-back distance [m].
+  // Flange-back distance \[m\].
   double flange_back_distance;
-  // Nominal wheel radius [m].
+  // Nominal wheel radius \[m\].
   double nominal_radius;
 } FdTrack;
 
 // Constraint functions at one lateral displacement (SI units, signs of `docs/conventions.md`).
 typedef struct {
-  // Lateral displacement [m].
+  // Lateral displacement \[m\].
   double y;
-  // Roll [rad].
+  // Roll \[rad\].
   double roll;
-  // Rise of the axle over its centred position [m].
+  // Rise of the axle over its centred position \[m\].
   double rise;
-  // Left rolling radius [m].
+  // Left rolling radius \[m\].
   double r_left;
-  // Right rolling radius [m].
+  // Right rolling radius \[m\].
   double r_right;
-  // Left contact angle [rad].
+  // Left contact angle \[rad\].
   double delta_left;
-  // Right contact angle [rad].
+  // Right contact angle \[rad\].
   double delta_right;
-  // Contact position on the left wheel profile [m].
+  // Contact position on the left wheel profile \[m\].
   double wheel_contact_y_left;
-  // Contact position on the right wheel profile [m].
+  // Contact position on the right wheel profile \[m\].
   double wheel_contact_y_right;
-  // Contact position on the left rail profile [m].
+  // Contact position on the left rail profile \[m\].
   double rail_contact_y_left;
-  // Contact position on the right rail profile [m].
+  // Contact position on the right rail profile \[m\].
   double rail_contact_y_right;
-  // Left wheel lateral curvature [1/m] (Hertz sign).
+  // Left wheel lateral curvature \[1/m\] (Hertz sign).
   double wheel_curvature_left;
-  // Right wheel lateral curvature [1/m].
+  // Right wheel lateral curvature \[1/m\].
   double wheel_curvature_right;
-  // Left rail lateral curvature [1/m].
+  // Left rail lateral curvature \[1/m\].
   double rail_curvature_left;
-  // Right rail lateral curvature [1/m].
+  // Right rail lateral curvature \[1/m\].
   double rail_curvature_right;
-  // r_R − r_L [m].
+  // r_R − r_L \[m\].
   double delta_r;
-  // Lateral gravitational force per axle load [-].
+  // Lateral gravitational force per axle load \[-\].
   double gravitational_force_per_load;
 } FdGeometryPoint;
 
 // Inputs of [`fd_hertz`]. Curvatures are principal curvatures of each body at the contact point,
-// positive when convex, 0 when flat, negative when concave [1/m]; x is the rolling direction.
+// positive when convex, 0 when flat, negative when concave \[1/m\]; x is the rolling direction.
 typedef struct {
-  // Body 1 (wheel) curvature in its x–z plane [1/m].
+  // Body 1 (wheel) curvature in its x–z plane \[1/m\].
   double curvature_1x;
-  // Body 1 curvature in its y–z plane [1/m].
+  // Body 1 curvature in its y–z plane \[1/m\].
   double curvature_1y;
-  // Body 2 (rail) curvature in its x–z plane [1/m].
+  // Body 2 (rail) curvature in its x–z plane \[1/m\].
   double curvature_2x;
-  // Body 2 curvature in its y–z plane [1/m].
+  // Body 2 curvature in its y–z plane \[1/m\].
   double curvature_2y;
-  // Angle between the bodies' x principal axes [rad].
+  // Angle between the bodies' x principal axes \[rad\].
   double angle;
-  // Young's modulus of body 1 [Pa].
+  // Young's modulus of body 1 \[Pa\].
   double young_modulus_1;
-  // Poisson's ratio of body 1 [-].
+  // Poisson's ratio of body 1 \[-\].
   double poisson_ratio_1;
-  // Young's modulus of body 2 [Pa].
+  // Young's modulus of body 2 \[Pa\].
   double young_modulus_2;
-  // Poisson's ratio of body 2 [-].
+  // Poisson's ratio of body 2 \[-\].
   double poisson_ratio_2;
-  // Normal load [N], > 0.
+  // Normal load \[N\], > 0.
   double normal_force;
 } FdHertzInput;
 
 // Outputs of [`fd_hertz`].
 typedef struct {
-  // Semi-axis along the rolling direction (the relative principal axis nearest body 1's x) [m].
+  // Semi-axis along the rolling direction (the relative principal axis nearest body 1's x) \[m\].
   double a;
-  // Semi-axis across it [m].
+  // Semi-axis across it \[m\].
   double b;
-  // Angle from body 1's x axis to the a axis [rad].
+  // Angle from body 1's x axis to the a axis \[rad\].
   double axis_angle;
-  // Maximum pressure [Pa].
+  // Maximum pressure \[Pa\].
   double max_pressure;
-  // Mean pressure [Pa].
+  // Mean pressure \[Pa\].
   double mean_pressure;
-  // Approach of distant points [m].
+  // Approach of distant points \[m\].
   double approach;
-  // a / b [-].
+  // a / b \[-\].
   double ellipse_ratio;
-  // Effective modulus E* [Pa].
+  // Effective modulus E* \[Pa\].
   double effective_modulus;
 } FdHertzResult;
 
@@ -299,7 +299,7 @@ int fd_selftest_panic(void);
 // `patch` must point to a readable FdCreepPatch and `out` to a writable FdCreepCoefficients.
 int fd_creep_coefficients(const FdCreepPatch *patch, double scale, FdCreepCoefficients *out);
 
-// Kalker's dimensionless C11, C22, C23, C33 for a/b [-] and ν [-] (written to `out[0..4]`).
+// Kalker's dimensionless C11, C22, C23, C33 for a/b \[-\] and ν \[-\] (written to `out[0..4]`).
 //
 // # Safety
 // `out` must point to 4 writable doubles.
@@ -363,7 +363,7 @@ int fd_exact_with_workspace(FdExactWorkspace *workspace,
 
 // Build a creep table for Poisson's ratio `poisson_ratio` over the `n_ratios` increasing
 // ellipse ratios `ratios`, with `points` (odd) points per normalised-creepage axis over
-// ±range[0..3], each entry solved with FASTSIM (`exact` = 0) or the exact theory on a
+// ±range\[0..3\], each entry solved with FASTSIM (`exact` = 0) or the exact theory on a
 // `grid` x `grid` grid. On FD_OK `*out` owns the table: free it with [`fd_creep_table_free`].
 //
 // # Safety
@@ -391,7 +391,7 @@ int fd_creep_table_forces(const FdCreepTable *table, const FdCreepPatch *patch, 
 // `table` must be NULL or a pointer from [`fd_creep_table_new`], freed only once.
 void fd_creep_table_free(FdCreepTable *table);
 
-// Build the constraint table for displacements `y_min`, `y_min + y_step`, … ≤ `y_max` [m].
+// Build the constraint table for displacements `y_min`, `y_min + y_step`, … ≤ `y_max` \[m\].
 //
 // Returns FD_OK (and `*out` = a new table), FD_ERR_NULL_POINTER, FD_ERR_INVALID_INPUT,
 // FD_ERR_INVALID_PROFILE (the message names the point), FD_ERR_CONTACT_NOT_FOUND,
@@ -410,7 +410,7 @@ int fd_geometry_table_new(const FdProfilePoints *wheel_left,
                           double y_step,
                           FdGeometryTable **out);
 
-// [`fd_geometry_table_new`] for a yawed wheelset and/or the classical kinematics: `yaw` [rad]
+// [`fd_geometry_table_new`] for a yawed wheelset and/or the classical kinematics: `yaw` \[rad\]
 // (|yaw| ≤ 0.1, positive turns the front to the right); `classical_kinematics` non-zero uses the
 // small-angle constraint relations in which the roll moves the wheel points only vertically
 // (docs/validation/geometry.md). Same return codes.
@@ -429,7 +429,7 @@ int fd_geometry_table_new_options(const FdProfilePoints *wheel_left,
                                   int classical_kinematics,
                                   FdGeometryTable **out);
 
-// Constraint functions at displacement `y` [m], linearly interpolated between the table rows
+// Constraint functions at displacement `y` \[m\], linearly interpolated between the table rows
 // (a contact jump between two rows is interpolated across). FD_ERR_INVALID_INPUT when `y` is NaN
 // or outside the table.
 //
