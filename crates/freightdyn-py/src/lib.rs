@@ -1,6 +1,6 @@
 //! Python bindings of freightdyn: argument conversion and error mapping only, no physics.
 //!
-//! One file per domain; each has a `register` function called from [`_core`].
+//! One file per domain; each has a `register` function called from the module function `_core`.
 
 mod contact;
 mod creep;

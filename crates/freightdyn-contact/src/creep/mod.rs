@@ -1,5 +1,5 @@
 //! Creep forces of rolling contact: Kalker's linear theory ([`kalker`]), the simplified theory
-//! FASTSIM ([`fastsim`]), the exact theory ([`exact`]) and the saturation laws vehicle models
+//! FASTSIM ([`mod@fastsim`]), the exact theory ([`exact`]) and the saturation laws vehicle models
 //! use ([`laws`]).
 //!
 //! Conventions (docs/conventions.md): SI units; the contact frame has x along the rolling
