@@ -89,7 +89,7 @@ impl Coefficients {
         self.force * (4.0 * (frac - 0.5).abs() - 1.0)
     }
 
-    /// Derivatives of [y, ψ, ẏ, ψ̇] with slider state `s` (0 stuck, ±1 slipping).
+    /// Derivatives of \[y, ψ, ẏ, ψ̇\] with slider state `s` (0 stuck, ±1 slipping).
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 4], s: f64) -> [f64; 4] {
         let yaw =
@@ -197,7 +197,7 @@ fn bench_friction(c: &mut Criterion) {
     hand_written(c);
 }
 
-/// The fastest of `repeats` runs of `STEPS` steps, per step [ns]: on a machine shared with other
+/// The fastest of `repeats` runs of `STEPS` steps, per step \[ns\]: on a machine shared with other
 /// jobs the minimum is the closest estimate of the uncontended time (criterion's mean is not).
 fn min_per_step(repeats: usize, mut run: impl FnMut()) -> f64 {
     let mut best = f64::INFINITY;

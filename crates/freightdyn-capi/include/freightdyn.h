@@ -278,10 +278,10 @@ typedef struct {
 typedef struct {
   // 0: sinusoidal motion (describing functions); 1: Gaussian (statistical linearisation).
   int excitation;
-  // Amplitude (sinusoidal) or RMS (Gaussian) of every nonlinear element's deflection [m] or
-  // [rad] (typical 1e-3 to 1e-2 m).
+  // Amplitude (sinusoidal) or RMS (Gaussian) of every nonlinear element's deflection \[m\] or
+  // \[rad\] (typical 1e-3 to 1e-2 m).
   double amplitude;
-  // Angular frequency of the motion [rad/s] (freight-car hunting: 6 to 20 rad/s).
+  // Angular frequency of the motion \[rad/s\] (freight-car hunting: 6 to 20 rad/s).
   double frequency;
 } FdLinearization;
 
@@ -504,7 +504,7 @@ int fd_model_dof_count(const FdModel *model, size_t *out);
 // `model` must be a live handle used by no other thread; `path` must point to `len` bytes.
 int fd_model_set_parameter(FdModel *model, const char *path, size_t len, double value);
 
-// The linearised mass, damping and stiffness matrices at forward speed `speed` [m/s]: each
+// The linearised mass, damping and stiffness matrices at forward speed `speed` \[m/s\]: each
 // row-major n×n, written to `mass`, `damping` and `stiffness`, which must each hold `len` ≥ n·n
 // values. `lin` may be NULL for the default linearisation.
 //
@@ -518,7 +518,7 @@ int fd_model_matrices(const FdModel *model,
                       double *stiffness,
                       size_t len);
 
-// The 2n eigenvalues of the linearised model at forward speed `speed` [m/s] [1/s]: real parts to
+// The 2n eigenvalues of the linearised model at forward speed `speed` \[m/s\] \[1/s\]: real parts to
 // `re`, imaginary parts to `im` (each holding `len` ≥ 2n values), in the solver's order. `lin` may
 // be NULL for the default linearisation.
 //
@@ -531,9 +531,9 @@ int fd_model_eigenvalues(const FdModel *model,
                          double *im,
                          size_t len);
 
-// The linear critical speed in [v_min, v_max] [m/s]: scanned at `step` [m/s], the first
-// stable/unstable bracket bisected to `tolerance` [m/s]. Writes `*found` = 1 and the speed to
-// `*speed`, and the crossing eigenvalue's frequency [Hz] to `*frequency` (may be NULL), or
+// The linear critical speed in \[v_min, v_max\] \[m/s\]: scanned at `step` \[m/s\], the first
+// stable/unstable bracket bisected to `tolerance` \[m/s\]. Writes `*found` = 1 and the speed to
+// `*speed`, and the crossing eigenvalue's frequency \[Hz\] to `*frequency` (may be NULL), or
 // `*found` = 0 when the model is stable over the range. `lin` may be NULL for the default
 // linearisation.
 //

@@ -3,8 +3,8 @@
 //! and its linear critical speed. The same model description and analyses as the Python API
 //! (`freightdyn.models.Model`, `freightdyn.analysis`).
 //!
-//! Units: speeds [m/s], amplitudes [m] or [rad], angular frequencies [rad/s], eigenvalues [1/s];
-//! matrices are row-major n×n in the model's DOF order (translations [m], rotations [rad]).
+//! Units: speeds \[m/s\], amplitudes \[m\] or \[rad\], angular frequencies \[rad/s\], eigenvalues \[1/s\];
+//! matrices are row-major n×n in the model's DOF order (translations \[m\], rotations \[rad\]).
 
 use crate::{guard, non_null, Failure, FD_ERR_INVALID_INPUT};
 use freightdyn_core::analysis::linear::{Excitation, Linearization};
@@ -29,10 +29,10 @@ pub struct FdModel {
 pub struct FdLinearization {
     /// 0: sinusoidal motion (describing functions); 1: Gaussian (statistical linearisation).
     pub excitation: c_int,
-    /// Amplitude (sinusoidal) or RMS (Gaussian) of every nonlinear element's deflection [m] or
-    /// [rad] (typical 1e-3 to 1e-2 m).
+    /// Amplitude (sinusoidal) or RMS (Gaussian) of every nonlinear element's deflection \[m\] or
+    /// \[rad\] (typical 1e-3 to 1e-2 m).
     pub amplitude: f64,
-    /// Angular frequency of the motion [rad/s] (freight-car hunting: 6 to 20 rad/s).
+    /// Angular frequency of the motion \[rad/s\] (freight-car hunting: 6 to 20 rad/s).
     pub frequency: f64,
 }
 
@@ -165,7 +165,7 @@ pub unsafe extern "C" fn fd_model_set_parameter(
     })
 }
 
-/// The linearised mass, damping and stiffness matrices at forward speed `speed` [m/s]: each
+/// The linearised mass, damping and stiffness matrices at forward speed `speed` \[m/s\]: each
 /// row-major n×n, written to `mass`, `damping` and `stiffness`, which must each hold `len` ≥ n·n
 /// values. `lin` may be NULL for the default linearisation.
 ///
@@ -215,7 +215,7 @@ pub unsafe extern "C" fn fd_model_matrices(
     })
 }
 
-/// The 2n eigenvalues of the linearised model at forward speed `speed` [m/s] [1/s]: real parts to
+/// The 2n eigenvalues of the linearised model at forward speed `speed` \[m/s\] \[1/s\]: real parts to
 /// `re`, imaginary parts to `im` (each holding `len` ≥ 2n values), in the solver's order. `lin` may
 /// be NULL for the default linearisation.
 ///
@@ -260,9 +260,9 @@ pub unsafe extern "C" fn fd_model_eigenvalues(
     })
 }
 
-/// The linear critical speed in [v_min, v_max] [m/s]: scanned at `step` [m/s], the first
-/// stable/unstable bracket bisected to `tolerance` [m/s]. Writes `*found` = 1 and the speed to
-/// `*speed`, and the crossing eigenvalue's frequency [Hz] to `*frequency` (may be NULL), or
+/// The linear critical speed in \[v_min, v_max\] \[m/s\]: scanned at `step` \[m/s\], the first
+/// stable/unstable bracket bisected to `tolerance` \[m/s\]. Writes `*found` = 1 and the speed to
+/// `*speed`, and the crossing eigenvalue's frequency \[Hz\] to `*frequency` (may be NULL), or
 /// `*found` = 0 when the model is stable over the range. `lin` may be NULL for the default
 /// linearisation.
 ///

@@ -27,7 +27,7 @@ pub enum CoreError {
     Convergence {
         /// What was being computed.
         what: &'static str,
-        /// The forward speed at which it failed [m/s].
+        /// The forward speed at which it failed \[m/s\].
         speed: f64,
     },
     /// A fixed step is above the stability limit of the explicit method for the system.
@@ -35,9 +35,9 @@ pub enum CoreError {
         "step {step:e} s is above the stability limit {limit:e} s of {method} for this system"
     )]
     StepTooLarge {
-        /// The step asked for [s].
+        /// The step asked for \[s\].
         step: f64,
-        /// The largest stable step [s].
+        /// The largest stable step \[s\].
         limit: f64,
         /// The method's name.
         method: &'static str,
@@ -45,7 +45,7 @@ pub enum CoreError {
     /// The state of an integration stopped being finite (the solution diverged).
     #[error("the solution became non-finite ({value}) at t = {time} s")]
     NonFinite {
-        /// Time of the check that found it [s].
+        /// Time of the check that found it \[s\].
         time: f64,
         /// The offending value.
         value: f64,

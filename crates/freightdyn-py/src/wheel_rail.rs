@@ -67,10 +67,10 @@ fn push(out: &WheelsetForces, data: &mut [Vec<f64>]) {
     }
 }
 
-/// Forces of the wheel/rail element `element` of a model (JSON) at `states` (n × 6: y [m],
-/// ψ [rad], ϑ [rad], ẏ [m/s], ψ̇ [rad/s], ϑ̇ [rad/s]), forward speed `speed` [m/s] and track inputs
-/// `track` (n × 4: alignment [m], alignment rate [m/s], cross-level [m], gauge widening [m]; None
-/// for none). Returns a dict: `generalised` (n × 3: Q_y [N], Q_ψ [N·m], Q_ϑ [N·m]) and per contact
+/// Forces of the wheel/rail element `element` of a model (JSON) at `states` (n × 6: y \[m\],
+/// ψ \[rad\], ϑ \[rad\], ẏ \[m/s\], ψ̇ \[rad/s\], ϑ̇ \[rad/s\]), forward speed `speed` \[m/s\] and track inputs
+/// `track` (n × 4: alignment \[m\], alignment rate \[m/s\], cross-level \[m\], gauge widening \[m\]; None
+/// for none). Returns a dict: `generalised` (n × 3: Q_y \[N\], Q_ψ \[N·m\], Q_ϑ \[N·m\]) and per contact
 /// (axis 1: right, left) the quantities of `ContactDetail`.
 #[pyfunction]
 #[pyo3(signature = (model_json, element, states, speed, track=None))]
@@ -159,8 +159,8 @@ fn wheel_rail_forces<'py>(
 }
 
 /// The geometry numbers of the linear element from constraint functions (JSON of the element's
-/// `geometry` table) at amplitude (or RMS) `amplitude` [m]: (conicity [-], gravitational
-/// stiffness [N/m], contact-angle slope [rad/m], roll slope [rad/m]).
+/// `geometry` table) at amplitude (or RMS) `amplitude` \[m\]: (conicity \[-\], gravitational
+/// stiffness \[N/m\], contact-angle slope \[rad/m\], roll slope \[rad/m\]).
 #[pyfunction]
 fn wheel_rail_geometry_gains(
     py: Python<'_>,

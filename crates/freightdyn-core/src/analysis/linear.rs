@@ -37,7 +37,7 @@
 //! Every creep damping term is proportional to 1/V and nothing else depends on V, so
 //! [`CompiledModel::linearise`] evaluates the gains once and K(V) = K, C(V) = C₀ + C₁/V.
 //!
-//! The state is x = [q, q̇] and ẋ = A x with A = [[0, I], [−M⁻¹K, −M⁻¹C]].
+//! The state is x = \[q, q̇\] and ẋ = A x with A = \[\[0, I\], \[−M⁻¹K, −M⁻¹C\]\].
 
 use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams};
 use crate::error::{CoreError, Result};
@@ -62,10 +62,10 @@ pub enum Excitation {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Operating {
-    /// Deflection amplitude X (sinusoidal) or RMS σ (Gaussian) [m] or [rad].
+    /// Deflection amplitude X (sinusoidal) or RMS σ (Gaussian) \[m\] or \[rad\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub amplitude: Option<f64>,
-    /// Angular frequency ω of the motion [rad/s].
+    /// Angular frequency ω of the motion \[rad/s\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frequency: Option<f64>,
 }
@@ -77,10 +77,10 @@ pub struct Linearization {
     /// Sinusoidal (describing functions) or Gaussian (statistical linearisation).
     #[serde(default)]
     pub excitation: Excitation,
-    /// Default deflection amplitude or RMS of every nonlinear element [m] or [rad].
+    /// Default deflection amplitude or RMS of every nonlinear element \[m\] or \[rad\].
     #[serde(default = "default_amplitude")]
     pub amplitude: f64,
-    /// Default angular frequency of the motion [rad/s].
+    /// Default angular frequency of the motion \[rad/s\].
     #[serde(default = "default_frequency")]
     pub frequency: f64,
     /// Per-element operating points, by element name.
@@ -89,9 +89,9 @@ pub struct Linearization {
     /// Equivalent linear quantities imposed in place of the element's own (the report's
     /// linearisation case (c) imposes a conicity): `"<element>.<quantity>"` for one element or
     /// `"*.<quantity>"` for every element that has the quantity. Wheel/rail elements:
-    /// `conicity` [-], `gravitational_stiffness` [N/m], `contact_angle_slope` [rad/m],
-    /// `roll_slope` [rad/m]; one-coordinate elements: their equivalent `stiffness` [N/m] and
-    /// `damping` [N·s/m] (or per radian).
+    /// `conicity` \[-\], `gravitational_stiffness` \[N/m\], `contact_angle_slope` \[rad/m\],
+    /// `roll_slope` \[rad/m\]; one-coordinate elements: their equivalent `stiffness` \[N/m\] and
+    /// `damping` \[N·s/m\] (or per radian).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub overrides: BTreeMap<String, f64>,
 }
@@ -244,7 +244,7 @@ impl LinearModel {
         self.n
     }
 
-    /// M, C(V) and K(V) at forward speed `speed` [m/s].
+    /// M, C(V) and K(V) at forward speed `speed` \[m/s\].
     pub fn matrices(&self, speed: f64) -> Result<LinearMatrices> {
         check_speed(speed)?;
         let damping = self
@@ -261,7 +261,7 @@ impl LinearModel {
         })
     }
 
-    /// The first-order state matrix A (2n×2n, row-major) of x = [q, q̇] at speed `speed` [m/s],
+    /// The first-order state matrix A (2n×2n, row-major) of x = \[q, q̇\] at speed `speed` \[m/s\],
     /// written into `a` (resized as needed).
     pub fn state_matrix_into(&self, speed: f64, a: &mut Vec<f64>) -> Result<()> {
         check_speed(speed)?;
@@ -281,7 +281,7 @@ impl LinearModel {
         Ok(())
     }
 
-    /// The first-order state matrix A (2n×2n, row-major) of x = [q, q̇] at speed `speed` [m/s].
+    /// The first-order state matrix A (2n×2n, row-major) of x = \[q, q̇\] at speed `speed` \[m/s\].
     pub fn state_matrix(&self, speed: f64) -> Result<Vec<f64>> {
         let mut a = Vec::new();
         self.state_matrix_into(speed, &mut a)?;
@@ -392,14 +392,14 @@ impl CompiledModel {
         })
     }
 
-    /// M, C(V) and K(V) at forward speed `speed` [m/s] with the nonlinear elements linearised as
+    /// M, C(V) and K(V) at forward speed `speed` \[m/s\] with the nonlinear elements linearised as
     /// `lin` says.
     pub fn linear_matrices(&self, speed: f64, lin: &Linearization) -> Result<LinearMatrices> {
         check_speed(speed)?;
         self.linearise(lin)?.matrices(speed)
     }
 
-    /// The first-order state matrix A (2n×2n, row-major) of x = [q, q̇] at speed `speed` [m/s].
+    /// The first-order state matrix A (2n×2n, row-major) of x = \[q, q̇\] at speed `speed` \[m/s\].
     pub fn state_matrix(&self, speed: f64, lin: &Linearization) -> Result<Vec<f64>> {
         check_speed(speed)?;
         self.linearise(lin)?.state_matrix(speed)

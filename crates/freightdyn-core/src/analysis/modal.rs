@@ -30,7 +30,7 @@ use crate::linalg::real_eigen::RealEigen;
 use crate::model::compile::CompiledModel;
 use faer::complex::Complex;
 
-/// A complex number [1/s] for eigenvalues, [-] for eigenvector entries.
+/// A complex number \[1/s\] for eigenvalues, \[-\] for eigenvector entries.
 pub type C64 = Complex<f64>;
 
 /// Eigen solution at several speeds.
@@ -40,7 +40,7 @@ pub struct Modes {
     pub m: usize,
     /// Number of speeds s.
     pub speeds: usize,
-    /// Eigenvalues, speed-major: `eigenvalues[i * m + j]` is mode j at speed i [1/s].
+    /// Eigenvalues, speed-major: `eigenvalues[i * m + j]` is mode j at speed i \[1/s\].
     pub eigenvalues: Vec<C64>,
     /// Eigenvectors, `eigenvectors[(i * m + row) * m + j]` is entry `row` of mode j at speed i.
     pub eigenvectors: Vec<C64>,
@@ -216,7 +216,7 @@ impl ModalWork {
         Ok(())
     }
 
-    /// The eigenvalues of the row-major m×m matrix `a` (after balancing; no eigenvectors) [1/s],
+    /// The eigenvalues of the row-major m×m matrix `a` (after balancing; no eigenvectors) \[1/s\],
     /// in the solver's order.
     pub fn eigenvalues(&mut self, a: &[f64], m: usize, speed: f64) -> Result<Vec<C64>> {
         if m == 0 {
@@ -401,7 +401,7 @@ impl Modes {
 }
 
 impl CompiledModel {
-    /// Eigenvalues, eigenvectors and residuals at every speed [m/s] (untracked: call
+    /// Eigenvalues, eigenvectors and residuals at every speed \[m/s\] (untracked: call
     /// [`Modes::tracked`]). The speeds are shared among up to `threads` worker threads in
     /// contiguous blocks (the result does not depend on the number); `cancel` is checked between
     /// speeds.
@@ -473,8 +473,8 @@ impl CompiledModel {
         rightmost_with(&linear, &mut ModalWork::new(2 * linear.n()), speed)
     }
 
-    /// First speed in [v_min, v_max] [m/s] where a root crosses into the right half plane:
-    /// scanned at `step`, bisected to `tolerance` [m/s]. `Ok(None)` when stable throughout.
+    /// First speed in \[v_min, v_max\] \[m/s\] where a root crosses into the right half plane:
+    /// scanned at `step`, bisected to `tolerance` \[m/s\]. `Ok(None)` when stable throughout.
     pub fn critical_speed(
         &self,
         lin: &Linearization,
@@ -585,11 +585,11 @@ fn rightmost(vals: &[C64]) -> usize {
 /// The linear critical speed and its mode.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CriticalSpeed {
-    /// Critical speed [m/s] (middle of the final bracket).
+    /// Critical speed \[m/s\] (middle of the final bracket).
     pub speed: f64,
-    /// Width of the final bracket [m/s].
+    /// Width of the final bracket \[m/s\].
     pub bracket: f64,
-    /// The crossing eigenvalue at `speed` [1/s].
+    /// The crossing eigenvalue at `speed` \[1/s\].
     pub eigenvalue: C64,
     /// Displacement part of its eigenvector (n entries, unit-norm state vector).
     pub shape: Vec<C64>,

@@ -1,7 +1,7 @@
 //! Time-domain simulation of a compiled model from its elements' force laws: the model as a
 //! [`SwitchedSystem`] for the fixed-step integrators of [`crate::integrate`].
 //!
-//! The state is y = [q, q̇] (n DOFs each, the second-order layout the semi-implicit method needs).
+//! The state is y = \[q, q̇\] (n DOFs each, the second-order layout the semi-implicit method needs).
 //! At every evaluation each element gives its force f along its coordinate d = J·q from its own
 //! law ([`crate::elements`]); the generalised forces are Q = −Σ Jᵀ·f plus the drives, and
 //! q̈ = M⁻¹·Q. No equation of the model is written here.
@@ -42,15 +42,15 @@ pub enum DriveShape {
     Triangle,
 }
 
-/// A prescribed force P·w(Ωt) [N] or [N·m] along a coordinate of the model (a truck forcer, a
+/// A prescribed force P·w(Ωt) \[N\] or \[N·m\] along a coordinate of the model (a truck forcer, a
 /// shaker); it adds +Jᵀ·P·w to the generalised forces.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Drive {
     /// The coordinate the force acts along, resolved to DOF indices.
     pub coordinate: Sparse,
-    /// Amplitude P [N] or [N·m].
+    /// Amplitude P \[N\] or \[N·m\].
     pub amplitude: f64,
-    /// Angular frequency Ω [rad/s].
+    /// Angular frequency Ω \[rad/s\].
     pub angular_frequency: f64,
     /// Time function.
     pub shape: DriveShape,
@@ -153,7 +153,7 @@ fn solve_small(a: &mut [f64], b: &mut [f64], m: usize) -> bool {
 }
 
 impl<'a> ModelSystem<'a> {
-    /// The model at forward speed `speed` [m/s] with prescribed forces `drives`, every rigid
+    /// The model at forward speed `speed` \[m/s\] with prescribed forces `drives`, every rigid
     /// slider stuck and every Jenkins slider at its relaxed position.
     pub fn new(model: &'a CompiledModel, speed: f64, drives: Vec<Drive>) -> Result<Self> {
         if !(speed.is_finite() && speed > 0.0) {
@@ -398,7 +398,7 @@ impl<'a> ModelSystem<'a> {
         }
     }
 
-    /// Break-out of slider `k` at configuration `q` [N].
+    /// Break-out of slider `k` at configuration `q` \[N\].
     fn break_out(&self, k: usize, q: &[f64]) -> f64 {
         self.scalar[self.sliders[k]]
             .1
@@ -410,7 +410,7 @@ impl<'a> ModelSystem<'a> {
         dot(self.scalar[self.sliders[k]].0, &y[self.n..2 * self.n])
     }
 
-    /// The holding force of slider `k` with the present discrete states at (t, y) [N].
+    /// The holding force of slider `k` with the present discrete states at (t, y) \[N\].
     fn holding_force(&self, k: usize, t: f64, y: &[f64]) -> f64 {
         let mut s = self.scratch.borrow_mut();
         self.evaluate(t, y, &mut s);

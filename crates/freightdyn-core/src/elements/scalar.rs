@@ -8,7 +8,7 @@
 //! |---|---|---|---|---|
 //! | spring | k·d | k | k | k |
 //! | damper | c·ḋ | c (damping) | c | c |
-//! | dead band (gap g) | k·(d ∓ g) outside ±g | k if g = 0, else 0 | k·[1 − (2/π)(asin r + r√(1 − r²))], r = g/X | k·erfc(g/(σ√2)) |
+//! | dead band (gap g) | k·(d ∓ g) outside ±g | k if g = 0, else 0 | k·\[1 − (2/π)(asin r + r√(1 − r²))\], r = g/X | k·erfc(g/(σ√2)) |
 //! | hardening | k·d + k₃·d³ | k | k + ¾k₃X² | k + 3k₃σ² |
 //! | rigid slider (Coulomb) | F·sgn(ḋ); holding force while stuck | none (rigid) | damping 4F/(πωX) | damping √(2/π)·F/(ωσ) |
 //! | Jenkins (k_s in series with a slider) | k_s·(d − z), ≤ F; z the slider position | k_s | k_p = (k_s/π)(β − ½ sin 2β), damping k_q/ω, k_q = (k_s/π) sin²β, cos β = 1 − 2F/(k_s X) | energy-weighted Rayleigh average of the sinusoidal gains |
@@ -16,18 +16,18 @@
 //! Sinusoidal describing functions are first-harmonic balance (Gelb & Vander Velde, *Multiple-Input
 //! Describing Functions and Nonlinear System Design*, 1968, ch. 2); the Jenkins element's is
 //! Caughey's (*J. Appl. Mech.* 27, 1960, for the bilinear hysteretic element, here with zero
-//! post-yield stiffness). Gaussian gains are Booton's mean-square-optimal E[f·d]/σ² for laws of the
-//! deflection and E[f·ḋ]/σ_v² for laws of the rate (σ_v = ω·σ). The Jenkins element has memory, so
+//! post-yield stiffness). Gaussian gains are Booton's mean-square-optimal E\[f·d\]/σ² for laws of the
+//! deflection and E\[f·ḋ\]/σ_v² for laws of the rate (σ_v = ω·σ). The Jenkins element has memory, so
 //! its Gaussian gain takes the narrow-band view (Caughey, *J. Appl. Mech.* 27, 1960, "Random
 //! excitation of a system with bilinear hysteresis"): the response is a sinusoid of slowly varying,
 //! Rayleigh-distributed amplitude A, and the mean-square-optimal gains are
-//! k = E[A²·k_p(A)]/E[A²] (and likewise the damping), which for k_s → ∞ is Booton's Coulomb gain.
+//! k = E\[A²·k_p(A)\]/E\[A²\] (and likewise the damping), which for k_s → ∞ is Booton's Coulomb gain.
 //!
 //! **Friction break-out.** Every friction law carries a [`FrictionSurface`]: a constant part F₀ plus
 //! optionally μ·max(N, 0) with a normal load N = N₀ + k_N·d_N that follows another coordinate of the
 //! model. The load changes only in simulation: in the first harmonic of F(N)·sgn(ḋ) the load's
 //! oscillation at the motion's own frequency contributes nothing (sgn(cos θ)·sin(θ + ϕ) has only even
-//! harmonics), and for jointly Gaussian zero-mean N − N₀ and ḋ, E[(N − N₀)·|ḋ|] = 0, so both
+//! harmonics), and for jointly Gaussian zero-mean N − N₀ and ḋ, E\[(N − N₀)·|ḋ|\] = 0, so both
 //! describing functions use the mean load N₀ exactly.
 
 use super::friction::describing::{
@@ -38,30 +38,30 @@ use crate::error::{CoreError, Result};
 use crate::model::compile::Sparse;
 use std::f64::consts::PI;
 
-/// The normal load of a friction surface, resolved: N = N₀ + k_N·d_N [N].
+/// The normal load of a friction surface, resolved: N = N₀ + k_N·d_N \[N\].
 #[derive(Debug, Clone, PartialEq)]
 pub struct NormalLoad {
-    /// Friction coefficient μ [-].
+    /// Friction coefficient μ \[-\].
     pub friction_coefficient: f64,
-    /// Normal load in the centred position N₀ [N].
+    /// Normal load in the centred position N₀ \[N\].
     pub static_load: f64,
     /// Coordinate d_N, resolved to DOF indices (empty: a constant load).
     pub coordinate: Sparse,
-    /// Load per unit deflection k_N [N/m].
+    /// Load per unit deflection k_N \[N/m\].
     pub stiffness: f64,
 }
 
-/// The break-out of a friction element: F = F₀ + μ·max(N, 0) [N] or [N·m].
+/// The break-out of a friction element: F = F₀ + μ·max(N, 0) \[N\] or \[N·m\].
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrictionSurface {
-    /// Constant part F₀ [N] or [N·m].
+    /// Constant part F₀ \[N\] or \[N·m\].
     pub break_out: f64,
     /// Load-dependent part, if any.
     pub load: Option<NormalLoad>,
 }
 
 impl FrictionSurface {
-    /// A constant break-out F₀ [N] or [N·m].
+    /// A constant break-out F₀ \[N\] or \[N·m\].
     pub fn constant(break_out: f64) -> FrictionSurface {
         FrictionSurface {
             break_out,
@@ -70,7 +70,7 @@ impl FrictionSurface {
     }
 
     /// The break-out at the centred position (normal load N₀), which the describing functions
-    /// use [N] or [N·m].
+    /// use \[N\] or \[N·m\].
     pub fn mean(&self) -> f64 {
         match &self.load {
             None => self.break_out,
@@ -78,7 +78,7 @@ impl FrictionSurface {
         }
     }
 
-    /// The normal load at generalised displacements `q` [N] (N₀ when the load is constant or
+    /// The normal load at generalised displacements `q` \[N\] (N₀ when the load is constant or
     /// absent).
     pub fn normal_load(&self, q: &[f64]) -> f64 {
         match &self.load {
@@ -90,7 +90,7 @@ impl FrictionSurface {
         }
     }
 
-    /// The break-out at generalised displacements `q` [N] or [N·m].
+    /// The break-out at generalised displacements `q` \[N\] or \[N·m\].
     pub fn at(&self, q: &[f64]) -> f64 {
         match &self.load {
             None => self.break_out,
@@ -102,23 +102,23 @@ impl FrictionSurface {
 /// Force law of a one-coordinate element.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ScalarLaw {
-    /// f = k·d; the stiffness k [N/m] or [N·m/rad].
+    /// f = k·d; the stiffness k \[N/m\] or \[N·m/rad\].
     Spring(f64),
-    /// f = c·ḋ; the damping c [N·s/m] or [N·m·s/rad].
+    /// f = c·ḋ; the damping c \[N·s/m\] or \[N·m·s/rad\].
     Damper(f64),
-    /// Dead band: (half gap g [m], stiffness k [N/m]); f = 0 inside ±g, k·(d ∓ g) outside.
+    /// Dead band: (half gap g \[m\], stiffness k \[N/m\]); f = 0 inside ±g, k·(d ∓ g) outside.
     Clearance(f64, f64),
-    /// Hardening spring: (k [N/m], k₃ [N/m³]); f = k·d + k₃·d³.
+    /// Hardening spring: (k \[N/m\], k₃ \[N/m³\]); f = k·d + k₃·d³.
     Hardening(f64, f64),
     /// Rigid slider (Coulomb friction): f = F·sgn(ḋ) while slipping, the holding force (|f| ≤ F)
     /// while stuck.
     Coulomb(FrictionSurface),
-    /// Jenkins element: a spring of stiffness k_s [N/m] in series with a slider; f = k_s·(d − z),
+    /// Jenkins element: a spring of stiffness k_s \[N/m\] in series with a slider; f = k_s·(d − z),
     /// capped at F, where the slider position z moves only while the cap is reached.
     Jenkins(f64, FrictionSurface),
 }
 
-/// The memory of an element: the slider position z of a Jenkins element [m] or [rad], the
+/// The memory of an element: the slider position z of a Jenkins element \[m\] or \[rad\], the
 /// stick/slip state of a rigid slider.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ElementState {
@@ -129,7 +129,7 @@ pub enum ElementState {
         /// Whether the surfaces are stuck.
         stuck: bool,
     },
-    /// A Jenkins element's slider position z [m] or [rad].
+    /// A Jenkins element's slider position z \[m\] or \[rad\].
     Jenkins {
         /// Slider position z: the deflection at which the series spring is relaxed.
         slider_position: f64,
@@ -158,8 +158,8 @@ impl ScalarLaw {
         }
     }
 
-    /// The force f along the coordinate [N] or [N·m] at deflection `d` [m] or [rad], rate `v`
-    /// [m/s] or [rad/s], with the element's state `state` and the current break-out `break_out`
+    /// The force f along the coordinate \[N\] or \[N·m\] at deflection `d` \[m\] or \[rad\], rate `v`
+    /// \[m/s\] or \[rad/s\], with the element's state `state` and the current break-out `break_out`
     /// (from [`FrictionSurface::at`]; ignored by laws without friction).
     ///
     /// A Jenkins element's force is the series spring's, capped at the break-out (the value it
@@ -235,7 +235,7 @@ impl ScalarLaw {
     }
 
     /// Sinusoidal describing function: equivalent (stiffness, damping) for d = X·sin(ωt) with
-    /// amplitude `amplitude` X [m] or [rad] and angular frequency `frequency` ω [rad/s]
+    /// amplitude `amplitude` X \[m\] or \[rad\] and angular frequency `frequency` ω \[rad/s\]
     /// (first-harmonic balance; the damping is the quadrature part divided by ω).
     pub fn sinusoidal_df(&self, amplitude: f64, frequency: f64) -> Result<(f64, f64)> {
         let (x, w) = (amplitude, frequency);
@@ -272,8 +272,8 @@ impl ScalarLaw {
     }
 
     /// Gaussian (statistical-linearisation) gains: equivalent (stiffness, damping) for a
-    /// zero-mean Gaussian deflection of RMS `rms` σ [m] or [rad] whose rate has RMS ω·σ, with
-    /// `frequency` ω [rad/s].
+    /// zero-mean Gaussian deflection of RMS `rms` σ \[m\] or \[rad\] whose rate has RMS ω·σ, with
+    /// `frequency` ω \[rad/s\].
     pub fn gaussian_df(&self, rms: f64, frequency: f64) -> Result<(f64, f64)> {
         let (x, w) = (rms, frequency);
         if !self.is_linear() {
@@ -293,7 +293,7 @@ impl ScalarLaw {
     }
 
     /// Equivalent (stiffness, damping) for the kind of motion `excitation` says, at amplitude (or
-    /// RMS) `amplitude` [m] or [rad] and angular frequency `frequency` [rad/s].
+    /// RMS) `amplitude` \[m\] or \[rad\] and angular frequency `frequency` \[rad/s\].
     pub fn equivalent_gains(
         &self,
         excitation: Excitation,
@@ -319,10 +319,10 @@ fn positive(name: &'static str, value: f64) -> Result<f64> {
     }
 }
 
-/// E[A²·g(A)] / E[A²] for a Rayleigh amplitude A of parameter σ (the RMS of the sinusoid's
+/// E\[A²·g(A)\] / E\[A²\] for a Rayleigh amplitude A of parameter σ (the RMS of the sinusoid's
 /// Gaussian process), p(A) = (A/σ²)·exp(−A²/(2σ²)), for both components of `g`: composite
-/// 8-point Gauss–Legendre quadrature over A ∈ [0, 12σ] (the tail beyond carries e⁻⁷² of the
-/// weight), with a panel edge at `kink` [m] (where `g` has a corner: a Jenkins element's yield
+/// 8-point Gauss–Legendre quadrature over A ∈ \[0, 12σ\] (the tail beyond carries e⁻⁷² of the
+/// weight), with a panel edge at `kink` \[m\] (where `g` has a corner: a Jenkins element's yield
 /// amplitude) so that every panel integrates a smooth function.
 fn rayleigh_average(
     sigma: f64,
@@ -483,7 +483,7 @@ mod tests {
         assert_eq!(law.sinusoidal_df(0.4e-3, w).unwrap(), (ks, 0.0));
     }
 
-    /// E[g(d)·d]/σ² (and the same for the rate) for a Gaussian d, by the midpoint rule on ±12σ.
+    /// E\[g(d)·d\]/σ² (and the same for the rate) for a Gaussian d, by the midpoint rule on ±12σ.
     fn gaussian_quadrature(law: &ScalarLaw, s: f64, w: f64) -> (f64, f64) {
         let f = law.friction().map(|x| x.mean()).unwrap_or(0.0);
         let state = law.initial_state();

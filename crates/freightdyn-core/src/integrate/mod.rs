@@ -29,7 +29,7 @@
 //!   re-reverses) are missed, and after [`FixedStep::max_events_per_step`] events in one step (a
 //!   chattering or Zeno-like sequence) the remainder is taken as a plain RK4 step.
 //! * [`Method::SemiImplicitEuler`]: the semi-implicit (symplectic) Euler method with the same
-//!   event-exact switching, for second-order systems laid out as [q, v, others]
+//!   event-exact switching, for second-order systems laid out as \[q, v, others\]
 //!   ([`SwitchedSystem::second_order_states`]): with d = f(t, y), v ← v + h·d_v, then
 //!   q ← q + h·v (the new velocity), others ← others + h·d. One right-hand side per step, and an
 //!   event-location trial costs no further right-hand side (it reuses d). **Order 1**; for an
@@ -144,13 +144,13 @@ pub trait SwitchedSystem {
     fn end_step(&mut self, _t: f64, _y: &mut [f64], _inspect: bool) {}
 
     /// The number n of configuration states of a second-order system laid out as
-    /// y = [q₀ … q_{n−1}, v₀ … v_{n−1}, further states], with q̇_i = v_i exactly (0, the default,
+    /// y = \[q₀ … q_{n−1}, v₀ … v_{n−1}, further states\], with q̇_i = v_i exactly (0, the default,
     /// for a system without that layout). [`Method::SemiImplicitEuler`] needs n > 0.
     fn second_order_states(&self) -> usize {
         0
     }
 
-    /// The largest stable step of `method` for this system [s], or `None` if the system gives no
+    /// The largest stable step of `method` for this system \[s\], or `None` if the system gives no
     /// limit.
     fn max_stable_step(&self, _method: Method) -> Option<f64> {
         None
@@ -170,7 +170,7 @@ pub enum Sample {
 
 /// Receives the samples of a run. Implemented for closures `FnMut(Sample, f64, &[f64], &S)`.
 pub trait Observer<S: ?Sized> {
-    /// A sample of kind `kind` at time `t` [s] with state `y` and the system (for its discrete
+    /// A sample of kind `kind` at time `t` \[s\] with state `y` and the system (for its discrete
     /// state).
     fn sample(&mut self, kind: Sample, t: f64, y: &[f64], system: &S);
 }
@@ -196,7 +196,7 @@ impl<S: ?Sized> Observer<S> for Discard {
 pub struct FixedStep {
     /// The method.
     pub method: Method,
-    /// The step h [s].
+    /// The step h \[s\].
     pub step: f64,
     /// Steps between cancellation polls and finiteness checks (default 4096).
     pub chunk_steps: usize,
@@ -206,7 +206,7 @@ pub struct FixedStep {
 }
 
 impl FixedStep {
-    /// Settings with the given method and step h > 0 [s] and the default chunk and event limits.
+    /// Settings with the given method and step h > 0 \[s\] and the default chunk and event limits.
     pub fn new(method: Method, step: f64) -> Result<Self> {
         if !(step.is_finite() && step > 0.0) {
             return Err(CoreError::InvalidInput {
@@ -368,7 +368,7 @@ impl Integrator {
         &self.settings
     }
 
-    /// Integrate `steps` steps from time `t0` [s] and state `y` (updated in place), handing every
+    /// Integrate `steps` steps from time `t0` \[s\] and state `y` (updated in place), handing every
     /// sample to `observer`. Returns the counts, or [`CoreError::Cancelled`] (with `y` at the last
     /// completed step) when `cancel` is set, or [`CoreError::NonFinite`] if the state stops being
     /// finite.
@@ -773,7 +773,7 @@ fn rk4_from_k1<S: SwitchedSystem + ?Sized, B: Buffer>(
 }
 
 /// One semi-implicit Euler step of length `h` from `y0` with d = f(t, y0) in `k1`, for the layout
-/// [q (n), v (n), others].
+/// \[q (n), v (n), others\].
 #[inline(always)]
 fn sie_from_k1<B: Buffer>(n: usize, h: f64, y0: &[f64], k1: &[f64], out: &mut [f64]) {
     let dim = y0.len();
@@ -810,8 +810,8 @@ fn scalar_barrier<B: Buffer>() {
     }
 }
 
-/// The largest step h [s] for which RK4 is stable, |R(h·λ)| ≤ 1 on all of (0, h], for the
-/// eigenvalue λ = `re` + i·`im` [1/s]. Infinite for λ = 0 or Re λ > 0 (a growing mode, which no
+/// The largest step h \[s\] for which RK4 is stable, |R(h·λ)| ≤ 1 on all of (0, h], for the
+/// eigenvalue λ = `re` + i·`im` \[1/s\]. Infinite for λ = 0 or Re λ > 0 (a growing mode, which no
 /// step makes decay).
 pub fn rk4_stable_step(re: f64, im: f64) -> f64 {
     let modulus = re.hypot(im);
@@ -852,7 +852,7 @@ pub fn rk4_stable_step(re: f64, im: f64) -> f64 {
 }
 
 /// The largest stable step of the semi-implicit Euler method on m·ẍ + c·ẋ + k·x = 0 (with
-/// ω² = k/m): the root of h²·ω² + 2h·c/m = 4 [s]; 2m/c without stiffness, infinite without
+/// ω² = k/m): the root of h²·ω² + 2h·c/m = 4 \[s\]; 2m/c without stiffness, infinite without
 /// either.
 pub fn sie_stable_step(mass: f64, damping: f64, stiffness: f64) -> f64 {
     let (w2, g) = (stiffness / mass, damping / mass);
@@ -865,7 +865,7 @@ pub fn sie_stable_step(mass: f64, damping: f64, stiffness: f64) -> f64 {
     }
 }
 
-/// Eigenvalue of m·s² + c·s + k = 0 with the largest modulus, as (re, im) [1/s].
+/// Eigenvalue of m·s² + c·s + k = 0 with the largest modulus, as (re, im) \[1/s\].
 pub fn oscillator_eigenvalue(mass: f64, damping: f64, stiffness: f64) -> (f64, f64) {
     let a = -damping / (2.0 * mass);
     let disc = a * a - stiffness / mass;

@@ -54,7 +54,7 @@ pub struct RealEigen {
     h: Vec<f64>,
     /// Zᵀ: row j is Schur vector j (row-major m×m).
     zt: Vec<f64>,
-    /// Real parts of the eigenvalues [same units as the matrix].
+    /// Real parts of the eigenvalues \[same units as the matrix\].
     pub wr: Vec<f64>,
     /// Imaginary parts of the eigenvalues.
     pub wi: Vec<f64>,
@@ -281,7 +281,7 @@ fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     }
 }
 
-/// Σ_{j = from..=to} T[row, j]·x_j (complex x with parts xr, xi; xi ignored when `cplx` is false).
+/// Σ_{j = from..=to} T\[row, j\]·x_j (complex x with parts xr, xi; xi ignored when `cplx` is false).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn dot_tail(
@@ -357,7 +357,7 @@ fn csub(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
     (a.0 - b.0, a.1 - b.1)
 }
 
-/// Solve the complex 2×2 system [[a11, a12], [a21, a22]] u = (r0, r1) by Gaussian elimination with
+/// Solve the complex 2×2 system \[\[a11, a12\], \[a21, a22\]\] u = (r0, r1) by Gaussian elimination with
 /// complete pivoting; pivots below `smin` are raised to it.
 fn solve2(
     a: [(f64, f64); 4],

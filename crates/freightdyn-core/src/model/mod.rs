@@ -8,7 +8,7 @@
 //!
 //! # Degrees of freedom and coordinates
 //! Each body lists its DOFs (lateral, yaw, roll, warp, axle torsion, car-body bending or torsion,
-//! ...), each with its generalised inertia: mass [kg] for a translation, moment of inertia [kg·m²]
+//! ...), each with its generalised inertia: mass \[kg\] for a translation, moment of inertia \[kg·m²\]
 //! for a rotation. A DOF is named `"<body>.<kind>"` (or `"<body>.<name>"` when given a name). The
 //! mass matrix is constant (small motions about tangent track): the diagonal of DOF inertias plus
 //! optional symmetric [`MassCoupling`] terms.
@@ -31,27 +31,27 @@ use crate::error::{CoreError, Result};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// Kind of a degree of freedom. Translations are in [m], rotations in [rad].
+/// Kind of a degree of freedom. Translations are in \[m\], rotations in \[rad\].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DofKind {
-    /// Lateral displacement y [m], positive to the right.
+    /// Lateral displacement y \[m\], positive to the right.
     Lateral,
-    /// Vertical displacement z [m], positive down.
+    /// Vertical displacement z \[m\], positive down.
     Vertical,
-    /// Yaw ψ [rad], positive turning the front to the right.
+    /// Yaw ψ \[rad\], positive turning the front to the right.
     Yaw,
-    /// Roll φ [rad], positive lowering the right side.
+    /// Roll φ \[rad\], positive lowering the right side.
     Roll,
-    /// Pitch [rad], positive lowering the front.
+    /// Pitch \[rad\], positive lowering the front.
     Pitch,
-    /// Truck warp (parallelogramming of the side frames relative to the bolster) [rad].
+    /// Truck warp (parallelogramming of the side frames relative to the bolster) \[rad\].
     Warp,
-    /// Relative rotation of the two wheels of a wheelset about the axle [rad].
+    /// Relative rotation of the two wheels of a wheelset about the axle \[rad\].
     AxleTorsion,
-    /// Car-body lateral bending (two-mass approximation) [m].
+    /// Car-body lateral bending (two-mass approximation) \[m\].
     Bending,
-    /// Car-body torsion (two-mass approximation) [rad].
+    /// Car-body torsion (two-mass approximation) \[rad\].
     Torsion,
     /// Anything else; give the DOF a name.
     Other,
@@ -80,7 +80,7 @@ impl DofKind {
 pub struct Dof {
     /// What the coordinate is.
     pub kind: DofKind,
-    /// Generalised inertia: mass [kg] for translations, moment of inertia [kg·m²] for rotations.
+    /// Generalised inertia: mass \[kg\] for translations, moment of inertia \[kg·m²\] for rotations.
     pub inertia: f64,
     /// Optional name within the body (defaults to the kind); the DOF is `"<body>.<name>"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -97,7 +97,7 @@ pub struct Body {
     pub dofs: Vec<Dof>,
 }
 
-/// A symmetric off-diagonal mass-matrix entry M[a][b] = M[b][a] = value.
+/// A symmetric off-diagonal mass-matrix entry `M[a][b] = M[b][a] = value`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MassCoupling {
@@ -105,26 +105,26 @@ pub struct MassCoupling {
     pub a: String,
     /// Second DOF name.
     pub b: String,
-    /// Coupling inertia [kg·m] (translation–rotation) or [kg·m²] / [kg].
+    /// Coupling inertia \[kg·m\] (translation–rotation) or \[kg·m²\] / \[kg\].
     pub value: f64,
 }
 
 /// A coordinate d = Σ cᵢ qᵢ: DOF name → coefficient cᵢ (the coefficient's unit makes d a length
-/// [m] or an angle [rad]).
+/// \[m\] or an angle \[rad\]).
 pub type Coordinate = BTreeMap<String, f64>;
 
-/// Kalker creep coefficients of one wheel [N] (f23 [N·m], f33 [N·m²]).
+/// Kalker creep coefficients of one wheel \[N\] (f23 \[N·m\], f33 \[N·m²\]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CreepCoefficients {
-    /// Longitudinal f11 = G·a·b·C11 [N].
+    /// Longitudinal f11 = G·a·b·C11 \[N\].
     pub f11: f64,
-    /// Lateral f22 = G·a·b·C22 [N].
+    /// Lateral f22 = G·a·b·C22 \[N\].
     pub f22: f64,
-    /// Lateral/spin f23 = G·(ab)^{3/2}·C23 [N·m].
+    /// Lateral/spin f23 = G·(ab)^{3/2}·C23 \[N·m\].
     #[serde(default)]
     pub f23: f64,
-    /// Spin f33 = G·(ab)²·C33 [N·m²].
+    /// Spin f33 = G·(ab)²·C33 \[N·m²\].
     #[serde(default)]
     pub f33: f64,
 }
@@ -139,7 +139,7 @@ pub enum Element {
         name: String,
         /// Deflection coordinate.
         deflection: Coordinate,
-        /// Stiffness k [N/m] or [N·m/rad], ≥ 0.
+        /// Stiffness k \[N/m\] or \[N·m/rad\], ≥ 0.
         stiffness: f64,
     },
     /// Linear viscous damper f = c·ḋ.
@@ -148,7 +148,7 @@ pub enum Element {
         name: String,
         /// Deflection coordinate.
         deflection: Coordinate,
-        /// Damping c [N·s/m] or [N·m·s/rad], ≥ 0.
+        /// Damping c \[N·s/m\] or \[N·m·s/rad\], ≥ 0.
         damping: f64,
     },
     /// Coulomb (dry) friction f = F·sign(ḋ) while slipping, |f| ≤ F while stuck; with
@@ -159,10 +159,10 @@ pub enum Element {
         name: String,
         /// Deflection coordinate.
         deflection: Coordinate,
-        /// Break-out (slip) force F₀ [N] or moment [N·m], ≥ 0 (the constant part when `load` is
+        /// Break-out (slip) force F₀ \[N\] or moment \[N·m\], ≥ 0 (the constant part when `load` is
         /// given).
         break_out: f64,
-        /// Stiffness k_s of the compliance in series with the slider [N/m] or [N·m/rad], > 0:
+        /// Stiffness k_s of the compliance in series with the slider \[N/m\] or \[N·m/rad\], > 0:
         /// the element sticks as this spring until its force reaches the break-out (a wedge's
         /// contact and column compliance). Absent: a rigid slider.
         #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -177,9 +177,9 @@ pub enum Element {
         name: String,
         /// Deflection coordinate.
         deflection: Coordinate,
-        /// Half width of the dead band [m] or [rad], ≥ 0.
+        /// Half width of the dead band \[m\] or \[rad\], ≥ 0.
         gap: f64,
-        /// Stiffness outside the band [N/m] or [N·m/rad], ≥ 0.
+        /// Stiffness outside the band \[N/m\] or \[N·m/rad\], ≥ 0.
         stiffness: f64,
     },
     /// Hardening spring f = k·d + k₃·d³.
@@ -188,9 +188,9 @@ pub enum Element {
         name: String,
         /// Deflection coordinate.
         deflection: Coordinate,
-        /// Linear stiffness k [N/m], ≥ 0.
+        /// Linear stiffness k \[N/m\], ≥ 0.
         stiffness: f64,
-        /// Cubic coefficient k₃ [N/m³], ≥ 0.
+        /// Cubic coefficient k₃ \[N/m³\], ≥ 0.
         cubic: f64,
     },
     /// Centerplate friction moment: a flat bowl under load W with friction μ and radius R gives a
@@ -198,15 +198,15 @@ pub enum Element {
     CenterplateFriction {
         /// Unique element name.
         name: String,
-        /// Relative yaw coordinate (car body minus bolster) [rad].
+        /// Relative yaw coordinate (car body minus bolster) \[rad\].
         deflection: Coordinate,
-        /// Friction coefficient μ [-] (dry ≈ 0.2–0.4, lubricated ≈ 0.05–0.1).
+        /// Friction coefficient μ \[-\] (dry ≈ 0.2–0.4, lubricated ≈ 0.05–0.1).
         friction_coefficient: f64,
-        /// Vertical load on the centerplate W [N].
+        /// Vertical load on the centerplate W \[N\].
         load: f64,
-        /// Centerplate bowl radius R [m].
+        /// Centerplate bowl radius R \[m\].
         radius: f64,
-        /// Torsional stiffness in series with the friction moment [N·m/rad], > 0 (the bowl's
+        /// Torsional stiffness in series with the friction moment \[N·m/rad\], > 0 (the bowl's
         /// and bolster's compliance: it sticks as this spring below the break-out). Absent: rigid.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         stick_stiffness: Option<f64>,
@@ -216,15 +216,15 @@ pub enum Element {
     SideBearings {
         /// Unique element name.
         name: String,
-        /// Relative yaw coordinate (car body minus bolster) [rad].
+        /// Relative yaw coordinate (car body minus bolster) \[rad\].
         deflection: Coordinate,
-        /// Friction coefficient μ [-].
+        /// Friction coefficient μ \[-\].
         friction_coefficient: f64,
-        /// Preload of each side bearing P [N].
+        /// Preload of each side bearing P \[N\].
         preload: f64,
-        /// Lateral distance of each bearing from the truck centre [m].
+        /// Lateral distance of each bearing from the truck centre \[m\].
         arm: f64,
-        /// Torsional stiffness in series with the friction moment [N·m/rad], > 0. Absent: rigid.
+        /// Torsional stiffness in series with the friction moment \[N·m/rad\], > 0. Absent: rigid.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         stick_stiffness: Option<f64>,
     },
@@ -237,37 +237,37 @@ pub enum Element {
     WheelRail {
         /// Unique element name.
         name: String,
-        /// Wheelset lateral displacement coordinate y [m].
+        /// Wheelset lateral displacement coordinate y \[m\].
         lateral: Coordinate,
-        /// Wheelset yaw coordinate ψ [rad].
+        /// Wheelset yaw coordinate ψ \[rad\].
         yaw: Coordinate,
-        /// Optional relative rotation of the two wheels about the axle ϑ [rad] (axle torsion or
+        /// Optional relative rotation of the two wheels about the axle ϑ \[rad\] (axle torsion or
         /// independently rotating wheels): the right wheel turns by +ϑ/2, the left by −ϑ/2.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         torsion: Option<Coordinate>,
         /// Creep coefficients of each wheel.
         creep: CreepCoefficients,
-        /// Scale on all creep coefficients (field values are 20–100 % of Kalker's) [-].
+        /// Scale on all creep coefficients (field values are 20–100 % of Kalker's) \[-\].
         #[serde(default = "one")]
         creep_scale: f64,
-        /// Effective conicity λ [-] (0 when `geometry` is given).
+        /// Effective conicity λ \[-\] (0 when `geometry` is given).
         #[serde(default)]
         conicity: f64,
-        /// Centred rolling radius r₀ [m].
+        /// Centred rolling radius r₀ \[m\].
         rolling_radius: f64,
-        /// Half the lateral distance between the contact points l (a) [m].
+        /// Half the lateral distance between the contact points l (a) \[m\].
         contact_half_spacing: f64,
-        /// Lateral gravitational stiffness k_gy [N/m] (Q_y = −k_gy·y; > 0 restores).
+        /// Lateral gravitational stiffness k_gy \[N/m\] (Q_y = −k_gy·y; > 0 restores).
         #[serde(default)]
         gravitational_stiffness: f64,
-        /// Gravitational yaw stiffness k_gψ [N·m/rad] (Q_ψ = −k_gψ·ψ; usually < 0).
+        /// Gravitational yaw stiffness k_gψ \[N·m/rad\] (Q_ψ = −k_gψ·ψ; usually < 0).
         #[serde(default)]
         gravitational_yaw_stiffness: f64,
-        /// Slope of the contact-angle difference d(δ_R − δ_L)/dy [rad/m] (spin creepage from the
+        /// Slope of the contact-angle difference d(δ_R − δ_L)/dy \[rad/m\] (spin creepage from the
         /// contact angles; 0 for a cone on knife-edge rails).
         #[serde(default, skip_serializing_if = "is_zero")]
         contact_angle_slope: f64,
-        /// Slope of the wheelset roll constraint dφ_w/dy [rad/m] (φ_w positive right side down, so
+        /// Slope of the wheelset roll constraint dφ_w/dy \[rad/m\] (φ_w positive right side down, so
         /// usually < 0: ≈ −λ/l).
         #[serde(default, skip_serializing_if = "is_zero")]
         roll_slope: f64,
@@ -301,12 +301,12 @@ pub enum CreepLaw {
     /// ([`freightdyn_contact::creep::shen_hedrick_elkins`]).
     ShenHedrickElkins,
     /// Polach's method ([`freightdyn_contact::creep::polach`]) with reduction factors k_A, k_S
-    /// [-]; needs the contact ellipse (geometry curvatures or `ellipse`).
+    /// \[-\]; needs the contact ellipse (geometry curvatures or `ellipse`).
     Polach {
-        /// Reduction factor in the area of adhesion k_A [-].
+        /// Reduction factor in the area of adhesion k_A \[-\].
         #[serde(default = "one")]
         k_a: f64,
-        /// Reduction factor in the area of slip k_S [-].
+        /// Reduction factor in the area of slip k_S \[-\].
         #[serde(default = "one")]
         k_s: f64,
     },
@@ -316,13 +316,13 @@ pub enum CreepLaw {
     Table {
         /// `"fastsim"` or `"exact"`.
         theory: CreepTableTheory,
-        /// Ellipse ratios a/b of the table [-], increasing.
+        /// Ellipse ratios a/b of the table \[-\], increasing.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         ellipse_ratios: Option<Vec<f64>>,
         /// Points per creepage axis (odd, 3–101).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         points: Option<usize>,
-        /// Range of the normalised creepages χ, ψ, ϕ [-].
+        /// Range of the normalised creepages χ, ψ, ϕ \[-\].
         #[serde(default, skip_serializing_if = "Option::is_none")]
         range: Option<[f64; 3]>,
         /// Elements per direction of each theory solve.
@@ -341,13 +341,13 @@ pub enum CreepTableTheory {
     Exact,
 }
 
-/// Elastic constants of wheel and rail (the same for both) [Pa], [-].
+/// Elastic constants of wheel and rail (the same for both) \[Pa\], \[-\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactMaterial {
-    /// Young's modulus E [Pa] (steel 210 GPa).
+    /// Young's modulus E \[Pa\] (steel 210 GPa).
     pub young_modulus: f64,
-    /// Poisson's ratio ν [-] (steel 0.28).
+    /// Poisson's ratio ν \[-\] (steel 0.28).
     pub poisson_ratio: f64,
 }
 
@@ -360,14 +360,14 @@ impl Default for ContactMaterial {
     }
 }
 
-/// Contact-ellipse semi-axes at the static wheel load [m] (a along the rolling direction); at
+/// Contact-ellipse semi-axes at the static wheel load \[m\] (a along the rolling direction); at
 /// another normal force N they scale as (N/N₀)^{1/3} (Hertz, fixed curvatures).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EllipseSemiAxes {
-    /// Semi-axis along the rolling direction a [m].
+    /// Semi-axis along the rolling direction a \[m\].
     pub a: f64,
-    /// Semi-axis across it b [m].
+    /// Semi-axis across it b \[m\].
     pub b: f64,
 }
 
@@ -376,9 +376,9 @@ pub struct EllipseSemiAxes {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlangeSpring {
-    /// Flange clearance δ [m], ≥ 0.
+    /// Flange clearance δ \[m\], ≥ 0.
     pub clearance: f64,
-    /// Lateral stiffness k₀ beyond the clearance [N/m], ≥ 0.
+    /// Lateral stiffness k₀ beyond the clearance \[N/m\], ≥ 0.
     pub stiffness: f64,
 }
 
@@ -389,10 +389,10 @@ pub struct WheelRailContact {
     /// Creep-force law (default linear).
     #[serde(default, skip_serializing_if = "is_linear_law")]
     pub creep_law: CreepLaw,
-    /// Coefficient of friction μ [-], > 0 for the saturating laws.
+    /// Coefficient of friction μ \[-\], > 0 for the saturating laws.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction_coefficient: Option<f64>,
-    /// Static axle load W [N] (each wheel carries W/2): the normal forces, the saturation and the
+    /// Static axle load W \[N\] (each wheel carries W/2): the normal forces, the saturation and the
     /// Hertz ellipses follow from it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axle_load: Option<f64>,
@@ -416,20 +416,20 @@ fn is_linear_law(l: &CreepLaw) -> bool {
     *l == CreepLaw::Linear
 }
 
-/// The normal load of a friction surface as a model quantity: N = N₀ + k_N·d_N [N], where d_N is
+/// The normal load of a friction surface as a model quantity: N = N₀ + k_N·d_N \[N\], where d_N is
 /// a coordinate of the model (a wedge's load follows the deflection of its bolster spring nest).
 /// The break-out becomes F = F₀ + μ·max(N, 0).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrictionLoad {
-    /// Friction coefficient μ [-] (dry steel on steel 0.2–0.5).
+    /// Friction coefficient μ \[-\] (dry steel on steel 0.2–0.5).
     pub friction_coefficient: f64,
-    /// Normal load in the centred position N₀ [N], ≥ 0.
+    /// Normal load in the centred position N₀ \[N\], ≥ 0.
     pub static_load: f64,
-    /// Coordinate d_N whose deflection changes the load [m] (absent: a constant load).
+    /// Coordinate d_N whose deflection changes the load \[m\] (absent: a constant load).
     #[serde(default, skip_serializing_if = "Coordinate::is_empty")]
     pub coordinate: Coordinate,
-    /// Load per unit deflection of that coordinate k_N [N/m] (a spring-nest stiffness times the
+    /// Load per unit deflection of that coordinate k_N \[N/m\] (a spring-nest stiffness times the
     /// wedge's load share).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub stiffness: f64,
@@ -444,15 +444,15 @@ fn is_zero(x: &f64) -> bool {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConstraintFunctions {
-    /// Lateral displacement y [m], strictly increasing; the table must span ± the amplitude.
+    /// Lateral displacement y \[m\], strictly increasing; the table must span ± the amplitude.
     pub y: Vec<f64>,
-    /// Rolling-radius difference Δr = r_R − r_L [m].
+    /// Rolling-radius difference Δr = r_R − r_L \[m\].
     pub delta_r: Vec<f64>,
-    /// Contact-angle difference δ_R − δ_L [rad].
+    /// Contact-angle difference δ_R − δ_L \[rad\].
     pub contact_angle_difference: Vec<f64>,
-    /// Wheelset roll φ_w [rad] (positive right side down).
+    /// Wheelset roll φ_w \[rad\] (positive right side down).
     pub roll: Vec<f64>,
-    /// Lateral force of the rails on the wheelset from the normal loads Q_y(y) [N] (the axle load
+    /// Lateral force of the rails on the wheelset from the normal loads Q_y(y) \[N\] (the axle load
     /// times the table's force per load); the gravitational stiffness is its negative slope.
     pub lateral_force: Vec<f64>,
     /// Per-wheel columns of the right wheel (with `left`; both or neither): the nonlinear
@@ -469,21 +469,21 @@ pub struct ConstraintFunctions {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WheelColumns {
-    /// Rolling radius r [m].
+    /// Rolling radius r \[m\].
     pub rolling_radius: Vec<f64>,
-    /// Contact angle δ [rad], positive when the normal force on the wheel points to the track
+    /// Contact angle δ \[rad\], positive when the normal force on the wheel points to the track
     /// centre.
     pub contact_angle: Vec<f64>,
-    /// Lateral position of the contact relative to the wheelset centre, track frame [m]
+    /// Lateral position of the contact relative to the wheelset centre, track frame \[m\]
     /// (`track_y − y`; > 0 on the right wheel).
     pub contact_lateral: Vec<f64>,
-    /// Depth of the contact below the axle centre, track frame [m] (`rail_height − z_axle`).
+    /// Depth of the contact below the axle centre, track frame \[m\] (`rail_height − z_axle`).
     pub contact_vertical: Vec<f64>,
-    /// Wheel-profile lateral curvature at the contact [1/m], Hertz sign (convex > 0); empty when
+    /// Wheel-profile lateral curvature at the contact \[1/m\], Hertz sign (convex > 0); empty when
     /// not given.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub wheel_curvature: Vec<f64>,
-    /// Rail-profile lateral curvature at the contact [1/m], Hertz sign; empty when not given.
+    /// Rail-profile lateral curvature at the contact \[1/m\], Hertz sign; empty when not given.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rail_curvature: Vec<f64>,
     /// Rows with two contacts on this wheel (tread and flange); empty when not given.
@@ -549,7 +549,7 @@ impl WheelColumns {
 }
 
 impl ConstraintFunctions {
-    /// From a contact-geometry table at axle load `axle_load` [N] (the lateral force is the
+    /// From a contact-geometry table at axle load `axle_load` \[N\] (the lateral force is the
     /// table's force per load times it), with the per-wheel columns when `per_wheel`.
     pub fn from_table(
         table: &freightdyn_contact::geometry::ConstraintTable,

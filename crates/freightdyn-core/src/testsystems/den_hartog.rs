@@ -28,16 +28,16 @@ use std::f64::consts::PI;
 /// Den Hartog's steady non-stop motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DenHartog {
-    /// Amplitude ratio X/x_st [-].
+    /// Amplitude ratio X/x_st \[-\].
     pub amplitude_ratio: f64,
-    /// Phase lag θ of the displacement maximum behind the force maximum [rad], in (−π, π].
+    /// Phase lag θ of the displacement maximum behind the force maximum \[rad\], in (−π, π].
     pub phase_lag: f64,
-    /// Forcing phase φ at the lower turning point x = −X [rad]: the force there is P·cos φ.
+    /// Forcing phase φ at the lower turning point x = −X \[rad\]: the force there is P·cos φ.
     pub turning_phase: f64,
 }
 
-/// Den Hartog's non-stop steady state at frequency ratio r = ω/ω_n > 0 [-] and friction ratio
-/// μ = F/P ≥ 0 [-]; `Ok(None)` where the steady motion has stops (or at resonance, r = 1, where
+/// Den Hartog's non-stop steady state at frequency ratio r = ω/ω_n > 0 \[-\] and friction ratio
+/// μ = F/P ≥ 0 \[-\]; `Ok(None)` where the steady motion has stops (or at resonance, r = 1, where
 /// it grows without bound for μ < π/4).
 pub fn den_hartog(frequency_ratio: f64, friction_ratio: f64) -> Result<Option<DenHartog>> {
     let r = frequency_ratio;
@@ -105,7 +105,7 @@ fn linear(_r: f64, v: f64) -> DenHartog {
 }
 
 /// Displacement x/x_st of Den Hartog's motion at time τ·ω_n after the lower turning point, on
-/// the first half period (0 ≤ τ ≤ π/r) [-].
+/// the first half period (0 ≤ τ ≤ π/r) \[-\].
 pub fn den_hartog_displacement(
     frequency_ratio: f64,
     friction_ratio: f64,

@@ -4,7 +4,7 @@
 //! m·ẍ + c·ẋ + k·x = P·cos(ωt) + f, where f is the force of the friction element on the mass
 //! (Law & Cooperrider 1981, ch. 2 "Coulomb Friction": "a one-degree-of-freedom, harmonically forced
 //! spring-mass-damper system"). The holding force of the element is h = −(P·cos ωt − k·x − c·ẋ).
-//! Besides x [m] and ẋ [m/s] the state carries three work integrals [J]: the work of the
+//! Besides x \[m\] and ẋ \[m/s\] the state carries three work integrals \[J\]: the work of the
 //! forcing ∫P·cos(ωt)·ẋ dt, the energy dissipated by friction ∫−f·ẋ dt (for the spring–slider,
 //! F·|Δz| summed over the steps) and by the viscous damper ∫c·ẋ² dt.
 //!
@@ -28,15 +28,15 @@ use crate::integrate::{
 use crate::testsystems::den_hartog::den_hartog;
 use std::f64::consts::PI;
 
-/// Index of the displacement x [m] in the state.
+/// Index of the displacement x \[m\] in the state.
 pub const X: usize = 0;
-/// Index of the velocity ẋ [m/s].
+/// Index of the velocity ẋ \[m/s\].
 pub const V: usize = 1;
-/// Index of the work of the forcing [J].
+/// Index of the work of the forcing \[J\].
 pub const WORK_INPUT: usize = 2;
-/// Index of the energy dissipated by friction [J].
+/// Index of the energy dissipated by friction \[J\].
 pub const WORK_FRICTION: usize = 3;
-/// Index of the energy dissipated by the viscous damper [J].
+/// Index of the energy dissipated by the viscous damper \[J\].
 pub const WORK_VISCOUS: usize = 4;
 /// Number of states.
 pub const DIM: usize = 5;
@@ -82,8 +82,8 @@ fn require(name: &'static str, value: f64, ok: bool, reason: &'static str) -> Re
 }
 
 impl ForcedOscillator {
-    /// Mass m > 0 [kg], stiffness k > 0 [N/m], damping c ≥ 0 [N·s/m], force amplitude P ≥ 0 [N]
-    /// at angular frequency ω > 0 [rad/s], and the friction element (its normal load is 0 N
+    /// Mass m > 0 \[kg\], stiffness k > 0 \[N/m\], damping c ≥ 0 \[N·s/m\], force amplitude P ≥ 0 \[N\]
+    /// at angular frequency ω > 0 \[rad/s\], and the friction element (its normal load is 0 N
     /// unless set with [`ForcedOscillator::with_normal_load`]).
     pub fn new(
         mass: f64,
@@ -126,7 +126,7 @@ impl ForcedOscillator {
         })
     }
 
-    /// Set the normal load N [N] on the friction surface (for a load-dependent break-out force).
+    /// Set the normal load N \[N\] on the friction surface (for a load-dependent break-out force).
     pub fn with_normal_load(mut self, normal_load: f64) -> Result<Self> {
         self.normal_load = require("normal_load", normal_load, true, "must be finite")?;
         Ok(self)
@@ -142,17 +142,17 @@ impl ForcedOscillator {
         &mut self.element
     }
 
-    /// Forcing angular frequency ω [rad/s].
+    /// Forcing angular frequency ω \[rad/s\].
     pub fn angular_frequency(&self) -> f64 {
         self.angular_frequency
     }
 
-    /// Undamped natural angular frequency ω_n = √(k/m) [rad/s].
+    /// Undamped natural angular frequency ω_n = √(k/m) \[rad/s\].
     pub fn natural_frequency(&self) -> f64 {
         (self.stiffness / self.mass).sqrt()
     }
 
-    /// Static deflection x_st = P/k [m].
+    /// Static deflection x_st = P/k \[m\].
     pub fn static_deflection(&self) -> f64 {
         self.force_amplitude / self.stiffness
     }
@@ -168,7 +168,7 @@ impl ForcedOscillator {
         }
     }
 
-    /// Every force on the mass except friction at (t, x, ẋ) [N].
+    /// Every force on the mass except friction at (t, x, ẋ) \[N\].
     #[inline]
     fn other_force(&self, t: f64, x: f64, v: f64) -> f64 {
         self.force_amplitude * (self.angular_frequency * t).cos()
@@ -176,7 +176,7 @@ impl ForcedOscillator {
             - self.damping * v
     }
 
-    /// Force of the friction element on the mass at (t, x, ẋ) in its current state [N].
+    /// Force of the friction element on the mass at (t, x, ẋ) in its current state \[N\].
     #[inline]
     pub fn friction_force(&self, t: f64, x: f64, v: f64) -> f64 {
         let n = self.normal_load;
@@ -334,19 +334,19 @@ impl FrictionModel {
 pub struct Case {
     /// The friction model.
     pub model: FrictionModel,
-    /// r = ω/ω_n > 0 [-].
+    /// r = ω/ω_n > 0 \[-\].
     pub frequency_ratio: f64,
-    /// F/P ≥ 0 [-].
+    /// F/P ≥ 0 \[-\].
     pub friction_ratio: f64,
-    /// ζ = c/(2√(km)) ≥ 0 [-].
+    /// ζ = c/(2√(km)) ≥ 0 \[-\].
     pub damping_ratio: f64,
-    /// Comparator band v_s or viscous band v_b over x_st·ω_n [-] (default 0.01).
+    /// Comparator band v_s or viscous band v_b over x_st·ω_n \[-\] (default 0.01).
     pub band_ratio: f64,
-    /// Spring–slider series stiffness over k [-] (default 1000).
+    /// Spring–slider series stiffness over k \[-\] (default 1000).
     pub stiffness_ratio: f64,
-    /// Relative dither amplitude of the break-out force, 0 ≤ a < 1 [-] (default 0).
+    /// Relative dither amplitude of the break-out force, 0 ≤ a < 1 \[-\] (default 0).
     pub dither_amplitude: f64,
-    /// Dither angular frequency over ω_n [-] (default 10).
+    /// Dither angular frequency over ω_n \[-\] (default 10).
     pub dither_frequency_ratio: f64,
 }
 
@@ -436,22 +436,22 @@ impl Default for ResponseSettings {
 /// A measured steady state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Response {
-    /// X/x_st [-].
+    /// X/x_st \[-\].
     pub amplitude_ratio: f64,
-    /// Phase lag of the displacement maximum behind the force maximum [rad], in (−π, π].
+    /// Phase lag of the displacement maximum behind the force maximum \[rad\], in (−π, π].
     pub phase_lag: f64,
-    /// Relative difference of the amplitudes in the two halves of the measured window [-]
+    /// Relative difference of the amplitudes in the two halves of the measured window \[-\]
     /// (0 for a periodic steady state).
     pub amplitude_drift: f64,
-    /// Work of the forcing per cycle [J].
+    /// Work of the forcing per cycle \[J\].
     pub input_work_per_cycle: f64,
-    /// Energy dissipated by friction per cycle [J].
+    /// Energy dissipated by friction per cycle \[J\].
     pub friction_work_per_cycle: f64,
-    /// Energy dissipated by the viscous damper per cycle [J].
+    /// Energy dissipated by the viscous damper per cycle \[J\].
     pub viscous_work_per_cycle: f64,
-    /// Fraction of the measured time at which the element sticks or holds [-].
+    /// Fraction of the measured time at which the element sticks or holds \[-\].
     pub stuck_fraction: f64,
-    /// The step used [s].
+    /// The step used \[s\].
     pub step: f64,
     /// Steps taken.
     pub steps: usize,
@@ -520,7 +520,7 @@ struct Meter {
     start_time: f64,
 }
 
-/// Time and value of the extremum of the cubic Hermite interpolant of (x, ẋ) on [t0, t1], where
+/// Time and value of the extremum of the cubic Hermite interpolant of (x, ẋ) on \[t0, t1\], where
 /// ẋ changes sign.
 fn hermite_extremum(t0: f64, x0: f64, v0: f64, t1: f64, x1: f64, v1: f64) -> (f64, f64) {
     let h = t1 - t0;
@@ -675,22 +675,22 @@ pub fn steady_response(
 /// A sampled time history of a study case.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct History {
-    /// Sample times [s] (every step, and every located event).
+    /// Sample times \[s\] (every step, and every located event).
     pub time: Vec<f64>,
-    /// Displacement x [m].
+    /// Displacement x \[m\].
     pub displacement: Vec<f64>,
-    /// Velocity ẋ [m/s].
+    /// Velocity ẋ \[m/s\].
     pub velocity: Vec<f64>,
-    /// Friction force on the mass [N].
+    /// Friction force on the mass \[N\].
     pub friction_force: Vec<f64>,
-    /// Applied force P·cos(ωt) [N].
+    /// Applied force P·cos(ωt) \[N\].
     pub applied_force: Vec<f64>,
     /// Whether the element sticks or holds.
     pub stuck: Vec<bool>,
 }
 
 /// Simulate `oscillator` (any parameters, SI units) for `steps` steps of `settings` from time
-/// `t0` [s], displacement `x0` [m] and velocity `v0` [m/s], appending every sample to `out`. A
+/// `t0` \[s\], displacement `x0` \[m\] and velocity `v0` \[m/s\], appending every sample to `out`. A
 /// slider starts stuck when `v0` is 0 and slipping in the direction of `v0` otherwise. On
 /// [`CoreError::Cancelled`] (or any error during the run) `out` keeps the samples up to the last
 /// completed step.

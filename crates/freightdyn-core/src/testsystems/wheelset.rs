@@ -1,11 +1,11 @@
 //! A four-state wheelset with one lateral friction slider: the **benchmark system** of the
 //! integrators (not a vehicle model; the vehicle models implement [`SwitchedSystem`] themselves).
 //!
-//! States, in the second-order layout of [`SwitchedSystem::second_order_states`]: y [m], ψ [rad],
-//! ẏ [m/s], ψ̇ [rad/s]. Linear creep (Kalker coefficients f₁₁ = f₂₂ = f
-//! [N]), effective conicity λ, contact half-distance b [m], rolling radius r₀ [m], speed V [m/s],
-//! lateral and yaw stiffness k_y [N/m], k_ψ [N·m/rad] to a fixed frame, a lateral slider of
-//! break-out force F [N] between wheelset and frame, and a lateral forcing P·w(Ωt) [N] (a truck
+//! States, in the second-order layout of [`SwitchedSystem::second_order_states`]: y \[m\], ψ \[rad\],
+//! ẏ \[m/s\], ψ̇ \[rad/s\]. Linear creep (Kalker coefficients f₁₁ = f₂₂ = f
+//! \[N\]), effective conicity λ, contact half-distance b \[m\], rolling radius r₀ \[m\], speed V \[m/s\],
+//! lateral and yaw stiffness k_y \[N/m\], k_ψ \[N·m/rad\] to a fixed frame, a lateral slider of
+//! break-out force F \[N\] between wheelset and frame, and a lateral forcing P·w(Ωt) \[N\] (a truck
 //! forcer, as in the report's field tests) with w a triangle wave (no transcendental function per
 //! stage) or a sine:
 //!
@@ -32,27 +32,27 @@ pub enum Forcing {
 /// Parameters of the benchmark wheelset (SI units); [`Default`] gives the values below.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelsetParams {
-    /// Wheelset mass m [kg] (a freight wheelset: ≈ 1250 kg).
+    /// Wheelset mass m \[kg\] (a freight wheelset: ≈ 1250 kg).
     pub mass: f64,
-    /// Yaw inertia I [kg·m²] (≈ 700 kg·m²).
+    /// Yaw inertia I \[kg·m²\] (≈ 700 kg·m²).
     pub yaw_inertia: f64,
-    /// Creep coefficient f = f₁₁ = f₂₂ [N] (≈ 10 MN).
+    /// Creep coefficient f = f₁₁ = f₂₂ \[N\] (≈ 10 MN).
     pub creep_coefficient: f64,
-    /// Contact half-distance b [m] (0.7525 m).
+    /// Contact half-distance b \[m\] (0.7525 m).
     pub half_gauge: f64,
-    /// Rolling radius r₀ [m] (0.4572 m, a 36 in wheel).
+    /// Rolling radius r₀ \[m\] (0.4572 m, a 36 in wheel).
     pub rolling_radius: f64,
-    /// Effective conicity λ [-] (0.05).
+    /// Effective conicity λ \[-\] (0.05).
     pub conicity: f64,
-    /// Forward speed V [m/s] (20 m/s).
+    /// Forward speed V \[m/s\] (20 m/s).
     pub speed: f64,
-    /// Lateral stiffness k_y [N/m] (2 MN/m).
+    /// Lateral stiffness k_y \[N/m\] (2 MN/m).
     pub lateral_stiffness: f64,
-    /// Yaw stiffness k_ψ [N·m/rad] (5 MN·m/rad).
+    /// Yaw stiffness k_ψ \[N·m/rad\] (5 MN·m/rad).
     pub yaw_stiffness: f64,
-    /// Forcing amplitude P [N] (20 kN).
+    /// Forcing amplitude P \[N\] (20 kN).
     pub force_amplitude: f64,
-    /// Forcing angular frequency Ω [rad/s] (2π·2 Hz).
+    /// Forcing angular frequency Ω \[rad/s\] (2π·2 Hz).
     pub angular_frequency: f64,
     /// Forcing shape.
     pub forcing: Forcing,
@@ -144,20 +144,20 @@ impl BenchWheelset {
         self.params.force_amplitude * w
     }
 
-    /// Lateral forces on the wheelset except the slider's, at zero lateral velocity [N].
+    /// Lateral forces on the wheelset except the slider's, at zero lateral velocity \[N\].
     #[inline]
     fn lateral_at_rest(&self, t: f64, y: &[f64]) -> f64 {
         self.creep_yaw * y[PSI] - self.lateral_stiffness * y[Y] + self.drive(t)
     }
 }
 
-/// Index of the lateral displacement y [m].
+/// Index of the lateral displacement y \[m\].
 pub const Y: usize = 0;
-/// Index of the yaw angle ψ [rad].
+/// Index of the yaw angle ψ \[rad\].
 pub const PSI: usize = 1;
-/// Index of the lateral velocity ẏ [m/s].
+/// Index of the lateral velocity ẏ \[m/s\].
 pub const Y_RATE: usize = 2;
-/// Index of the yaw rate ψ̇ [rad/s].
+/// Index of the yaw rate ψ̇ \[rad/s\].
 pub const PSI_RATE: usize = 3;
 
 impl Default for BenchWheelset {

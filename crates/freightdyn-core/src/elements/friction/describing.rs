@@ -4,7 +4,7 @@
 //! viscous damper (Law & Cooperrider 1981, ch. 2, "Coulomb Friction" and "Linear Analysis").
 //!
 //! * **Harmonic (describing function).** For a sinusoidal relative motion x = X·sin(ωt), the
-//!   first-harmonic Coulomb force −F·sgn(ẋ) equals −c·ẋ with c = 4F/(πωX) [N·s/m] (equal energy
+//!   first-harmonic Coulomb force −F·sgn(ẋ) equals −c·ẋ with c = 4F/(πωX) \[N·s/m\] (equal energy
 //!   per cycle, 4FX). For the linear viscous band of half-width v_b and a velocity amplitude
 //!   V = ωX > v_b, the saturation describing function gives
 //!   c = (2F/(πv_b))·(asin ρ + ρ·√(1 − ρ²)), ρ = v_b/V (and c = F/v_b for V ≤ v_b).
@@ -15,15 +15,15 @@
 //!   k″ = 4F·(X − x_y)/(πX²) (so the loss per cycle π·k″·X² = 4F·(X − x_y));
 //!   for X ≤ x_y the element is the spring, k′ = k_s, k″ = 0.
 //! * **Gaussian (statistical linearisation).** For a zero-mean Gaussian relative velocity of RMS
-//!   σ_v, the mean-square-optimal gain of the Coulomb law is c = E[v·F·sgn v]/E[v²] =
-//!   √(2/π)·F/σ_v [N·s/m] (Booton's method, as in the report's quasi-linear random response).
+//!   σ_v, the mean-square-optimal gain of the Coulomb law is c = E\[v·F·sgn v\]/E\[v²\] =
+//!   √(2/π)·F/σ_v \[N·s/m\] (Booton's method, as in the report's quasi-linear random response).
 
 use super::{check_non_negative, check_positive};
 use crate::error::Result;
 use std::f64::consts::PI;
 
-/// Equivalent viscous damping of Coulomb friction F [N] for a sinusoidal relative motion of
-/// amplitude X [m] at angular frequency ω [rad/s]: c = 4F/(πωX) [N·s/m].
+/// Equivalent viscous damping of Coulomb friction F \[N\] for a sinusoidal relative motion of
+/// amplitude X \[m\] at angular frequency ω \[rad/s\]: c = 4F/(πωX) \[N·s/m\].
 pub fn coulomb_harmonic_damping(force: f64, amplitude: f64, angular_frequency: f64) -> Result<f64> {
     let f = check_non_negative("breakout_force", force)?;
     let x = check_positive("amplitude", amplitude)?;
@@ -31,16 +31,16 @@ pub fn coulomb_harmonic_damping(force: f64, amplitude: f64, angular_frequency: f
     Ok(4.0 * f / (PI * w * x))
 }
 
-/// Gaussian statistical-linearisation gain of Coulomb friction F [N] for a relative velocity of
-/// RMS σ_v [m/s]: c = √(2/π)·F/σ_v [N·s/m].
+/// Gaussian statistical-linearisation gain of Coulomb friction F \[N\] for a relative velocity of
+/// RMS σ_v \[m/s\]: c = √(2/π)·F/σ_v \[N·s/m\].
 pub fn coulomb_gaussian_damping(force: f64, velocity_rms: f64) -> Result<f64> {
     let f = check_non_negative("breakout_force", force)?;
     let s = check_positive("velocity_rms", velocity_rms)?;
     Ok((2.0 / PI).sqrt() * f / s)
 }
 
-/// Describing-function damping of the linear viscous band (force F [N], half-width v_b [m/s]) for a
-/// sinusoidal relative velocity of amplitude V [m/s] [N·s/m].
+/// Describing-function damping of the linear viscous band (force F \[N\], half-width v_b \[m/s\]) for a
+/// sinusoidal relative velocity of amplitude V \[m/s\] \[N·s/m\].
 pub fn viscous_band_harmonic_damping(
     force: f64,
     band_velocity: f64,
@@ -60,14 +60,14 @@ pub fn viscous_band_harmonic_damping(
 /// Equivalent complex stiffness k′ + i·k″ of a spring–slider element.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ComplexStiffness {
-    /// In-phase part k′ [N/m].
+    /// In-phase part k′ \[N/m\].
     pub storage: f64,
-    /// Quadrature (loss) part k″ [N/m]; the energy dissipated per cycle is π·k″·X².
+    /// Quadrature (loss) part k″ \[N/m\]; the energy dissipated per cycle is π·k″·X².
     pub loss: f64,
 }
 
-/// Describing-function complex stiffness of a spring k_s [N/m] in series with a slider of force
-/// F [N] for a sinusoidal relative displacement of amplitude X [m].
+/// Describing-function complex stiffness of a spring k_s \[N/m\] in series with a slider of force
+/// F \[N\] for a sinusoidal relative displacement of amplitude X \[m\].
 pub fn spring_slider_complex_stiffness(
     stiffness: f64,
     force: f64,

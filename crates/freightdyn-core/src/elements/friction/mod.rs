@@ -29,9 +29,9 @@
 //! simulations added, ch. 3 "Suspension Dither") and with the normal load:
 //! F(t, N) = (F₀ + μ·max(N, 0))·(1 + a·sin(ω_d·t + φ_d)).
 //!
-//! Sign conventions: x and v are the relative displacement [m] and velocity [m/s] of side *a*
+//! Sign conventions: x and v are the relative displacement \[m\] and velocity \[m/s\] of side *a*
 //! of the element with respect to side *b*; every force returned here acts on side *a* (side *b*
-//! gets the opposite). The **holding force** h [N] is the force the element would have to exert on
+//! gets the opposite). The **holding force** h \[N\] is the force the element would have to exert on
 //! side *a* to keep the relative acceleration zero, given every other force on the system; for a
 //! mass on ground with other forces Q, h = −Q. The caller computes h (see
 //! `testsystems::oscillator` for a one-degree-of-freedom example).
@@ -93,7 +93,7 @@ fn check_positive(name: &'static str, value: f64) -> Result<f64> {
 
 /// Break-out (and sliding) force of a friction surface, varying with time and normal load.
 ///
-/// F(t, N) = (F₀ + μ·max(N, 0))·(1 + a·sin(ω_d·t + φ_d)) [N]. A tensile load (N < 0, the
+/// F(t, N) = (F₀ + μ·max(N, 0))·(1 + a·sin(ω_d·t + φ_d)) \[N\]. A tensile load (N < 0, the
 /// surfaces separating) adds nothing. Construct with [`BreakOut::constant`] and the `with_*`
 /// builders, which validate their arguments.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -106,7 +106,7 @@ pub struct BreakOut {
 }
 
 impl BreakOut {
-    /// A constant break-out force F₀ ≥ 0 [N] (a friction wedge: a few kN to tens of kN).
+    /// A constant break-out force F₀ ≥ 0 \[N\] (a friction wedge: a few kN to tens of kN).
     pub fn constant(force: f64) -> Result<Self> {
         Ok(Self {
             force: check_non_negative("breakout_force", force)?,
@@ -128,15 +128,15 @@ impl BreakOut {
         }
     }
 
-    /// Add a load-proportional part μ·max(N, 0), μ ≥ 0 [-] (a friction coefficient, 0.2–0.5 for
+    /// Add a load-proportional part μ·max(N, 0), μ ≥ 0 \[-\] (a friction coefficient, 0.2–0.5 for
     /// dry steel on steel).
     pub fn with_load_coefficient(mut self, coefficient: f64) -> Result<Self> {
         self.load_coefficient = check_non_negative("load_coefficient", coefficient)?;
         Ok(self)
     }
 
-    /// Add dither: a relative variation a·sin(ω_d·t + φ_d) with 0 ≤ a < 1 [-], ω_d ≥ 0 [rad/s],
-    /// φ_d [rad].
+    /// Add dither: a relative variation a·sin(ω_d·t + φ_d) with 0 ≤ a < 1 \[-\], ω_d ≥ 0 \[rad/s\],
+    /// φ_d \[rad\].
     pub fn with_dither(
         mut self,
         amplitude: f64,
@@ -158,7 +158,7 @@ impl BreakOut {
         Ok(self)
     }
 
-    /// The constant part F₀ [N].
+    /// The constant part F₀ \[N\].
     pub fn base_force(&self) -> f64 {
         self.force
     }
@@ -168,13 +168,13 @@ impl BreakOut {
         self.dither_amplitude == 0.0 && self.load_coefficient == 0.0
     }
 
-    /// The largest value the force takes at normal load `normal_load` [N] over all times [N].
+    /// The largest value the force takes at normal load `normal_load` \[N\] over all times \[N\].
     pub fn peak(&self, normal_load: f64) -> f64 {
         (self.force + self.load_coefficient * normal_load.max(0.0)) * (1.0 + self.dither_amplitude)
     }
 
-    /// The break-out force at time `time` [s] and normal load `normal_load` [N] (compressive
-    /// positive) [N].
+    /// The break-out force at time `time` \[s\] and normal load `normal_load` \[N\] (compressive
+    /// positive) \[N\].
     #[inline]
     pub fn at(&self, time: f64, normal_load: f64) -> f64 {
         let base = self.force + self.load_coefficient * normal_load.max(0.0);
@@ -209,7 +209,7 @@ impl SlipState {
         }
     }
 
-    /// The slip state that the holding force `hold` [N] drives: motion opposes the holding force.
+    /// The slip state that the holding force `hold` \[N\] drives: motion opposes the holding force.
     fn driven_by(hold: f64) -> SlipState {
         if hold > 0.0 {
             SlipState::SlipNegative
@@ -228,7 +228,7 @@ pub struct Comparator {
 
 impl Comparator {
     /// A comparator with break-out force `breakout` and switching band |v| ≤ `switch_velocity`
-    /// (v_s ≥ 0 [m/s]; 0 gives the bare relay).
+    /// (v_s ≥ 0 \[m/s\]; 0 gives the bare relay).
     pub fn new(breakout: BreakOut, switch_velocity: f64) -> Result<Self> {
         Ok(Self {
             breakout,
@@ -241,13 +241,13 @@ impl Comparator {
         &self.breakout
     }
 
-    /// The switching band v_s [m/s].
+    /// The switching band v_s \[m/s\].
     pub fn switch_velocity(&self) -> f64 {
         self.switch_velocity
     }
 
-    /// Friction force on side *a* [N] at relative velocity `velocity` [m/s], holding force
-    /// `hold` [N], time `time` [s] and normal load `normal_load` [N].
+    /// Friction force on side *a* \[N\] at relative velocity `velocity` \[m/s\], holding force
+    /// `hold` \[N\], time `time` \[s\] and normal load `normal_load` \[N\].
     #[inline]
     pub fn force(&self, velocity: f64, hold: f64, time: f64, normal_load: f64) -> f64 {
         let f = self.breakout.at(time, normal_load);
@@ -274,7 +274,7 @@ pub struct ViscousBand {
 }
 
 impl ViscousBand {
-    /// A viscous band of half-width `band_velocity` (v_b > 0 [m/s]).
+    /// A viscous band of half-width `band_velocity` (v_b > 0 \[m/s\]).
     pub fn new(breakout: BreakOut, band_velocity: f64) -> Result<Self> {
         Ok(Self {
             breakout,
@@ -287,18 +287,18 @@ impl ViscousBand {
         &self.breakout
     }
 
-    /// The band half-width v_b [m/s].
+    /// The band half-width v_b \[m/s\].
     pub fn band_velocity(&self) -> f64 {
         self.band_velocity
     }
 
-    /// The largest damping coefficient of the band, F_peak/v_b, at normal load `normal_load` [N]
-    /// [N·s/m]; it sets the stability limit of explicit integrators.
+    /// The largest damping coefficient of the band, F_peak/v_b, at normal load `normal_load` \[N\]
+    /// \[N·s/m\]; it sets the stability limit of explicit integrators.
     pub fn peak_damping(&self, normal_load: f64) -> f64 {
         self.breakout.peak(normal_load) / self.band_velocity
     }
 
-    /// Friction force on side *a* [N] at relative velocity `velocity` [m/s].
+    /// Friction force on side *a* \[N\] at relative velocity `velocity` \[m/s\].
     #[inline]
     pub fn force(&self, velocity: f64, time: f64, normal_load: f64) -> f64 {
         -self.breakout.at(time, normal_load) * (velocity / self.band_velocity).clamp(-1.0, 1.0)
@@ -337,7 +337,7 @@ impl Slider {
         self.state = state;
     }
 
-    /// Friction force on side *a* [N] in the current state: the holding force `hold` [N] when
+    /// Friction force on side *a* \[N\] in the current state: the holding force `hold` \[N\] when
     /// stuck, ∓F when slipping in ± direction.
     #[inline]
     pub fn force(&self, hold: f64, time: f64, normal_load: f64) -> f64 {
@@ -349,7 +349,7 @@ impl Slider {
     }
 
     /// A value that stays non-negative while the current state persists and crosses zero at the
-    /// switching event: F − |h| when stuck [N], ±v when slipping in ± direction [m/s].
+    /// switching event: F − |h| when stuck \[N\], ±v when slipping in ± direction \[m/s\].
     #[inline]
     pub fn event_value(&self, velocity: f64, hold: f64, time: f64, normal_load: f64) -> f64 {
         match self.state {
@@ -359,10 +359,10 @@ impl Slider {
         }
     }
 
-    /// Switch at an event located at time `time` [s]: a slip that reached zero relative velocity
+    /// Switch at an event located at time `time` \[s\]: a slip that reached zero relative velocity
     /// sticks if |h| ≤ F and otherwise reverses (non-stop motion); a stick breaks away against
     /// the holding force (its event is |h| reaching F, so it breaks away even when a located
-    /// crossing leaves |h| a round-off below F). `hold` [N] is evaluated with zero relative
+    /// crossing leaves |h| a round-off below F). `hold` \[N\] is evaluated with zero relative
     /// velocity. Returns the new state; the caller sets the relative velocity to zero.
     pub fn switch(&mut self, hold: f64, time: f64, normal_load: f64) -> SlipState {
         let f = self.breakout.at(time, normal_load);
@@ -376,7 +376,7 @@ impl Slider {
 
     /// State update by inspection after a step of an integrator without event location: a slip
     /// whose velocity changed sign, or a stick whose holding force exceeds the break-out force,
-    /// switches as in [`Slider::switch`]. `hold` [N] must be evaluated with zero relative velocity.
+    /// switches as in [`Slider::switch`]. `hold` \[N\] must be evaluated with zero relative velocity.
     /// Returns `true` if the state changed (the caller then sets the relative velocity to zero
     /// when the new state is a stick; a reversed slip keeps its velocity).
     #[inline]
@@ -400,8 +400,8 @@ pub struct SpringSlider {
 }
 
 impl SpringSlider {
-    /// A spring of stiffness `stiffness` (k_s > 0 [N/m]) in series with a slider of break-out
-    /// force `breakout`, with the slider at `slider_position` z [m] (relative displacement at which
+    /// A spring of stiffness `stiffness` (k_s > 0 \[N/m\]) in series with a slider of break-out
+    /// force `breakout`, with the slider at `slider_position` z \[m\] (relative displacement at which
     /// the spring is relaxed).
     pub fn new(stiffness: f64, breakout: BreakOut, slider_position: f64) -> Result<Self> {
         Ok(Self {
@@ -411,7 +411,7 @@ impl SpringSlider {
         })
     }
 
-    /// The series stiffness k_s [N/m].
+    /// The series stiffness k_s \[N/m\].
     pub fn stiffness(&self) -> f64 {
         self.stiffness
     }
@@ -421,12 +421,12 @@ impl SpringSlider {
         &self.breakout
     }
 
-    /// The slider position z [m].
+    /// The slider position z \[m\].
     pub fn slider_position(&self) -> f64 {
         self.slider_position
     }
 
-    /// Force on side *a* [N] at relative displacement `displacement` [m], with the slider where it
+    /// Force on side *a* \[N\] at relative displacement `displacement` \[m\], with the slider where it
     /// was last committed and the spring force capped at F (the value the element takes if the
     /// slider moves during the step).
     #[inline]
@@ -435,7 +435,7 @@ impl SpringSlider {
         (-self.stiffness * (displacement - self.slider_position)).clamp(-cap, cap)
     }
 
-    /// The state at relative displacement `displacement` [m]: stuck below the cap, slipping in the
+    /// The state at relative displacement `displacement` \[m\]: stuck below the cap, slipping in the
     /// direction of the deflection at it.
     pub fn state(&self, displacement: f64, time: f64, normal_load: f64) -> SlipState {
         let cap = self.breakout.at(time, normal_load);
@@ -449,8 +449,8 @@ impl SpringSlider {
         }
     }
 
-    /// Move the slider so that the spring force at `displacement` [m] does not exceed F; returns
-    /// the slider travel |Δz| [m] (the dissipated energy of the step is F·|Δz|).
+    /// Move the slider so that the spring force at `displacement` \[m\] does not exceed F; returns
+    /// the slider travel |Δz| \[m\] (the dissipated energy of the step is F·|Δz|).
     pub fn commit(&mut self, displacement: f64, time: f64, normal_load: f64) -> f64 {
         let reach = self.breakout.at(time, normal_load) / self.stiffness;
         let z = self

@@ -83,8 +83,8 @@ impl ResolvedCreepLaw {
         !matches!(self, ResolvedCreepLaw::Linear)
     }
 
-    /// Creep forces on the wheel: coefficients `f`, semi-axes `ab` [m], normal force `n` [N],
-    /// friction `mu` [-], combined material (shear modulus already scaled).
+    /// Creep forces on the wheel: coefficients `f`, semi-axes `ab` \[m\], normal force `n` \[N\],
+    /// friction `mu` \[-\], combined material (shear modulus already scaled).
     pub(crate) fn forces(
         &self,
         f: &CreepCoefficients,
@@ -109,7 +109,7 @@ impl ResolvedCreepLaw {
 /// Vermeulen and Johnson's saturation of the linear forces without spin (the law of
 /// `refdata/cooperrider/README.md`): u = √((f11 ξ)² + (f22 η)²)/(μN),
 /// F_R = μN(u − u²/3 + u³/27) for u < 3 and μN for u ≥ 3, F_x = −F_R·f11 ξ/(μN u),
-/// F_y = −F_R·f22 η/(μN u), M_z = 0. N [N], μ [-] (both > 0, checked by the caller).
+/// F_y = −F_R·f22 η/(μN u), M_z = 0. N \[N\], μ \[-\] (both > 0, checked by the caller).
 pub fn vermeulen_johnson(f: &CreepCoefficients, c: &Creepage, n: f64, mu: f64) -> CreepForces {
     let (lx, ly) = (f.f11 * c.longitudinal, f.f22 * c.lateral);
     let lin = lx.hypot(ly);

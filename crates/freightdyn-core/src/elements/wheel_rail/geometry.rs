@@ -11,21 +11,21 @@ use crate::model::ConstraintFunctions;
 use freightdyn_contact::geometry::quasilinear;
 
 /// The geometry numbers of the linear element from tabulated constraint functions: their
-/// describing functions at amplitude (or RMS) `amplitude` [m].
+/// describing functions at amplitude (or RMS) `amplitude` \[m\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeometryGains {
-    /// Equivalent conicity λ = N_Δr/2 [-].
+    /// Equivalent conicity λ = N_Δr/2 \[-\].
     pub conicity: f64,
-    /// Gravitational stiffness k_gy = −N_(Q_y) [N/m].
+    /// Gravitational stiffness k_gy = −N_(Q_y) \[N/m\].
     pub gravitational_stiffness: f64,
-    /// Slope of the contact-angle difference N_(δR−δL) [rad/m].
+    /// Slope of the contact-angle difference N_(δR−δL) \[rad/m\].
     pub contact_angle_slope: f64,
-    /// Slope of the roll constraint N_φ [rad/m].
+    /// Slope of the roll constraint N_φ \[rad/m\].
     pub roll_slope: f64,
 }
 
 /// Describing functions of the constraint functions `g` for `excitation` at amplitude (or RMS)
-/// `amplitude` [m] (sinusoidal: Gelb & Vander Velde's first-harmonic gain; Gaussian: E[y f]/σ²).
+/// `amplitude` \[m\] (sinusoidal: Gelb & Vander Velde's first-harmonic gain; Gaussian: E\[y f\]/σ²).
 ///
 /// # Errors
 /// The contact crate's `InvalidInput` for an amplitude beyond the table or a bad table.
@@ -68,7 +68,7 @@ pub(crate) struct Cursor {
     node: bool,
 }
 
-/// Locate `x` [m] in the strictly increasing `y`; beyond the table is an `InvalidInput` error.
+/// Locate `x` \[m\] in the strictly increasing `y`; beyond the table is an `InvalidInput` error.
 pub(crate) fn locate(y: &[f64], x: f64) -> Result<Cursor> {
     let n = y.len();
     if !(x >= y[0] && x <= y[n - 1]) {
@@ -93,7 +93,7 @@ impl Cursor {
         f[self.k - 1] + self.t * (f[self.k] - f[self.k - 1])
     }
 
-    /// Slope of the interpolant of column `f` over `y` [unit of f per m].
+    /// Slope of the interpolant of column `f` over `y` \[unit of f per m\].
     pub(crate) fn slope(&self, y: &[f64], f: &[f64]) -> f64 {
         let k = self.k;
         let s = (f[k] - f[k - 1]) / (y[k] - y[k - 1]);
@@ -116,15 +116,15 @@ impl Cursor {
 /// One wheel's rigid contact at a displacement: everything the force law needs.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct WheelContact {
-    /// Rolling radius r [m].
+    /// Rolling radius r \[m\].
     pub rolling_radius: f64,
-    /// Contact angle δ [rad] (positive: normal force towards the track centre).
+    /// Contact angle δ \[rad\] (positive: normal force towards the track centre).
     pub contact_angle: f64,
-    /// Lateral position of the contact from the wheelset centre e [m].
+    /// Lateral position of the contact from the wheelset centre e \[m\].
     pub lateral_arm: f64,
-    /// Depth of the contact below the axle centre h [m].
+    /// Depth of the contact below the axle centre h \[m\].
     pub vertical_arm: f64,
-    /// Relative curvature terms A (rolling direction), B (across) for Hertz [1/m]; NaN when the
+    /// Relative curvature terms A (rolling direction), B (across) for Hertz \[1/m\]; NaN when the
     /// geometry gives no curvatures.
     pub curvature: [f64; 2],
     /// Two contacts on this wheel at the nearest table row.
@@ -137,15 +137,15 @@ pub struct WheelContact {
 pub(crate) struct Pose {
     /// Right wheel, left wheel.
     pub wheels: [WheelContact; 2],
-    /// dφ_w/dy at the wheelset's displacement [rad/m].
+    /// dφ_w/dy at the wheelset's displacement \[rad/m\].
     pub roll_slope: f64,
-    /// Lateral force of the normal loads from the element's numbers or the table's column [N];
+    /// Lateral force of the normal loads from the element's numbers or the table's column \[N\];
     /// NaN when it follows from the per-wheel statics instead.
     pub lateral_force: f64,
 }
 
-/// Evaluate the geometry: wheel displacements relative to their rails `y_right`, `y_left` [m],
-/// the wheelset's displacement relative to the track centre `y_mid` [m].
+/// Evaluate the geometry: wheel displacements relative to their rails `y_right`, `y_left` \[m\],
+/// the wheelset's displacement relative to the track centre `y_mid` \[m\].
 pub(crate) fn pose(
     p: &WheelRailParams,
     g: Option<&ConstraintFunctions>,
@@ -229,7 +229,7 @@ pub(crate) fn pose(
     })
 }
 
-/// Normal forces (N_R, N_L) [N] of the rigid frictionless wheelset under the axle load `w` [N]:
+/// Normal forces (N_R, N_L) \[N\] of the rigid frictionless wheelset under the axle load `w` \[N\]:
 /// vertical balance and moment about the axle centre, as the geometry module's table statics.
 pub(crate) fn normal_forces(w: f64, right: &WheelContact, left: &WheelContact) -> (f64, f64) {
     let (sl, cl) = left.contact_angle.sin_cos();

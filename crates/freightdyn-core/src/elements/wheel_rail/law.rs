@@ -49,29 +49,29 @@ use freightdyn_contact::creep::{
 };
 use freightdyn_contact::hertz_relative;
 
-/// Contact angle above which a contact counts as a flange contact [rad] (30°; treads stay below
+/// Contact angle above which a contact counts as a flange contact \[rad\] (30°; treads stay below
 /// about 0.1 rad, flanges are at 60–75°).
 pub const FLANGE_ANGLE: f64 = std::f64::consts::FRAC_PI_6;
 
 /// The wheelset's state in the element's coordinates.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelsetState {
-    /// Lateral displacement y [m].
+    /// Lateral displacement y \[m\].
     pub y: f64,
-    /// Yaw ψ [rad].
+    /// Yaw ψ \[rad\].
     pub yaw: f64,
-    /// Relative wheel rotation ϑ [rad] (right wheel +ϑ/2; 0 without a torsion coordinate).
+    /// Relative wheel rotation ϑ \[rad\] (right wheel +ϑ/2; 0 without a torsion coordinate).
     pub torsion: f64,
-    /// ẏ [m/s].
+    /// ẏ \[m/s\].
     pub lateral_rate: f64,
-    /// ψ̇ [rad/s].
+    /// ψ̇ \[rad/s\].
     pub yaw_rate: f64,
-    /// ϑ̇ [rad/s].
+    /// ϑ̇ \[rad/s\].
     pub torsion_rate: f64,
 }
 
 impl WheelsetState {
-    /// The six values [y, ψ, ϑ, ẏ, ψ̇, ϑ̇].
+    /// The six values \[y, ψ, ϑ, ẏ, ψ̇, ϑ̇\].
     pub fn from_array(v: [f64; 6]) -> Self {
         WheelsetState {
             y: v[0],
@@ -87,48 +87,48 @@ impl WheelsetState {
 /// Track irregularities at the wheelset (all zero by default).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TrackInputs {
-    /// Alignment: lateral displacement of the track centre line y_a [m] (positive right).
+    /// Alignment: lateral displacement of the track centre line y_a \[m\] (positive right).
     pub alignment: f64,
-    /// Rate of the alignment seen by the moving wheelset ẏ_a = V·dy_a/dx [m/s].
+    /// Rate of the alignment seen by the moving wheelset ẏ_a = V·dy_a/dx \[m/s\].
     pub alignment_rate: f64,
-    /// Cross-level: height of the left rail over the right one [m] (positive lowers the right).
+    /// Cross-level: height of the left rail over the right one \[m\] (positive lowers the right).
     pub cross_level: f64,
-    /// Gauge widening Δg [m] (each rail moves out by Δg/2).
+    /// Gauge widening Δg \[m\] (each rail moves out by Δg/2).
     pub gauge: f64,
 }
 
 /// One contact's details.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactDetail {
-    /// Lateral position of the contact in the track frame [m].
+    /// Lateral position of the contact in the track frame \[m\].
     pub lateral_position: f64,
-    /// Rolling radius [m].
+    /// Rolling radius \[m\].
     pub rolling_radius: f64,
-    /// Contact angle δ [rad].
+    /// Contact angle δ \[rad\].
     pub contact_angle: f64,
-    /// Normal force [N] (NaN when no axle load is given).
+    /// Normal force \[N\] (NaN when no axle load is given).
     pub normal_force: f64,
-    /// Creepages ξ [-], η [-], φ [1/m].
+    /// Creepages ξ \[-\], η \[-\], φ \[1/m\].
     pub creepage: Creepage,
-    /// Creep forces on the wheel in the contact frame: F_x, F_y [N], M_z [N·m].
+    /// Creep forces on the wheel in the contact frame: F_x, F_y \[N\], M_z \[N·m\].
     pub forces: CreepForces,
-    /// Ellipse semi-axes a (rolling direction), b [m] (NaN when unknown).
+    /// Ellipse semi-axes a (rolling direction), b \[m\] (NaN when unknown).
     pub semi_axes: [f64; 2],
     /// Flange contact: a dead-band flange spring in action on this wheel, a contact angle above
     /// [`FLANGE_ANGLE`], or a two-point row of the table.
     pub flange: bool,
-    /// Lateral force of the rail on the wheel, track frame [N] (positive right).
+    /// Lateral force of the rail on the wheel, track frame \[N\] (positive right).
     pub lateral_force: f64,
-    /// Vertical force of the rail on the wheel, upwards [N] (NaN when no axle load is given).
+    /// Vertical force of the rail on the wheel, upwards \[N\] (NaN when no axle load is given).
     pub vertical_force: f64,
-    /// L/V: lateral force towards the track centre over the vertical force [-].
+    /// L/V: lateral force towards the track centre over the vertical force \[-\].
     pub l_over_v: f64,
 }
 
 /// The element's output at one state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelsetForces {
-    /// Generalised forces on (y, ψ, ϑ): [N], [N·m], [N·m].
+    /// Generalised forces on (y, ψ, ϑ): \[N\], \[N·m\], \[N·m\].
     pub generalised: [f64; 3],
     /// Right wheel.
     pub right: ContactDetail,
@@ -145,13 +145,13 @@ pub struct WheelRailLaw {
     pub geometry: Option<Box<ConstraintFunctions>>,
     /// Creep law.
     pub creep_law: ResolvedCreepLaw,
-    /// Friction coefficient μ [-] (0 when not given).
+    /// Friction coefficient μ \[-\] (0 when not given).
     pub friction: f64,
-    /// Axle load W [N] (0 when not given).
+    /// Axle load W \[N\] (0 when not given).
     pub axle_load: f64,
     /// Combined material with the creep scale applied to its shear modulus.
     pub material: CreepMaterial,
-    /// Effective (Hertz) modulus E* [Pa].
+    /// Effective (Hertz) modulus E* \[Pa\].
     pub effective_modulus: f64,
     /// Nominal ellipse at the static wheel load, if given.
     pub ellipse: Option<EllipseSemiAxes>,
@@ -159,7 +159,7 @@ pub struct WheelRailLaw {
     pub creep_at_ellipse: bool,
     /// Dead-band flange spring.
     pub flange: Option<FlangeSpring>,
-    /// Scale on the creep coefficients [-].
+    /// Scale on the creep coefficients \[-\].
     pub creep_scale: f64,
 }
 
@@ -286,7 +286,7 @@ impl WheelRailLaw {
         self.geometry.is_none() && self.flange.is_none()
     }
 
-    /// The linear element's parameters at amplitude (or RMS) `amplitude` [m] of the lateral
+    /// The linear element's parameters at amplitude (or RMS) `amplitude` \[m\] of the lateral
     /// motion: the geometry's describing functions ([`geometry_gains`]), the flange spring's
     /// (a dead band's, added to k_gy), and with `creep_at_ellipse` the centred wheels' mean Kalker
     /// coefficients. Without tables and flange spring these are the element's own numbers.
@@ -330,7 +330,7 @@ impl WheelRailLaw {
         })
     }
 
-    /// Normal forces (N_R, N_L) [N]: statics with per-wheel columns, else W/2 each; NaN without
+    /// Normal forces (N_R, N_L) \[N\]: statics with per-wheel columns, else W/2 each; NaN without
     /// an axle load.
     fn loads(&self, wheels: &[WheelContact; 2]) -> (f64, f64) {
         if self.axle_load <= 0.0 {
@@ -345,7 +345,7 @@ impl WheelRailLaw {
     }
 
     /// One wheel's creep coefficients and ellipse semi-axes (NaN when unknown) at normal force
-    /// `n` [N].
+    /// `n` \[N\].
     fn coefficients(&self, w: &WheelContact, n: f64) -> Result<(CreepCoefficients, [f64; 2])> {
         let ab = if w.curvature[0].is_finite() && n > 0.0 {
             let h = hertz_relative(w.curvature[0], w.curvature[1], self.effective_modulus, n)?;
@@ -388,7 +388,7 @@ impl WheelRailLaw {
         Ok((f, ab))
     }
 
-    /// Forces at `state`, forward speed `speed` [m/s] and track inputs `inputs`, written into
+    /// Forces at `state`, forward speed `speed` \[m/s\] and track inputs `inputs`, written into
     /// `out`. Allocation-free.
     ///
     /// # Errors

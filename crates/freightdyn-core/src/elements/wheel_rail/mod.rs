@@ -18,24 +18,24 @@ use crate::model::CreepCoefficients;
 pub struct WheelRailParams {
     /// Creep coefficients of each wheel, scaled.
     pub creep: CreepCoefficients,
-    /// Effective conicity λ [-].
+    /// Effective conicity λ \[-\].
     pub conicity: f64,
-    /// Rolling radius r₀ [m].
+    /// Rolling radius r₀ \[m\].
     pub rolling_radius: f64,
-    /// Half contact spacing l [m].
+    /// Half contact spacing l \[m\].
     pub contact_half_spacing: f64,
-    /// k_gy [N/m].
+    /// k_gy \[N/m\].
     pub gravitational_stiffness: f64,
-    /// k_gψ [N·m/rad].
+    /// k_gψ \[N·m/rad\].
     pub gravitational_yaw_stiffness: f64,
-    /// d(δ_R − δ_L)/dy [rad/m].
+    /// d(δ_R − δ_L)/dy \[rad/m\].
     pub contact_angle_slope: f64,
-    /// dφ_w/dy [rad/m].
+    /// dφ_w/dy \[rad/m\].
     pub roll_slope: f64,
 }
 
 /// Stiffness and damping blocks of a wheelset in its (y, ψ, ϑ) coordinates at speed V:
-/// Q = −K_w·[y, ψ, ϑ] − C_w·[ẏ, ψ̇, ϑ̇]. With relative wheel rotation ϑ (right wheel +ϑ/2) the
+/// Q = −K_w·\[y, ψ, ϑ\] − C_w·\[ẏ, ψ̇, ϑ̇\]. With relative wheel rotation ϑ (right wheel +ϑ/2) the
 /// longitudinal creepages are ξ_R,L = ∓(λy/r₀ + lψ̇/V + r₀ϑ̇/(2V)), so ϑ takes the generalised force
 /// Q_ϑ = (r₀/2)(F_xL − F_xR); the ϑ row and column are zero when the element has no torsion DOF.
 pub fn wheel_rail_gains(p: &WheelRailParams, speed: f64) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {

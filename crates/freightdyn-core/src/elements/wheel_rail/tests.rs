@@ -68,7 +68,7 @@ fn jacobian(l: &WheelRailLaw, h: [f64; 6]) -> [[f64; 6]; 3] {
     j
 }
 
-/// Largest |J − (−[K C])| relative to the largest entry of the row [K C], over the rows.
+/// Largest |J − (−\[K C\])| relative to the largest entry of the row \[K C\], over the rows.
 fn mismatch(j: &[[f64; 6]; 3], p: &WheelRailParams, rows: &[usize]) -> f64 {
     let (k, c) = wheel_rail_gains(p, V);
     let mut worst = 0.0f64;
