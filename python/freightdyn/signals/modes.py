@@ -27,7 +27,7 @@ class ModeShape:
     reference
         Name of the reference channel.
     amplitude
-        Channel -> |G_rj / G_rr| [unit_j / unit_r] (H1 from the reference to the channel).
+        Channel -> ``|G_rj / G_rr|`` [unit_j / unit_r] (H1 from the reference to the channel).
     phase
         Channel -> phase of channel j relative to the reference [deg], in (−180, 180].
     coherence

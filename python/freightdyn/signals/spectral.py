@@ -276,7 +276,7 @@ def coherence(
     overlap: float = 0.5,
     detrend: Detrend = "constant",
 ) -> tuple[FloatArray, FloatArray]:
-    """Magnitude-squared coherence |G_xy|²/(G_xx G_yy) [-] and its frequencies [Hz]."""
+    """Magnitude-squared coherence ``|G_xy|²/(G_xx G_yy)`` [-] and its frequencies [Hz]."""
     tf = transfer_function(x, y, fs, nperseg=nperseg, window=window, overlap=overlap, detrend=detrend)
     return tf.frequency, tf.coherence
 
@@ -299,10 +299,10 @@ def correlation(
     fs
         Sampling rate [Hz].
     max_lag
-        Largest |τ| returned [s] (default: the whole record).
+        Largest ``|τ|`` returned [s] (default: the whole record).
     scale
         ``"biased"`` (divide by n: the usual estimator, positive definite), ``"unbiased"`` (divide
-        by n − |k|) or ``"coefficient"`` (biased, divided by σ_x σ_y).
+        by ``n − |k|``) or ``"coefficient"`` (biased, divided by σ_x σ_y).
     demean
         Remove the means first (covariance rather than raw correlation).
 
