@@ -323,18 +323,29 @@ impl<'a> ModelSystem<'a> {
         for i in 0..n {
             s.acc[i] = (0..n).map(|j| self.minv[i * n + j] * s.q_force[j]).sum();
         }
-        // Holding forces of the stuck sliders, solved together.
-        s.stuck.clear();
-        for (k, &dir) in self.direction.iter().enumerate() {
-            s.hold[k] = 0.0;
-            if dir == 0.0 {
-                s.stuck.push(k);
+        // Holding forces of the stuck sliders, solved together: (J_S·M⁻¹·J_Sᵀ)·h = J_S·a.
+        s.hold.iter_mut().for_each(|h| *h = 0.0);
+        let acc = std::mem::take(&mut s.acc);
+        let m = self.solve_stuck(s, &acc);
+        s.acc = acc;
+        for r in 0..m {
+            let h = s.b[r];
+            s.hold[s.stuck[r]] = h;
+            for i in 0..n {
+                s.acc[i] -= s.minv_j[r * n + i] * h;
             }
         }
+    }
+
+    /// With S the stuck sliders (listed into `s.stuck`), solve (J_S·M⁻¹·J_Sᵀ)·x = J_S·`u` into
+    /// `s.b` (and M⁻¹·J_sᵀ of each into `s.minv_j`); returns |S|, or 0 when none is stuck or the
+    /// system is singular.
+    fn solve_stuck(&self, s: &mut Scratch, u: &[f64]) -> usize {
+        let n = self.n;
+        s.stuck.clear();
+        s.stuck
+            .extend((0..self.direction.len()).filter(|&k| self.direction[k] == 0.0));
         let m = s.stuck.len();
-        if m == 0 {
-            return;
-        }
         for (r, &k) in s.stuck.iter().enumerate() {
             let coord = self.scalar[self.sliders[k]].0;
             for i in 0..n {
@@ -343,20 +354,15 @@ impl<'a> ModelSystem<'a> {
         }
         for (r, &k) in s.stuck.iter().enumerate() {
             let coord = self.scalar[self.sliders[k]].0;
-            s.b[r] = dot(coord, &s.acc);
+            s.b[r] = dot(coord, u);
             for col in 0..m {
                 s.a[r * m + col] = coord.iter().map(|&(i, c)| c * s.minv_j[col * n + i]).sum();
             }
         }
-        let (a, b) = (&mut s.a[..m * m], &mut s.b[..m]);
-        if solve_small(a, b, m) {
-            for r in 0..m {
-                let h = s.b[r];
-                s.hold[s.stuck[r]] = h;
-                for i in 0..n {
-                    s.acc[i] -= s.minv_j[r * n + i] * h;
-                }
-            }
+        if m > 0 && solve_small(&mut s.a[..m * m], &mut s.b[..m], m) {
+            m
+        } else {
+            0
         }
     }
 
@@ -365,35 +371,10 @@ impl<'a> ModelSystem<'a> {
         let n = self.n;
         let mut s = self.scratch.borrow_mut();
         let s = &mut *s;
-        s.stuck.clear();
-        for (k, &dir) in self.direction.iter().enumerate() {
-            if dir == 0.0 {
-                s.stuck.push(k);
-            }
-        }
-        let m = s.stuck.len();
-        if m == 0 {
-            return;
-        }
-        for (r, &k) in s.stuck.iter().enumerate() {
-            let coord = self.scalar[self.sliders[k]].0;
+        let m = self.solve_stuck(s, &y[n..2 * n]);
+        for r in 0..m {
             for i in 0..n {
-                s.minv_j[r * n + i] = coord.iter().map(|&(j, c)| self.minv[i * n + j] * c).sum();
-            }
-        }
-        for (r, &k) in s.stuck.iter().enumerate() {
-            let coord = self.scalar[self.sliders[k]].0;
-            s.b[r] = dot(coord, &y[n..2 * n]);
-            for col in 0..m {
-                s.a[r * m + col] = coord.iter().map(|&(i, c)| c * s.minv_j[col * n + i]).sum();
-            }
-        }
-        let (a, b) = (&mut s.a[..m * m], &mut s.b[..m]);
-        if solve_small(a, b, m) {
-            for r in 0..m {
-                for i in 0..n {
-                    y[n + i] -= s.minv_j[r * n + i] * s.b[r];
-                }
+                y[n + i] -= s.minv_j[r * n + i] * s.b[r];
             }
         }
     }
