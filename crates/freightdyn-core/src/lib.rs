@@ -10,6 +10,7 @@ pub mod friction;
 pub mod integrate;
 pub mod model;
 pub mod studies;
+pub mod track;
 
 pub use cancel::CancelToken;
 pub use error::{CoreError, Result};
