@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 
 __all__ = [
     "CreepTable",
+    "TrackSpectrum",
     "__version__",
     "_selftest_panic",
     "conicity_en15302",
@@ -43,6 +44,7 @@ __all__ = [
     "profile_smooth",
     "spring_slider_complex_stiffness",
     "track_modes",
+    "track_synthesize",
     "viscous_band_harmonic_damping",
 ]
 __version__: str
@@ -305,3 +307,36 @@ def conicity_en15302(
     half_contact_distance: float,
     nominal_radius: float,
 ) -> float: ...
+
+# Track irregularities (crates/freightdyn-py/src/track.rs)
+@final
+class TrackSpectrum:
+    @staticmethod
+    def fra(track_class: int, channel: str) -> TrackSpectrum: ...
+    @staticmethod
+    def erri(level: str, channel: str) -> TrackSpectrum: ...
+    @staticmethod
+    def table(omega: list[float], psd: list[float]) -> TrackSpectrum: ...
+    @staticmethod
+    def rational(
+        numerator: list[float], denominator: list[float], validity: tuple[float, float]
+    ) -> TrackSpectrum: ...
+    def psd(self, omega: NDArray[np.float64]) -> NDArray[np.float64]: ...
+    def integral(self, omega_min: float, omega_max: float) -> float: ...
+    @property
+    def validity(self) -> tuple[float, float]: ...
+    @property
+    def description(self) -> str: ...
+
+def track_synthesize(
+    spectra: list[TrackSpectrum],
+    *,
+    length: float,
+    step: float,
+    omega_min: float,
+    omega_max: float,
+    method: str,
+    seed: int,
+    components: int | None = None,
+    correlation: list[float] | None = None,
+) -> dict[str, Any]: ...

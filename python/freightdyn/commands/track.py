@@ -68,7 +68,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="shortest wavelength [m] (default: the spectrum's validity, at least 2*step)",
     )
     p.add_argument(
-        "--wavelength-max", type=float, default=None, help="longest wavelength [m] (default: the spectrum's validity)"
+        "--wavelength-max",
+        type=float,
+        default=None,
+        help="longest wavelength [m] (default: the spectrum's validity, at most --length)",
     )
     p.add_argument(
         "--coherence",
@@ -91,7 +94,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         default=None,
         help="Welch segment length [m] (default: an eighth of the record, at most 4096 samples)",
     )
-    p.add_argument("--out", default=None, help="CSV to write (the track; with --psd also <out> gets the PSDs)")
+    p.add_argument(
+        "--out", default=None, help="CSV to write (the track; with --psd also <out> gets the PSDs)"
+    )
     p.add_argument("--plot", default=None, help="draw the PSDs (estimate and target) into this image")
     p.set_defaults(run=_run)
 
@@ -103,7 +108,8 @@ def _run(args: argparse.Namespace) -> int:
         track: TrackIrregularities = read_csv(args.input, units=args.units, step=args.resample)
         channels = list(track.channels)
         print(
-            f"read {len(track.distance)} samples at {track.step:.6g} m from {args.input}; channels {', '.join(channels)}"
+            f"read {len(track.distance)} samples at {track.step:.6g} m from {args.input}; "
+            f"channels {', '.join(channels)}"
         )
     else:
         target = spectrum(args.spectrum)
@@ -114,7 +120,7 @@ def _run(args: argparse.Namespace) -> int:
             if args.wavelength_min is None or args.wavelength_max is None:
                 from freightdyn.track import default_band
 
-                dlo, dhi = default_band(target, channels, args.step)
+                dlo, dhi = default_band(target, channels, args.step, args.length)
                 lo = args.wavelength_min if args.wavelength_min is not None else dlo
                 hi = args.wavelength_max if args.wavelength_max is not None else dhi
             band = (lo, hi)
@@ -149,12 +155,17 @@ def _run(args: argparse.Namespace) -> int:
     if args.psd:
         for c, (w, s) in estimates.items():
             rms = math.sqrt(float(sum(s)) * float(w[1] - w[0])) if len(w) > 1 else float("nan")
-            print(f"{c}: {len(w)} PSD values, {w[0]:.4g}-{w[-1]:.4g} rad/m; rms over these frequencies {rms:.6g} m")
+            print(
+                f"{c}: {len(w)} PSD values, {w[0]:.4g}-{w[-1]:.4g} rad/m; "
+                f"rms over these frequencies {rms:.6g} m"
+            )
         if args.out is not None and args.input is not None:
             import numpy as np
 
             w0 = next(iter(estimates.values()))[0]
-            write_csv_atomic(args.out, ["omega", *channels], np.column_stack([w0, *(s for _, s in estimates.values())]))
+            write_csv_atomic(
+                args.out, ["omega", *channels], np.column_stack([w0, *(s for _, s in estimates.values())])
+            )
             print(f"wrote the PSDs to {args.out}")
     if args.plot is not None:
         plot_channel = channels[0]
@@ -163,7 +174,9 @@ def _run(args: argparse.Namespace) -> int:
         if target is not None and isinstance(track, SynthesizedTrack):
             short, long_ = track.wavelength_band
             inband = (w >= 2 * math.pi / long_) & (w <= 2 * math.pi / short)
-            curves.append((f"{target.name} target (synthesised band)", w[inband], target.psd(plot_channel, w[inband])))
+            curves.append(
+                (f"{target.name} target (synthesised band)", w[inband], target.psd(plot_channel, w[inband]))
+            )
         plot_psd(curves, channel=plot_channel, path=args.plot)
         print(f"wrote {args.plot}")
     return 0

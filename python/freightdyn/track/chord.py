@@ -65,7 +65,7 @@ def mco_zeros(chord: float, omega_max: float) -> NDArray[np.float64]:
     """The zeros Ω_n = 4πn/L [rad/m] (n ≥ 1) of H up to ``omega_max``."""
     c = _chord(chord)
     n = np.arange(1, math.floor(omega_max * c / (4 * math.pi)) + 1)
-    return 4 * math.pi * n / c
+    return np.asarray(4 * math.pi * n / c, dtype=np.float64)
 
 
 def _half_chord_steps(chord: float, step: float) -> int:
@@ -133,8 +133,11 @@ def alignment_from_mco(
 def compensate_mco_psd(
     omega: ArrayLike, mco_psd: ArrayLike, chord: float = DEFAULT_CHORD, *, regularisation: float | None = None
 ) -> NDArray[np.float64]:
-    """Alignment PSD from a MCO PSD: S_y = S_m/H² (``regularisation=None``, the report's
-    compensation, infinite at the zeros of H) or S_m·G² with G = H/(H² + ε²)."""
+    """Alignment PSD [m²/(rad/m)] from a MCO PSD [m²/(rad/m)] at Ω [rad/m].
+
+    S_y = S_m/H² with ``regularisation=None`` (the report's compensation, infinite at the zeros of
+    H), or S_m·G² with G = H/(H² + ε²).
+    """
     w = np.asarray(omega, dtype=np.float64)
     s = np.asarray(mco_psd, dtype=np.float64)
     h = mco_transfer(w, chord)

@@ -79,7 +79,7 @@ def rails_to_irregularities(
 def irregularities_to_rails(
     alignment: ArrayLike, profile: ArrayLike, cross_level: ArrayLike, gauge: ArrayLike
 ) -> dict[str, NDArray[np.float64]]:
-    """The per-rail positions [m] from the four irregularities [m] (inverse of :func:`rails_to_irregularities`)."""
+    """The per-rail positions [m] from the four irregularities [m] (inverse of the above)."""
     a, p = np.asarray(alignment, dtype=np.float64), np.asarray(profile, dtype=np.float64)
     c, g = np.asarray(cross_level, dtype=np.float64), np.asarray(gauge, dtype=np.float64)
     return {
@@ -125,7 +125,8 @@ def estimate_psd(
         nperseg = round(segment_length / step)
         if not 8 <= nperseg <= x.size:
             raise InvalidInputError(
-                f"segment_length = {segment_length} m is {nperseg} samples; expected 8 to the record's {x.size}"
+                f"segment_length = {segment_length} m is {nperseg} samples; "
+                f"expected 8 to the record's {x.size}"
             )
     f, p = welch(x, fs=1.0 / step, window="hann", nperseg=nperseg, detrend="constant", scaling="density")
     return 2 * math.pi * f[1:], p[1:] / (2 * math.pi)
@@ -161,7 +162,9 @@ class TrackIrregularities:
         """Per-rail positions [m]; needs all four irregularities."""
         missing = [c for c in CHANNELS if c not in self.channels]
         if missing:
-            raise InvalidInputError(f"per-rail positions need all four irregularities; missing {', '.join(missing)}")
+            raise InvalidInputError(
+                f"per-rail positions need all four irregularities; missing {', '.join(missing)}"
+            )
         return irregularities_to_rails(*(self.channels[c] for c in CHANNELS))
 
     def resample(self, step: float) -> TrackIrregularities:
@@ -170,8 +173,10 @@ class TrackIrregularities:
             raise InvalidInputError(f"step = {step} m must be finite and positive")
         x0, x1 = float(self.distance[0]), float(self.distance[-1])
         n = math.floor((x1 - x0) / step * (1 + 1e-12)) + 1
-        x = x0 + step * np.arange(n)
-        return TrackIrregularities(x, {c: np.interp(x, self.distance, v) for c, v in self.channels.items()}, step)
+        x = np.asarray(x0 + step * np.arange(n), dtype=np.float64)
+        return TrackIrregularities(
+            x, {c: np.interp(x, self.distance, v) for c, v in self.channels.items()}, step
+        )
 
     def psd(
         self, channel: str, *, segment_length: float | None = None
@@ -191,8 +196,10 @@ class TrackIrregularities:
 
 
 def write_csv_atomic(path: str | os.PathLike[str], columns: Sequence[str], data: NDArray[np.float64]) -> None:
-    """Write a CSV (header ``columns``, rows of ``data`` with 17 significant digits) atomically:
-    a temporary file in the same folder, then ``os.replace``."""
+    """Write a CSV (header ``columns``, rows of ``data`` with 17 significant digits) atomically.
+
+    The text goes to a temporary file in the same folder, then ``os.replace`` puts it in place.
+    """
     target = Path(path)
     folder = target.parent if str(target.parent) else Path(".")
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
@@ -207,9 +214,7 @@ def write_csv_atomic(path: str | os.PathLike[str], columns: Sequence[str], data:
         raise
 
 
-def _parse_header(
-    header: Sequence[str], given: Mapping[str, str]
-) -> list[tuple[str, float]]:
+def _parse_header(header: Sequence[str], given: Mapping[str, str]) -> list[tuple[str, float]]:
     known = ("distance", *CHANNELS, *RAIL_CHANNELS)
     out: list[tuple[str, float]] = []
     for i, raw in enumerate(header):
@@ -220,11 +225,14 @@ def _parse_header(
         if name == "crosslevel":
             name = "cross_level"
         if name not in known:
-            raise InvalidInputError(f"CSV header column {i + 1} = {raw!r}: unknown quantity; expected {', '.join(known)}")
+            raise InvalidInputError(
+                f"CSV header column {i + 1} = {raw!r}: unknown quantity; expected {', '.join(known)}"
+            )
         unit = m["unit"].strip() if m["unit"] is not None else given.get(name)
         if unit is None:
             raise InvalidInputError(
-                f"CSV column {name!r} has no unit: write it in the header as '{name} [mm]' or pass units={{'{name}': 'mm'}}"
+                f"CSV column {name!r} has no unit: write it in the header as '{name} [mm]' "
+                f"or pass units={{'{name}': 'mm'}}"
             )
         if unit not in LENGTH_UNITS:
             raise InvalidInputError(
@@ -240,8 +248,10 @@ def _parse_header(
 
 
 def _spike_rows(x: NDArray[np.float64], threshold: float) -> NDArray[np.intp]:
-    """Indices i where x[i] jumps away from both neighbours by more than ``threshold`` robust sigmas
-    of the first difference, in opposite directions."""
+    """Indices i where x[i] jumps away from both neighbours, in opposite directions.
+
+    A jump counts when it exceeds ``threshold`` robust standard deviations of the first difference.
+    """
     d = np.diff(x)
     if d.size < 3:
         return np.zeros(0, dtype=np.intp)
@@ -315,7 +325,9 @@ def read_csv(
                     f"{p.name} line {line}, column {cols[c][0]!r}: {v!r} is not a number"
                 ) from None
             if not math.isfinite(data[r, c]):
-                raise InvalidInputError(f"{p.name} line {line}, column {cols[c][0]!r}: value {v!r} is not finite")
+                raise InvalidInputError(
+                    f"{p.name} line {line}, column {cols[c][0]!r}: value {v!r} is not finite"
+                )
     lines = np.array([ln for ln, _ in numbered[1:]])
     values = {name: data[:, i] * f for i, (name, f) in enumerate(cols)}
     x = values.pop("distance")
@@ -336,13 +348,13 @@ def read_csv(
             f"(median spacing {h:.6g} m, max_gap = {max_gap} spacings)"
         )
     if spike_threshold is not None:
-        for name, v in values.items():
-            s = _spike_rows(v, spike_threshold)
-            if s.size:
-                i = int(s[0])
+        for name, series in values.items():
+            spikes = _spike_rows(series, spike_threshold)
+            if spikes.size:
+                i = int(spikes[0])
                 raise InvalidInputError(
-                    f"{p.name} line {lines[i]}, column {name!r}: spike ({v[i]:.6g} m against neighbours "
-                    f"{v[i - 1]:.6g} and {v[i + 1]:.6g} m; spike_threshold = {spike_threshold})"
+                    f"{p.name} line {lines[i]}, column {name!r}: spike ({series[i]:.6g} m against neighbours "
+                    f"{series[i - 1]:.6g} and {series[i + 1]:.6g} m; spike_threshold = {spike_threshold})"
                 )
     rail = [c for c in RAIL_CHANNELS if c in values]
     if rail:
@@ -352,11 +364,15 @@ def read_csv(
             )
         direct = [c for c in CHANNELS if c in values]
         if direct:
-            raise InvalidInputError(f"give per-rail positions or irregularities, not both (also got {', '.join(direct)})")
+            raise InvalidInputError(
+                f"give per-rail positions or irregularities, not both (also got {', '.join(direct)})"
+            )
         values = rails_to_irregularities(*(values.pop(c) for c in RAIL_CHANNELS))
     channels = {c: values[c] for c in CHANNELS if c in values}
     if not channels:
-        raise InvalidInputError(f"{p.name}: no irregularity column (expected any of {', '.join(CHANNELS + RAIL_CHANNELS)})")
+        raise InvalidInputError(
+            f"{p.name}: no irregularity column (expected any of {', '.join(CHANNELS + RAIL_CHANNELS)})"
+        )
     track = TrackIrregularities(x, channels, h)
     if step is not None or np.max(np.abs(dx - h)) > 1e-9 * max(h, abs(x[-1])):
         track = track.resample(h if step is None else step)

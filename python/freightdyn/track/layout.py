@@ -62,7 +62,9 @@ class Segment:
             if not (finite("cant", self.cant) >= 0):
                 raise InvalidInputError(f"cant = {self.cant} m must be non-negative")
         elif self.cant != 0.0 or not math.isinf(self.radius):
-            raise InvalidInputError(f"a {self.kind} takes no radius or cant (they follow from its neighbours)")
+            raise InvalidInputError(
+                f"a {self.kind} takes no radius or cant (they follow from its neighbours)"
+            )
 
 
 @dataclass(frozen=True)
@@ -138,8 +140,11 @@ class Layout:
         return k, h
 
     def at(self, distance: ArrayLike, speed: float) -> dict[str, NDArray[np.float64]]:
-        """Curvature [1/m], cant [m], cant_angle [rad], cant_deficiency [m] and
-        lateral_acceleration [m/s²] (module doc) at each distance [m] and a speed [m/s]."""
+        """The layout's quantities at each distance [m] and a speed [m/s].
+
+        Returns curvature [1/m], cant [m], cant_angle [rad], cant_deficiency [m] and
+        lateral_acceleration [m/s²] (definitions in the module doc).
+        """
         v = finite("speed", speed)
         if v < 0:
             raise InvalidInputError(f"speed = {v} m/s must be non-negative")

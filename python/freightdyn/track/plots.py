@@ -46,7 +46,13 @@ def plot_psd(
     ax.set_ylabel(f"{channel} PSD [m²/(rad/m)]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    top = ax.secondary_xaxis("top", functions=(lambda w: 2 * np.pi / np.maximum(w, 1e-12), lambda lam: 2 * np.pi / np.maximum(lam, 1e-12)))
+    top = ax.secondary_xaxis(
+        "top",
+        functions=(
+            lambda w: 2 * np.pi / np.maximum(w, 1e-12),
+            lambda lam: 2 * np.pi / np.maximum(lam, 1e-12),
+        ),
+    )
     top.set_xlabel("wavelength [m]")
     fig.tight_layout()
     if path is None:

@@ -98,7 +98,10 @@ class Spectrum:
 
     def variance(self, channel: str, wavelength_band: tuple[float, float]) -> float:
         """∫ S dΩ [m²] of ``channel`` over ``wavelength_band`` = (shortest, longest) [m]."""
-        short, long_ = (finite("wavelength_band[0]", wavelength_band[0]), finite("wavelength_band[1]", wavelength_band[1]))
+        short, long_ = (
+            finite("wavelength_band[0]", wavelength_band[0]),
+            finite("wavelength_band[1]", wavelength_band[1]),
+        )
         if not 0 < short < long_:
             raise InvalidInputError(
                 f"wavelength_band = ({short}, {long_}) m must satisfy 0 < shortest < longest"
@@ -138,7 +141,9 @@ def fra(track_class: int) -> Spectrum:
     """
     if isinstance(track_class, bool) or not isinstance(track_class, int) or not 1 <= track_class <= 6:
         raise InvalidInputError(f"FRA track class = {track_class!r}: expected an integer from 1 to 6")
-    return Spectrum(f"fra-class-{track_class}", {c: _core.TrackSpectrum.fra(track_class, c) for c in CHANNELS})
+    return Spectrum(
+        f"fra-class-{track_class}", {c: _core.TrackSpectrum.fra(track_class, c) for c in CHANNELS}
+    )
 
 
 def erri(level: str) -> Spectrum:
@@ -192,9 +197,11 @@ def from_table(
             raise InvalidInputError(f"{channel} table: {xv.size} abscissae but {sv.size} PSD values")
         if np.any(~np.isfinite(xv)) or np.any(xv <= 0):
             raise InvalidInputError(f"{channel} table: every {abscissa} must be finite and positive")
-        w = {"omega": xv, "frequency": 2 * math.pi * xv, "wavelength": 2 * math.pi / np.where(xv > 0, xv, 1.0)}[
-            abscissa
-        ]
+        w = {
+            "omega": xv,
+            "frequency": 2 * math.pi * xv,
+            "wavelength": 2 * math.pi / np.where(xv > 0, xv, 1.0),
+        }[abscissa]
         psd = sv / (2 * math.pi) if per == "cycle" else sv
         order = np.argsort(w, kind="stable")
         out[channel] = _core.TrackSpectrum.table(w[order].tolist(), psd[order].tolist())
@@ -224,7 +231,10 @@ def rational(
     short, long_ = wavelength_band
     if not (0 <= short < long_):
         raise InvalidInputError(f"wavelength_band = {wavelength_band} m must satisfy 0 <= shortest < longest")
-    band = (2 * math.pi / long_ if math.isfinite(long_) else 0.0, 2 * math.pi / short if short > 0 else math.inf)
+    band = (
+        2 * math.pi / long_ if math.isfinite(long_) else 0.0,
+        2 * math.pi / short if short > 0 else math.inf,
+    )
     out = {
         _check_channel(c): _core.TrackSpectrum.rational([float(v) for v in p], [float(v) for v in q], band)
         for c, (p, q) in coefficients.items()

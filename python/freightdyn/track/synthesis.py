@@ -62,10 +62,15 @@ class SynthesizedTrack(TrackIrregularities):
     method: str
 
 
-def default_band(spectrum: Spectrum, channels: Sequence[str], step: float) -> tuple[float, float]:
-    """The widest (shortest, longest) wavelength band [m] valid for every channel and resolvable at
-    ``step`` [m] (shortest at least 2·step, the Nyquist wavelength)."""
-    short, long_ = 0.0, math.inf
+def default_band(
+    spectrum: Spectrum, channels: Sequence[str], step: float, length: float = math.inf
+) -> tuple[float, float]:
+    """The widest (shortest, longest) wavelength band [m] for ``channels``.
+
+    Valid for every channel and resolvable at ``step`` [m] on a track of ``length`` [m]: the
+    shortest at least 2·step (the Nyquist wavelength), the longest at most the length.
+    """
+    short, long_ = 0.0, length
     for c in channels:
         s, lg = spectrum.wavelength_validity(c)
         short, long_ = max(short, s), min(long_, lg)
@@ -101,7 +106,8 @@ def synthesize(
     method : str
         ``"ifft"`` (default) or ``"cosines"``.
     wavelength_band : tuple[float, float], optional
-        (shortest, longest) wavelength [m]; default :func:`default_band`. Must lie inside every
+        (shortest, longest) wavelength [m]; default :func:`default_band` (the spectra's validity,
+        within 2·step … length). Must lie inside every
         channel's validity and above the Nyquist wavelength 2·step.
     components : int, optional
         Cosines only: this many jittered components instead of the FFT grid.
@@ -124,7 +130,7 @@ def synthesize(
     length_v, step_v = finite("length", length), finite("step", step)
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
         raise InvalidInputError(f"seed = {seed!r} must be an integer from 0 to 2**64 - 1")
-    band = default_band(spectrum, channels, step_v) if wavelength_band is None else wavelength_band
+    band = default_band(spectrum, channels, step_v, length_v) if wavelength_band is None else wavelength_band
     short, long_ = finite("wavelength_band[0]", band[0]), float(band[1])
     if not 0 < short < long_:
         raise InvalidInputError(f"wavelength_band = ({short}, {long_}) m must satisfy 0 < shortest < longest")
@@ -133,7 +139,8 @@ def synthesize(
         r = np.asarray(correlation, dtype=np.float64)
         if r.shape != (len(channels), len(channels)):
             raise InvalidInputError(
-                f"correlation has shape {r.shape}; expected ({len(channels)}, {len(channels)}) for the channels"
+                f"correlation has shape {r.shape}; "
+                f"expected ({len(channels)}, {len(channels)}) for the channels"
             )
         corr = r.ravel().tolist()
     out = _core.track_synthesize(

@@ -45,7 +45,7 @@ def _speed(speed: float) -> float:
 def axle_delays(axle_positions: Sequence[float], speed: float) -> NDArray[np.float64]:
     """Time delay of each axle behind the leading one [s]: (a_lead − a_i)/V."""
     a = _axles(axle_positions)
-    return (a.max() - a) / _speed(speed)
+    return np.asarray((a.max() - a) / _speed(speed), dtype=np.float64)
 
 
 def phase_factors(
@@ -53,17 +53,21 @@ def phase_factors(
 ) -> NDArray[np.complex128]:
     """exp(−iωΔx_i/V) per axle and frequency, shape (n_axles, n_ω); ω in [rad/s]."""
     w = np.atleast_1d(np.asarray(angular_frequency, dtype=np.float64))
-    return np.exp(-1j * np.outer(axle_delays(axle_positions, speed), w))
+    return np.asarray(np.exp(-1j * np.outer(axle_delays(axle_positions, speed), w)), dtype=np.complex128)
 
 
 def wheelset_cross_spectra(
-    spectrum: Spectrum, channel: str, axle_positions: Sequence[float], speed: float, angular_frequency: ArrayLike
+    spectrum: Spectrum,
+    channel: str,
+    axle_positions: Sequence[float],
+    speed: float,
+    angular_frequency: ArrayLike,
 ) -> NDArray[np.complex128]:
     """S_ij(ω) [m²/(rad/s)], shape (n_axles, n_axles, n_ω), one-sided in ω [rad/s] (module doc)."""
     w = np.atleast_1d(np.asarray(angular_frequency, dtype=np.float64))
     st = spectrum.temporal_psd(channel, w, speed)
     p = phase_factors(axle_positions, speed, w)
-    return st[None, None, :] * p[:, None, :] * np.conj(p)[None, :, :]
+    return np.asarray(st[None, None, :] * p[:, None, :] * np.conj(p)[None, :, :], dtype=np.complex128)
 
 
 @dataclass(frozen=True)
@@ -125,7 +129,7 @@ def wheelset_inputs(
             f"the record ({x1 - x0:.6g} m) is not longer than the axle spread ({span:.6g} m)"
         )
     nt = math.floor(travel / (v * dt) * (1 + 1e-12)) + 1
-    t = dt * np.arange(nt)
+    t = np.asarray(dt * np.arange(nt), dtype=np.float64)
     s = x0 - a.min() + v * t  # vehicle reference point: rearmost axle starts at x0
     names = list(track.channels) if channels is None else list(channels)
     out = {c: np.stack([np.interp(s + ai, track.distance, track[c]) for ai in a]) for c in names}

@@ -216,11 +216,21 @@ pub fn synthesize(
     match s.components {
         None => {
             let dw = 2.0 * PI / (m as f64 * s.step);
+            if wlo < 0.5 * dw * (1.0 - 1e-12) {
+                return Err(invalid(format!(
+                    "longest wavelength {:.6} m exceeds twice the realisation's period {:.6} m (length/step rounded up to a power of two, times step): lengthen the track or shorten the band",
+                    2.0 * PI / wlo,
+                    m as f64 * s.step
+                )));
+            }
             let k0 = ((wlo / dw - 0.5).floor() as usize).max(1);
             let k1 = ((whi / dw + 0.5).ceil() as usize).min(m / 2 - 1);
             for k in k0..=k1 {
                 let lo = ((k as f64 - 0.5) * dw).max(wlo);
-                let hi = ((k as f64 + 0.5) * dw).min(whi);
+                // The Nyquist frequency carries no random-phase cosine (cos(πj + φ) has variance
+                // cos²φ, not 1/2), so the last bin below it takes the band up to Ω_max.
+                let top = if k == m / 2 - 1 { whi } else { (k as f64 + 0.5) * dw };
+                let hi = top.min(whi);
                 if hi > lo {
                     omega.push(k as f64 * dw);
                     edges.push((lo, hi));
