@@ -441,3 +441,25 @@ def test_cli_synthesis_and_measured_psd(tmp_path: Path, capsys: pytest.CaptureFi
     assert "Nyquist" in capsys.readouterr().err
     assert main(["track", "--input", str(out), "--psd"]) == 2
     assert "has no unit" in capsys.readouterr().err
+
+
+def test_report_compensation_puts_peaks_at_the_chord_zeros() -> None:
+    # Figure 4-2: dividing a measured MCO spectrum by H² amplifies the measurement noise at the
+    # zeros of H (λ = L/2, L/4 for the 62 ft chord); away from them it restores the true spectrum.
+    chord = track.DEFAULT_CHORD
+    step = chord / 2 / 62
+    n = 2**15
+    s = track.fra(4)
+    y = track.synthesize(s, ["alignment"], length=n * step, step=step, seed=11)["alignment"]
+    m = track.mid_chord_offset(y, step, chord, periodic=True)
+    m = m + 2e-4 * np.random.default_rng(0).standard_normal(n)  # 0.2 mm rms measurement noise
+    w, sm = track.estimate_psd(m, step, segment_length=4096 * step)
+    true = s.psd("alignment", w)
+    comp = track.compensate_mco_psd(w, sm, chord)
+    reg = track.compensate_mco_psd(w, sm, chord, regularisation=0.05)
+    for z in track.mco_zeros(chord, 1.5):  # 9.45 m and 4.72 m
+        j = int(np.argmin(np.abs(w - z)))
+        assert comp[j] > 100 * true[j]
+        assert reg[j] < true[j]
+    away = (w > 0.1) & (w < 1.0) & (track.mco_transfer(w, chord) > 0.5)
+    assert float(np.median(comp[away] / true[away])) == pytest.approx(1.0, abs=0.05)
