@@ -86,8 +86,9 @@ impl PyTrackSpectrum {
         denominator: Vec<f64>,
         validity: (f64, f64),
     ) -> PyResult<Self> {
-        let inner =
-            run_detached(py, || ChannelSpectrum::rational(&numerator, &denominator, validity))?;
+        let inner = run_detached(py, || {
+            ChannelSpectrum::rational(&numerator, &denominator, validity)
+        })?;
         Ok(Self { inner })
     }
 

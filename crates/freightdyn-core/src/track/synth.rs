@@ -229,7 +229,11 @@ pub fn synthesize(
                 let lo = ((k as f64 - 0.5) * dw).max(wlo);
                 // The Nyquist frequency carries no random-phase cosine (cos(πj + φ) has variance
                 // cos²φ, not 1/2), so the last bin below it takes the band up to Ω_max.
-                let top = if k == m / 2 - 1 { whi } else { (k as f64 + 0.5) * dw };
+                let top = if k == m / 2 - 1 {
+                    whi
+                } else {
+                    (k as f64 + 0.5) * dw
+                };
                 let hi = top.min(whi);
                 if hi > lo {
                     omega.push(k as f64 * dw);
