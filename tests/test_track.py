@@ -179,7 +179,7 @@ def test_same_seed_same_bits_and_methods_agree() -> None:
 
 
 GOLDEN_IFFT = "64493d1da96c11de"
-GOLDEN_COSINES = "8d8f202cc4f44638"
+GOLDEN_COSINES = "b092d965ae1b98ff"
 
 
 def test_different_seeds_are_independent() -> None:

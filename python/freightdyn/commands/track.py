@@ -18,6 +18,7 @@ from freightdyn.track import (
     METHODS,
     SynthesizedTrack,
     TrackIrregularities,
+    default_band,
     plot_psd,
     read_csv,
     spectrum,
@@ -87,6 +88,19 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="unit of --input columns whose header gives none (default: the header must give it)",
     )
     p.add_argument("--resample", type=float, default=None, help="resample --input onto this step [m]")
+    p.add_argument(
+        "--max-gap",
+        type=float,
+        default=1.5,
+        help="--input: a spacing above this many median spacings is a gap (error) (default %(default)s)",
+    )
+    p.add_argument(
+        "--spike-threshold",
+        type=float,
+        default=10.0,
+        help="--input: spike test threshold in robust standard deviations of the first difference; "
+        "0 disables (default %(default)s)",
+    )
     p.add_argument("--psd", action="store_true", help="estimate and print the PSD of each channel (Welch)")
     p.add_argument(
         "--segment-length",
@@ -95,7 +109,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="Welch segment length [m] (default: an eighth of the record, at most 4096 samples)",
     )
     p.add_argument(
-        "--out", default=None, help="CSV to write (the track; with --psd also <out> gets the PSDs)"
+        "--out",
+        default=None,
+        help="CSV to write: the synthesised track, or with --input --psd the PSD table (omega [rad/m], "
+        "one column per channel [m^2/(rad/m)])",
     )
     p.add_argument("--plot", default=None, help="draw the PSDs (estimate and target) into this image")
     p.set_defaults(run=_run)
@@ -105,7 +122,13 @@ def _run(args: argparse.Namespace) -> int:
     channels = args.channel or ["alignment"]
     target = None
     if args.input is not None:
-        track: TrackIrregularities = read_csv(args.input, units=args.units, step=args.resample)
+        track: TrackIrregularities = read_csv(
+            args.input,
+            units=args.units,
+            step=args.resample,
+            max_gap=args.max_gap,
+            spike_threshold=args.spike_threshold or None,
+        )
         channels = list(track.channels)
         print(
             f"read {len(track.distance)} samples at {track.step:.6g} m from {args.input}; "
@@ -115,15 +138,11 @@ def _run(args: argparse.Namespace) -> int:
         target = spectrum(args.spectrum)
         band = None
         if args.wavelength_min is not None or args.wavelength_max is not None:
-            lo = args.wavelength_min if args.wavelength_min is not None else max(2 * args.step, 0.0)
-            hi = args.wavelength_max if args.wavelength_max is not None else math.inf
-            if args.wavelength_min is None or args.wavelength_max is None:
-                from freightdyn.track import default_band
-
-                dlo, dhi = default_band(target, channels, args.step, args.length)
-                lo = args.wavelength_min if args.wavelength_min is not None else dlo
-                hi = args.wavelength_max if args.wavelength_max is not None else dhi
-            band = (lo, hi)
+            dlo, dhi = default_band(target, channels, args.step, args.length)
+            band = (
+                dlo if args.wavelength_min is None else args.wavelength_min,
+                dhi if args.wavelength_max is None else args.wavelength_max,
+            )
         corr = None
         if args.coherence is not None:
             if not -1.0 < args.coherence < 1.0:

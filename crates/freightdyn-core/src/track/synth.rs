@@ -350,14 +350,34 @@ pub fn synthesize(
                         return Err(TrackError::Cancelled);
                     }
                     let j0 = b * BLOCK;
-                    for k in 0..nk {
+                    // Start phasor of component k at sample j0: C_k·exp(iΩ_k x_j0).
+                    let start = |k: usize| -> Complex {
                         let a = match grid_index.get(k) {
                             Some(&g) => 2.0 * PI * ((g * j0) % m) as f64 / m as f64,
                             None => omega[k] * (j0 as f64 * s.step),
                         };
                         let (c0, s0) = (libm::cos(a), libm::sin(a));
                         let (cr, ci) = row[k];
-                        let (mut zr, mut zi) = (cr * c0 - ci * s0, cr * s0 + ci * c0);
+                        (cr * c0 - ci * s0, cr * s0 + ci * c0)
+                    };
+                    // Four components at a time: independent recurrences for instruction-level
+                    // parallelism; the summation order is fixed, so the result is deterministic.
+                    let mut k = 0;
+                    while k + 4 <= nk {
+                        let mut z = [start(k), start(k + 1), start(k + 2), start(k + 3)];
+                        let r = [rot[k], rot[k + 1], rot[k + 2], rot[k + 3]];
+                        for v in chunk.iter_mut() {
+                            *v += (z[0].0 + z[1].0) + (z[2].0 + z[3].0);
+                            for (zq, rq) in z.iter_mut().zip(&r) {
+                                let t = zq.0 * rq.0 - zq.1 * rq.1;
+                                zq.1 = zq.0 * rq.1 + zq.1 * rq.0;
+                                zq.0 = t;
+                            }
+                        }
+                        k += 4;
+                    }
+                    while k < nk {
+                        let (mut zr, mut zi) = start(k);
                         let (rr, ri) = rot[k];
                         for v in chunk.iter_mut() {
                             *v += zr;
@@ -365,6 +385,7 @@ pub fn synthesize(
                             zi = zr * ri + zi * rr;
                             zr = t;
                         }
+                        k += 1;
                     }
                 }
                 channels.push(out);
