@@ -212,8 +212,7 @@ pub fn synthesize(
     let mut omega = Vec::new();
     let mut edges = Vec::new();
     let mut grid_index = Vec::new();
-    let period;
-    match s.components {
+    let period = match s.components {
         None => {
             let dw = 2.0 * PI / (m as f64 * s.step);
             if wlo < 0.5 * dw * (1.0 - 1e-12) {
@@ -248,7 +247,7 @@ pub fn synthesize(
                     2.0 * PI / wlo
                 )));
             }
-            period = m as f64 * s.step;
+            m as f64 * s.step
         }
         Some(k) => {
             if s.method != Method::Cosines {
@@ -270,9 +269,9 @@ pub fn synthesize(
                 omega.push(lo + rng.next_f64() * (hi - lo));
                 edges.push((lo, hi));
             }
-            period = f64::INFINITY;
+            f64::INFINITY
         }
-    }
+    };
     let nk = omega.len();
 
     // Amplitudes and phasors.
