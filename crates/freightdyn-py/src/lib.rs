@@ -8,6 +8,7 @@ mod errors;
 mod friction;
 mod geometry;
 mod model;
+mod wheel_rail;
 mod track;
 
 use errors::run_detached;
@@ -32,6 +33,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     friction::register(m)?;
     creep::register(m)?;
     geometry::register(m)?;
+    wheel_rail::register(m)?;
     track::register(m)?;
     Ok(())
 }

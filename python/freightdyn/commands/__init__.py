@@ -13,5 +13,6 @@ MODULES: list[str] = [
     "creep",
     "geometry",
     "profiles",
+    "analyze",
     "track",
 ]

@@ -69,17 +69,40 @@ class WheelRailGeometry:
     contact_angle_difference: tuple[float, ...]
     roll: tuple[float, ...]
     lateral_force: tuple[float, ...]
+    right: Mapping[str, tuple[Any, ...]] | None = None
+    left: Mapping[str, tuple[Any, ...]] | None = None
 
     @classmethod
-    def from_table(cls, table: Any, *, axle_load: float) -> WheelRailGeometry:
-        """From a :class:`freightdyn.geometry.GeometryTable` at axle load ``axle_load`` [N]."""
+    def from_table(cls, table: Any, *, axle_load: float, per_wheel: bool = False) -> WheelRailGeometry:
+        """From a :class:`freightdyn.geometry.GeometryTable` at axle load ``axle_load`` [N].
+
+        With ``per_wheel`` the table also carries each wheel's contact (rolling radius, contact
+        angle, contact position relative to the wheelset centre, depth below the axle, profile
+        curvatures, two-point rows), which the nonlinear element uses; the linearisation reads
+        only the difference columns.
+        """
         w = _finite("axle_load", axle_load)
         if w <= 0.0:
             raise InvalidInputError(f"axle_load must be > 0, got {axle_load!r}")
         order = np.argsort(np.asarray(table["y"], dtype=np.float64))
 
+        def arr(name: str) -> FloatArray:
+            return np.asarray(table[name], dtype=np.float64)[order]
+
         def col(name: str, scale: float = 1.0) -> tuple[float, ...]:
-            return tuple(float(v) * scale for v in np.asarray(table[name], dtype=np.float64)[order])
+            return tuple(float(v) * scale for v in arr(name))
+
+        def wheel(side: str) -> dict[str, tuple[Any, ...]]:
+            z_axle = float(table.z_reference) - arr("rise")
+            return {
+                "rolling_radius": col(f"r_{side}"),
+                "contact_angle": col(f"delta_{side}"),
+                "contact_lateral": tuple(float(v) for v in arr(f"track_contact_y_{side}") - arr("y")),
+                "contact_vertical": tuple(float(v) for v in arr(f"rail_contact_height_{side}") - z_axle),
+                "wheel_curvature": col(f"wheel_curvature_{side}"),
+                "rail_curvature": col(f"rail_curvature_{side}"),
+                "two_point": tuple(bool(v > 1) for v in arr(f"n_contacts_{side}")),
+            }
 
         return cls(
             y=col("y"),
@@ -87,6 +110,8 @@ class WheelRailGeometry:
             contact_angle_difference=col("delta_angle_difference"),
             roll=col("roll"),
             lateral_force=col("gravitational_force_per_load", w),
+            right=wheel("right") if per_wheel else None,
+            left=wheel("left") if per_wheel else None,
         )
 
     def linearised(
@@ -94,34 +119,33 @@ class WheelRailGeometry:
     ) -> dict[str, float]:
         """The geometry numbers at amplitude (or RMS) ``amplitude`` [m], as the linearisation uses.
 
-        Returns ``conicity`` [-], ``gravitational_stiffness`` [N/m], ``contact_angle_slope``
-        [rad/m] and ``roll_slope`` [rad/m].
+        Computed by the Rust element (``geometry_gains`` in
+        ``crates/freightdyn-core/src/elements/wheel_rail/geometry.rs``). Returns ``conicity`` [-],
+        ``gravitational_stiffness`` [N/m], ``contact_angle_slope`` [rad/m] and ``roll_slope``
+        [rad/m].
         """
         a = _finite("amplitude", amplitude)
-        y = np.asarray(self.y, dtype=np.float64)
-
-        def n(col: tuple[float, ...]) -> float:
-            f = np.asarray(col, dtype=np.float64)
-            if excitation == "sinusoidal":
-                return _core.describing_function_sinusoidal(y, f, amplitude=a)
-            return _core.describing_function_gaussian(y, f, sigma=a)
-
+        lam, kg, slope, roll = _core.wheel_rail_geometry_gains(json.dumps(self.to_dict()), a, excitation)
         return {
-            "conicity": 0.5 * n(self.delta_r),
-            "gravitational_stiffness": -n(self.lateral_force),
-            "contact_angle_slope": n(self.contact_angle_difference),
-            "roll_slope": n(self.roll),
+            "conicity": lam,
+            "gravitational_stiffness": kg,
+            "contact_angle_slope": slope,
+            "roll_slope": roll,
         }
 
-    def to_dict(self) -> dict[str, list[float]]:
+    def to_dict(self) -> dict[str, Any]:
         """The element's ``geometry`` table."""
-        return {
+        out: dict[str, Any] = {
             "y": list(self.y),
             "delta_r": list(self.delta_r),
             "contact_angle_difference": list(self.contact_angle_difference),
             "roll": list(self.roll),
             "lateral_force": list(self.lateral_force),
         }
+        for side, cols in (("right", self.right), ("left", self.left)):
+            if cols is not None:
+                out[side] = {k: list(v) for k, v in cols.items()}
+        return out
 
 
 @dataclass(frozen=True)
@@ -135,12 +159,18 @@ class Linearization:
             (default 1/8 in).
         frequency: default angular frequency of the motion [rad/s] (default 2 Hz).
         elements: per-element operating points by element name.
+        overrides: equivalent quantities imposed in place of the elements' own, keyed
+            ``"<element>.<quantity>"`` or ``"*.<quantity>"`` (every element that has it): wheel/rail
+            ``conicity`` [-], ``gravitational_stiffness`` [N/m], ``contact_angle_slope`` [rad/m],
+            ``roll_slope`` [rad/m]; one-coordinate elements ``stiffness`` [N/m] and ``damping``
+            [N·s/m] (or per radian). The report's case (c) is ``{"*.conicity": 0.2}``.
     """
 
     excitation: Literal["sinusoidal", "gaussian"] = "sinusoidal"
     amplitude: float = 3.175e-3
     frequency: float = 2.0 * math.pi * 2.0
     elements: Mapping[str, Operating] = field(default_factory=dict)
+    overrides: Mapping[str, float] = field(default_factory=dict)
 
     def to_json(self) -> str:
         """Serialise for the Rust core."""
@@ -156,6 +186,7 @@ class Linearization:
                 "amplitude": self.amplitude,
                 "frequency": self.frequency,
                 "elements": ops,
+                "overrides": {k: float(v) for k, v in self.overrides.items()},
             }
         )
 
@@ -177,6 +208,7 @@ class Model:
             "elements": [],
         }
         self._json: str | None = None
+        self._compiled: _core.CompiledModel | None = None
 
     # -- construction ------------------------------------------------------------------------
     def add_body(self, name: str, **dofs: float | tuple[str, float]) -> Model:
@@ -275,6 +307,7 @@ class Model:
         contact_angle_slope: float = 0.0,
         roll_slope: float = 0.0,
         geometry: WheelRailGeometry | None = None,
+        contact: Mapping[str, Any] | None = None,
     ) -> Model:
         """Wheel/rail forces of one wheelset (linear creep of both wheels, geometry, gravity).
 
@@ -304,6 +337,11 @@ class Model:
             contact_angle_slope: d(δ_R − δ_L)/dy [rad/m].
             roll_slope: dφ_w/dy [rad/m] (φ_w positive right side down; usually ≈ −λ/l).
             geometry: tabulated constraint functions (see :class:`WheelRailGeometry`).
+            contact: data of the nonlinear force law, as the element's ``contact`` table
+                (``creep_law`` e.g. ``{"law": "shen_hedrick_elkins"}``, ``friction_coefficient``
+                [-], ``axle_load`` [N], ``material``, ``ellipse`` {a, b} [m],
+                ``creep_at_ellipse``, ``flange`` {clearance [m], stiffness [N/m]}); ``None``: the
+                linear element. See :func:`freightdyn.models.wheel_rail_forces`.
         """
         extra: dict[str, Any] = {} if torsion is None else {"torsion": dict(torsion)}
         if contact_angle_slope != 0.0:
@@ -312,6 +350,8 @@ class Model:
             extra["roll_slope"] = roll_slope
         if geometry is not None:
             extra["geometry"] = geometry.to_dict()
+        if contact is not None:
+            extra["contact"] = dict(contact)
         return self.add_element(
             "wheel_rail",
             name,
@@ -329,7 +369,34 @@ class Model:
 
     def _changed(self) -> Model:
         self._json = None
+        self._compiled = None
         return self
+
+    def compile(self) -> _core.CompiledModel:
+        """The model validated and compiled once by the Rust core (cached until the model changes).
+
+        Every analysis accepts the compiled model in place of the description, so repeated calls
+        (many speeds, many critical-speed searches) skip the validation and compilation.
+
+        Raises:
+            InvalidModelError: the description is inconsistent (unknown DOF, bad value, ...).
+        """
+        if self._compiled is None:
+            self._compiled = _core.CompiledModel.from_json(self.to_json())
+        return self._compiled
+
+    def with_parameter(self, path: str, value: float) -> Model:
+        """A copy with one parameter changed, named by a dotted path.
+
+        ``"<element>.<field>"`` with nested fields after more dots (element names may contain dots
+        themselves: the longest element name that starts the path is taken, e.g.
+        ``"front.leading_contact.creep.f11"``), or ``"<body>.<dof>.inertia"``; the value in the
+        field's SI unit.
+        """
+        changed = self.compile().with_parameter(path, _finite(path, value))
+        m = Model.from_dict(json.loads(changed.to_json()))
+        m._compiled = changed
+        return m
 
     # -- serialisation -----------------------------------------------------------------------
     @property
@@ -356,12 +423,15 @@ class Model:
 
     def to_toml(self) -> str:
         """The description as TOML text (validated)."""
-        return _core.model_to_toml(self.to_json())
+        return self.compile().to_toml()
 
     @classmethod
     def from_toml(cls, text: str) -> Model:
         """Read a model from TOML text; raises :class:`InvalidModelError` if it is inconsistent."""
-        return cls.from_dict(json.loads(_core.model_from_toml(text)))
+        compiled = _core.CompiledModel.from_toml(text)
+        m = cls.from_dict(json.loads(compiled.to_json()))
+        m._compiled = compiled
+        return m
 
     def save(self, path: str | Path) -> None:
         """Write the model to a TOML file."""
@@ -380,21 +450,19 @@ class Model:
     @property
     def dof_names(self) -> tuple[str, ...]:
         """DOF names in matrix order (validates the model)."""
-        dofs, _ = _core.model_check(self.to_json())
-        return tuple(dofs)
+        return tuple(self.compile().dof_names)
 
     @property
     def element_names(self) -> tuple[str, ...]:
         """Element names (validates the model)."""
-        _, elements = _core.model_check(self.to_json())
-        return tuple(elements)
+        return tuple(self.compile().element_names)
 
     def matrices(
         self, speed: float, linearization: Linearization | None = None
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Linearised (M, C(V), K(V)) at forward speed ``speed`` [m/s]: M q̈ + C q̇ + K q = 0."""
         lin = (linearization or Linearization()).to_json()
-        return _core.model_matrices(self.to_json(), _finite("speed", speed), lin)
+        return _core.model_matrices(self.compile(), _finite("speed", speed), lin)
 
     def state_matrices(
         self, speeds: Sequence[float] | FloatArray, linearization: Linearization | None = None
@@ -404,7 +472,7 @@ class Model:
         if v.ndim != 1:
             raise InvalidInputError(f"speeds must be one-dimensional, got shape {v.shape}")
         lin = (linearization or Linearization()).to_json()
-        return _core.model_state_matrices(self.to_json(), v, lin)
+        return _core.model_state_matrices(self.compile(), v, lin)
 
     def __repr__(self) -> str:
         """Short summary."""

@@ -4,15 +4,11 @@
 //! Jᵀ·G·J to K or C, where J is its coordinate row(s) and G its linear gain:
 //!
 //! * springs and dampers: their own k and c;
-//! * nonlinear elements: their *equivalent linear gains* at an operating amplitude chosen by the
-//!   user — for sinusoidal relative motion of amplitude X at frequency ω the describing function
-//!   (first-harmonic balance), for Gaussian relative motion of RMS σ (and velocity RMS ω·σ) the
-//!   statistical-linearisation gain E[∂f/∂d] (Booton's method). Coulomb friction of break-out F
-//!   becomes a viscous c = 4F/(πωX) (sinusoidal; Den Hartog's equivalent damping) or
-//!   c = √(2/π)·F/(ωσ) (Gaussian); a dead band of half width g and stiffness k becomes
-//!   k·[1 − (2/π)(asin(g/X) + (g/X)√(1 − g²/X²))] (X > g, else 0) or k·erfc(g/(σ√2)); a hardening
-//!   spring k·d + k₃·d³ becomes k + ¾k₃X² or k + 3k₃σ² (Gelb & Vander Velde, *Multiple-Input
-//!   Describing Functions and Nonlinear System Design*, 1968, ch. 2 and appendix).
+//! * nonlinear one-coordinate elements: their *equivalent linear gains* at an operating amplitude
+//!   chosen by the user — for sinusoidal relative motion of amplitude X at frequency ω the
+//!   describing function (first-harmonic balance), for Gaussian relative motion of RMS σ (and
+//!   velocity RMS ω·σ) the statistical-linearisation gain; each element defines its own, beside its
+//!   force law, in [`crate::elements::scalar`];
 //! * the wheel/rail element: Kalker's linear creep forces of both wheels (per wheel
 //!   F_x = −f11 ξ, F_y = −f22 η − f23 φ, M_z = f23 η − f33 φ) with the creepages
 //!   ξ_R,L = ∓(λ·y/r₀ + l·ψ̇/V), η = (1 − r₀σ)·ẏ/V − ψ, φ_R,L = ψ̇/V ∓ δ_R,L/r₀ (frames and signs of
@@ -43,10 +39,9 @@
 //!
 //! The state is x = [q, q̇] and ẋ = A x with A = [[0, I], [−M⁻¹K, −M⁻¹C]].
 
-use super::{CompiledModel, ConstraintFunctions, Resolved, ScalarLaw, Sparse, WheelRailParams};
+use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams};
 use crate::error::{CoreError, Result};
-use crate::friction::linearise::{coulomb_gaussian_damping, coulomb_harmonic_damping};
-use freightdyn_contact::geometry::quasilinear;
+use crate::model::compile::{CompiledModel, Resolved, Sparse};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -91,6 +86,14 @@ pub struct Linearization {
     /// Per-element operating points, by element name.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub elements: BTreeMap<String, Operating>,
+    /// Equivalent linear quantities imposed in place of the element's own (the report's
+    /// linearisation case (c) imposes a conicity): `"<element>.<quantity>"` for one element or
+    /// `"*.<quantity>"` for every element that has the quantity. Wheel/rail elements:
+    /// `conicity` [-], `gravitational_stiffness` [N/m], `contact_angle_slope` [rad/m],
+    /// `roll_slope` [rad/m]; one-coordinate elements: their equivalent `stiffness` [N/m] and
+    /// `damping` [N·s/m] (or per radian).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub overrides: BTreeMap<String, f64>,
 }
 
 fn default_amplitude() -> f64 {
@@ -110,75 +113,65 @@ impl Default for Linearization {
             amplitude: default_amplitude(),
             frequency: default_frequency(),
             elements: BTreeMap::new(),
+            overrides: BTreeMap::new(),
         }
     }
 }
 
-/// Equivalent linear stiffness and damping of a one-coordinate element at an operating point
-/// (amplitude or RMS `amplitude` [m] or [rad], angular frequency `frequency` [rad/s]). Coulomb
-/// friction uses the friction module's gains ([`crate::friction::linearise`]), with the Gaussian
-/// relative velocity RMS taken as ω·σ.
-pub fn scalar_gains(
-    law: ScalarLaw,
-    excitation: Excitation,
-    amplitude: f64,
-    frequency: f64,
-) -> Result<(f64, f64)> {
-    let (x, w) = (amplitude, frequency);
-    Ok(match (law, excitation) {
-        (ScalarLaw::Spring(k), _) => (k, 0.0),
-        (ScalarLaw::Damper(c), _) => (0.0, c),
-        (ScalarLaw::Coulomb(f), Excitation::Sinusoidal) => {
-            (0.0, coulomb_harmonic_damping(f, x, w)?)
-        }
-        (ScalarLaw::Coulomb(f), Excitation::Gaussian) => (0.0, coulomb_gaussian_damping(f, w * x)?),
-        (ScalarLaw::Clearance(g, k), Excitation::Sinusoidal) => {
-            if x <= g {
-                (0.0, 0.0)
+/// Quantities an override may name, per element kind.
+const WHEEL_RAIL_QUANTITIES: [&str; 4] = [
+    "conicity",
+    "gravitational_stiffness",
+    "contact_angle_slope",
+    "roll_slope",
+];
+const SCALAR_QUANTITIES: [&str; 2] = ["stiffness", "damping"];
+
+impl Linearization {
+    /// The value imposed on quantity `quantity` of element `element`, if any (a named override
+    /// wins over a `"*"` one).
+    pub fn override_of(&self, element: &str, quantity: &str) -> Option<f64> {
+        self.overrides
+            .get(&format!("{element}.{quantity}"))
+            .or_else(|| self.overrides.get(&format!("*.{quantity}")))
+            .copied()
+    }
+
+    /// Check that every override names a known element (or `*`) and a quantity that element
+    /// has, with a finite value.
+    fn check_overrides(&self, model: &CompiledModel) -> Result<()> {
+        for (key, value) in &self.overrides {
+            let bad = |why: String| {
+                CoreError::InvalidModel(format!("linearisation override {key:?}: {why}"))
+            };
+            let (element, quantity) = key.split_once('.').ok_or_else(|| {
+                bad("write it as \"<element>.<quantity>\" or \"*.<quantity>\"".into())
+            })?;
+            if !value.is_finite() {
+                return Err(bad(format!("value {value} must be finite")));
+            }
+            let known = |e: &Resolved| match e {
+                Resolved::WheelRail { .. } => WHEEL_RAIL_QUANTITIES.contains(&quantity),
+                Resolved::Scalar { .. } => SCALAR_QUANTITIES.contains(&quantity),
+            };
+            let ok = if element == "*" {
+                model.elements.iter().any(known)
             } else {
-                let r = g / x;
-                (
-                    k * (1.0 - 2.0 / PI * (r.asin() + r * (1.0 - r * r).sqrt())),
-                    0.0,
-                )
+                match model.element_names.iter().position(|n| n == element) {
+                    None => return Err(bad(format!("unknown element {element:?}"))),
+                    Some(i) => known(&model.elements[i]),
+                }
+            };
+            if !ok {
+                return Err(bad(format!(
+                    "no element there has a quantity {quantity:?} (wheel/rail: {}; others: {})",
+                    WHEEL_RAIL_QUANTITIES.join(", "),
+                    SCALAR_QUANTITIES.join(", ")
+                )));
             }
         }
-        (ScalarLaw::Clearance(g, k), Excitation::Gaussian) => {
-            (k * libm::erfc(g / (x * 2f64.sqrt())), 0.0)
-        }
-        (ScalarLaw::Hardening(k, k3), Excitation::Sinusoidal) => (k + 0.75 * k3 * x * x, 0.0),
-        (ScalarLaw::Hardening(k, k3), Excitation::Gaussian) => (k + 3.0 * k3 * x * x, 0.0),
-    })
-}
-
-/// Stiffness and damping blocks of a wheelset in its (y, ψ, ϑ) coordinates at speed V:
-/// Q = −K_w·[y, ψ, ϑ] − C_w·[ẏ, ψ̇, ϑ̇]. With relative wheel rotation ϑ (right wheel +ϑ/2) the
-/// longitudinal creepages are ξ_R,L = ∓(λy/r₀ + lψ̇/V + r₀ϑ̇/(2V)), so ϑ takes the generalised force
-/// Q_ϑ = (r₀/2)(F_xL − F_xR); the ϑ row and column are zero when the element has no torsion DOF.
-pub fn wheel_rail_gains(p: &WheelRailParams, speed: f64) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
-    let c = p.creep;
-    let (l, r0, lam, v) = (p.contact_half_spacing, p.rolling_radius, p.conicity, speed);
-    let spin = p.contact_angle_slope / r0;
-    let lateral_rate = 1.0 - r0 * p.roll_slope;
-    let k = [
-        [p.gravitational_stiffness - c.f23 * spin, -2.0 * c.f22, 0.0],
-        [
-            2.0 * c.f11 * l * lam / r0 - c.f33 * spin,
-            2.0 * c.f23 + p.gravitational_yaw_stiffness,
-            0.0,
-        ],
-        [c.f11 * lam, 0.0, 0.0],
-    ];
-    let d = [
-        [2.0 * c.f22 * lateral_rate / v, 2.0 * c.f23 / v, 0.0],
-        [
-            -2.0 * c.f23 * lateral_rate / v,
-            (2.0 * c.f11 * l * l + 2.0 * c.f33) / v,
-            c.f11 * l * r0 / v,
-        ],
-        [0.0, c.f11 * l * r0 / v, c.f11 * r0 * r0 / (2.0 * v)],
-    ];
-    (k, d)
+        Ok(())
+    }
 }
 
 /// Add `g · a ⊗ b` to the dense n×n matrix `m`.
@@ -218,27 +211,6 @@ fn check_operating(name: &str, amplitude: f64, frequency: f64) -> Result<()> {
         )));
     }
     Ok(())
-}
-
-/// Geometry numbers of a wheel/rail element from its constraint functions at the operating
-/// amplitude (or RMS) `amplitude` [m].
-fn geometry_gains(
-    p: &WheelRailParams,
-    g: &ConstraintFunctions,
-    excitation: Excitation,
-    amplitude: f64,
-) -> Result<WheelRailParams> {
-    let df = |f: &[f64]| match excitation {
-        Excitation::Sinusoidal => quasilinear::sinusoidal_df(&g.y, f, amplitude),
-        Excitation::Gaussian => quasilinear::gaussian_df(&g.y, f, amplitude),
-    };
-    Ok(WheelRailParams {
-        conicity: 0.5 * df(&g.delta_r)?,
-        contact_angle_slope: df(&g.contact_angle_difference)?,
-        roll_slope: df(&g.roll)?,
-        gravitational_stiffness: -df(&g.lateral_force)?,
-        ..*p
-    })
 }
 
 /// A model linearised at its operating points: M, K, and C(V) = C₀ + C₁/V, with M⁻¹K, M⁻¹C₀ and
@@ -333,6 +305,7 @@ impl CompiledModel {
                 )));
             }
         }
+        lin.check_overrides(self)?;
         let n = self.n();
         let mut c0 = vec![0.0; n * n];
         let mut c1 = vec![0.0; n * n];
@@ -343,10 +316,12 @@ impl CompiledModel {
             let freq = op.frequency.unwrap_or(lin.frequency);
             match e {
                 Resolved::Scalar { coordinate, law } => {
-                    if !matches!(law, ScalarLaw::Spring(_) | ScalarLaw::Damper(_)) {
+                    if !law.is_linear() {
                         check_operating(name, amp, freq)?;
                     }
-                    let (ke, ce) = scalar_gains(*law, lin.excitation, amp, freq)?;
+                    let (ke, ce) = law.equivalent_gains(lin.excitation, amp, freq)?;
+                    let ke = lin.override_of(name, "stiffness").unwrap_or(ke);
+                    let ce = lin.override_of(name, "damping").unwrap_or(ce);
                     add_outer(&mut k, n, coordinate, coordinate, ke);
                     add_outer(&mut c0, n, coordinate, coordinate, ce);
                 }
@@ -354,19 +329,27 @@ impl CompiledModel {
                     lateral,
                     yaw,
                     torsion,
-                    params,
-                    geometry,
+                    element,
                 } => {
-                    let p = match geometry {
-                        Some(g) => {
-                            check_operating(name, amp, freq)?;
-                            geometry_gains(params, g, lin.excitation, amp).map_err(|e| {
-                                CoreError::InvalidModel(format!(
-                                    "linearisation of {name}: geometry at amplitude {amp} m: {e}"
-                                ))
-                            })?
-                        }
-                        None => *params,
+                    if !element.is_linear() {
+                        check_operating(name, amp, freq)?;
+                    }
+                    let p = element.gains(lin.excitation, amp).map_err(|e| {
+                        CoreError::InvalidModel(format!(
+                            "linearisation of {name}: geometry at amplitude {amp} m: {e}"
+                        ))
+                    })?;
+                    let set =
+                        |own: f64, quantity: &str| lin.override_of(name, quantity).unwrap_or(own);
+                    let p = WheelRailParams {
+                        conicity: set(p.conicity, "conicity"),
+                        gravitational_stiffness: set(
+                            p.gravitational_stiffness,
+                            "gravitational_stiffness",
+                        ),
+                        contact_angle_slope: set(p.contact_angle_slope, "contact_angle_slope"),
+                        roll_slope: set(p.roll_slope, "roll_slope"),
+                        ..p
                     };
                     // K does not depend on V and C is C₁/V: the gains at V = 1 give C₁.
                     let (kw, cw) = wheel_rail_gains(&p, 1.0);
@@ -427,63 +410,7 @@ impl CompiledModel {
 mod tests {
     use super::*;
 
-    #[test]
-    fn describing_functions_limits() {
-        // Dead band: zero gap gives the spring, X ≤ gap gives nothing.
-        let (k, _) = scalar_gains(
-            ScalarLaw::Clearance(0.0, 5.0),
-            Excitation::Sinusoidal,
-            1.0,
-            1.0,
-        )
-        .unwrap();
-        assert!((k - 5.0).abs() < 1e-12);
-        let (k, _) = scalar_gains(
-            ScalarLaw::Clearance(2.0, 5.0),
-            Excitation::Sinusoidal,
-            1.0,
-            1.0,
-        )
-        .unwrap();
-        assert!(k.abs() < 1e-300, "{k}");
-        let (k, _) = scalar_gains(
-            ScalarLaw::Clearance(0.0, 5.0),
-            Excitation::Gaussian,
-            1.0,
-            1.0,
-        )
-        .unwrap();
-        assert!((k - 5.0).abs() < 1e-12);
-        // Coulomb: the equivalent damper dissipates 4·F·X per cycle, as friction does.
-        let (f, x, w) = (300.0, 0.002, 12.0);
-        let (_, c) = scalar_gains(ScalarLaw::Coulomb(f), Excitation::Sinusoidal, x, w).unwrap();
-        let dissipated = PI * c * w * x * x;
-        assert!((dissipated - 4.0 * f * x).abs() < 1e-9 * 4.0 * f * x);
-    }
-
-    #[test]
-    fn dead_band_describing_function_by_quadrature() {
-        // First-harmonic gain (1/(πX))∫ f(X sin θ) sin θ dθ over a period, by the midpoint rule.
-        let (g, k, x) = (0.3, 2.0, 1.0);
-        let n = 200_000;
-        let mut s = 0.0;
-        for i in 0..n {
-            let th = (i as f64 + 0.5) * 2.0 * PI / n as f64;
-            let d = x * th.sin();
-            let f = if d.abs() <= g {
-                0.0
-            } else {
-                k * (d - g * d.signum())
-            };
-            s += f * th.sin();
-        }
-        let quad = s * (2.0 * PI / n as f64) / (PI * x);
-        let (df, _) =
-            scalar_gains(ScalarLaw::Clearance(g, k), Excitation::Sinusoidal, x, 1.0).unwrap();
-        assert!((df - quad).abs() < 1e-8, "{df} vs {quad}");
-    }
-
-    use crate::model::{CreepCoefficients, Model};
+    use crate::model::{ConstraintFunctions, CreepCoefficients, Model};
 
     fn params() -> WheelRailParams {
         WheelRailParams {
@@ -568,6 +495,7 @@ mod tests {
             contact_angle_slope: num(p.contact_angle_slope),
             roll_slope: num(p.roll_slope),
             geometry: geometry.map(Box::new),
+            contact: None,
         });
         m
     }
@@ -583,6 +511,8 @@ mod tests {
             contact_angle_difference: y.iter().map(|v| p.contact_angle_slope * v).collect(),
             roll: y.iter().map(|v| p.roll_slope * v).collect(),
             lateral_force: y.iter().map(|v| -p.gravitational_stiffness * v).collect(),
+            right: None,
+            left: None,
             y,
         };
         let direct = wheelset_model(None, &p).compile().unwrap();
@@ -610,6 +540,47 @@ mod tests {
     }
 
     #[test]
+    fn overrides_impose_equivalent_quantities() {
+        // Linear tables (conicity 0.07) with the conicity imposed as 0.2 must equal the numeric
+        // element with conicity 0.2; a spring's stiffness override replaces its gain.
+        let p = params();
+        let y: Vec<f64> = (0..81).map(|i| -0.02 + 0.0005 * i as f64).collect();
+        let g = ConstraintFunctions {
+            delta_r: y.iter().map(|v| 2.0 * p.conicity * v).collect(),
+            contact_angle_difference: y.iter().map(|v| p.contact_angle_slope * v).collect(),
+            roll: y.iter().map(|v| p.roll_slope * v).collect(),
+            lateral_force: y.iter().map(|v| -p.gravitational_stiffness * v).collect(),
+            y,
+            right: None,
+            left: None,
+        };
+        let tabulated = wheelset_model(Some(g), &p).compile().unwrap();
+        let imposed = WheelRailParams { conicity: 0.2, ..p };
+        let mut direct = wheelset_model(None, &imposed);
+        if let crate::model::Element::Spring { stiffness, .. } = &mut direct.elements[0] {
+            *stiffness = 7.0e5;
+        }
+        let direct = direct.compile().unwrap();
+        let mut lin = Linearization::default();
+        lin.overrides.insert("*.conicity".into(), 0.2);
+        lin.overrides.insert("ky.stiffness".into(), 7.0e5);
+        let a = direct
+            .state_matrix(31.0, &Linearization::default())
+            .unwrap();
+        let b = tabulated.state_matrix(31.0, &lin).unwrap();
+        let scale = a.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        for (x, z) in a.iter().zip(&b) {
+            assert!((x - z).abs() < 1e-11 * scale, "{x} vs {z}");
+        }
+        for key in ["nobody.conicity", "ky.conicity", "*.colour", "conicity"] {
+            let mut bad = Linearization::default();
+            bad.overrides.insert(key.into(), 0.1);
+            let err = tabulated.linearise(&bad).unwrap_err().to_string();
+            assert!(err.contains(key), "{key}: {err}");
+        }
+    }
+
+    #[test]
     fn tabulated_geometry_excludes_the_numbers() {
         let p = params();
         let y = vec![-0.01, 0.0, 0.01];
@@ -618,6 +589,8 @@ mod tests {
             contact_angle_difference: vec![0.0; 3],
             roll: vec![0.0; 3],
             lateral_force: vec![0.0; 3],
+            right: None,
+            left: None,
             y,
         };
         let mut m = wheelset_model(Some(g.clone()), &p);
