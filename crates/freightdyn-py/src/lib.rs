@@ -8,8 +8,8 @@ mod errors;
 mod friction;
 mod geometry;
 mod model;
-mod wheel_rail;
 mod track;
+mod wheel_rail;
 
 use errors::run_detached;
 use freightdyn_contact::ContactError;
