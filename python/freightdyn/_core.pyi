@@ -330,7 +330,6 @@ def wheel_rail_geometry_gains(
     geometry_json: str, amplitude: float, excitation: str
 ) -> tuple[float, float, float, float]: ...
 
-
 # Track irregularities (crates/freightdyn-py/src/track.rs)
 @final
 class TrackSpectrum:
