@@ -18,6 +18,7 @@ pub mod integrate;
 pub mod linalg;
 pub mod model;
 pub mod testsystems;
+pub mod track;
 
 pub use cancel::CancelToken;
 pub use error::{CoreError, Result};

@@ -8,6 +8,7 @@ mod errors;
 mod friction;
 mod geometry;
 mod model;
+mod track;
 mod wheel_rail;
 
 use errors::run_detached;
@@ -33,5 +34,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     creep::register(m)?;
     geometry::register(m)?;
     wheel_rail::register(m)?;
+    track::register(m)?;
     Ok(())
 }

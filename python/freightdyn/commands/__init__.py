@@ -14,4 +14,5 @@ MODULES: list[str] = [
     "geometry",
     "profiles",
     "analyze",
+    "track",
 ]
