@@ -30,7 +30,7 @@ fn parse_channel(py: Python<'_>, name: &str) -> PyResult<Channel> {
     })
 }
 
-/// The spectrum of one irregularity channel (one-sided in Ω [rad/m], S in [m²/(rad/m)]).
+/// The spectrum of one irregularity channel (one-sided in Ω \[rad/m\], S in \[m²/(rad/m)\]).
 #[pyclass(name = "TrackSpectrum", module = "freightdyn._core", frozen)]
 struct PyTrackSpectrum {
     inner: ChannelSpectrum,
@@ -71,14 +71,14 @@ impl PyTrackSpectrum {
         })
     }
 
-    /// A table (Ω [rad/m], S [m²/(rad/m)]) interpolated log-log.
+    /// A table (Ω \[rad/m\], S \[m²/(rad/m)\]) interpolated log-log.
     #[staticmethod]
     fn table(py: Python<'_>, omega: Vec<f64>, psd: Vec<f64>) -> PyResult<Self> {
         let inner = run_detached(py, || ChannelSpectrum::table(&omega, &psd))?;
         Ok(Self { inner })
     }
 
-    /// S = P(Ω²)/Q(Ω²) (coefficients ascending) valid on `validity` [rad/m].
+    /// S = P(Ω²)/Q(Ω²) (coefficients ascending) valid on `validity` \[rad/m\].
     #[staticmethod]
     fn rational(
         py: Python<'_>,
@@ -92,7 +92,7 @@ impl PyTrackSpectrum {
         Ok(Self { inner })
     }
 
-    /// S(Ω) [m²/(rad/m)] at each Ω [rad/m].
+    /// S(Ω) \[m²/(rad/m)\] at each Ω \[rad/m\].
     fn psd<'py>(
         &self,
         py: Python<'py>,
@@ -108,13 +108,13 @@ impl PyTrackSpectrum {
         Ok(out.into_pyarray(py))
     }
 
-    /// ∫ S dΩ over [omega_min, omega_max] [m²].
+    /// ∫ S dΩ over \[omega_min, omega_max\] \[m²\].
     fn integral(&self, py: Python<'_>, omega_min: f64, omega_max: f64) -> PyResult<f64> {
         let inner = &self.inner;
         run_detached(py, || inner.integral(omega_min, omega_max))
     }
 
-    /// The band (Ω_min, Ω_max) [rad/m] where the spectrum is valid.
+    /// The band (Ω_min, Ω_max) \[rad/m\] where the spectrum is valid.
     #[getter]
     fn validity(&self) -> (f64, f64) {
         self.inner.validity()
@@ -132,7 +132,7 @@ impl PyTrackSpectrum {
 }
 
 /// Synthesise one realisation per spectrum (GIL released). Returns a dict with `channels`
-/// (n_channels × n array [m]), `omega` [rad/m], `variance` [m²] and `period` [m].
+/// (n_channels × n array \[m\]), `omega` \[rad/m\], `variance` \[m²\] and `period` \[m\].
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
 #[pyo3(signature = (spectra, *, length, step, omega_min, omega_max, method, seed, components=None, correlation=None))]

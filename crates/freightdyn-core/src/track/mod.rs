@@ -9,8 +9,8 @@
 //!   makes a seed give the same track bit for bit on every machine.
 //! * [`fft`]: a scalar radix-2 FFT with twiddles from the `libm` crate, for the same reason.
 //!
-//! Conventions: Ω is the spatial angular frequency [rad/m]; spectra are one-sided in Ω, in
-//! [m²/(rad/m)], so that the variance over a band is ∫ S(Ω) dΩ. Irregularities are in metres in the
+//! Conventions: Ω is the spatial angular frequency \[rad/m\]; spectra are one-sided in Ω, in
+//! \[m²/(rad/m)\], so that the variance over a band is ∫ S(Ω) dΩ. Irregularities are in metres in the
 //! track frame of `docs/conventions.md` (x forward, y right, z down).
 
 pub mod fft;

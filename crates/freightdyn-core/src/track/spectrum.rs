@@ -1,7 +1,7 @@
 //! One-sided spatial PSDs of track irregularities.
 //!
-//! Every spectrum here is one-sided in the spatial angular frequency Ω [rad/m] and returns
-//! S(Ω) [m²/(rad/m)], so the variance of the irregularity over a band is ∫ S dΩ. The published
+//! Every spectrum here is one-sided in the spatial angular frequency Ω \[rad/m\] and returns
+//! S(Ω) \[m²/(rad/m)\], so the variance of the irregularity over a band is ∫ S dΩ. The published
 //! constants come from `../shared/refdata/track_psd.md` (FRA: Hamid & Yang as given by Garg &
 //! Dukkipati, *Dynamics of Railway Vehicle Systems*, 1984; ERRI / ORE B176); their confidence is
 //! stated in `docs/validation/track.md`.
@@ -12,13 +12,13 @@ use std::f64::consts::PI;
 /// The four track irregularities (see `freightdyn.track` for definitions and signs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Channel {
-    /// Lateral position of the track centre line [m], positive to the right.
+    /// Lateral position of the track centre line \[m\], positive to the right.
     Alignment,
-    /// Vertical position of the track centre line [m], positive down.
+    /// Vertical position of the track centre line \[m\], positive down.
     Profile,
-    /// Height of the right rail below the left one [m] (z_R − z_L, positive lowers the right).
+    /// Height of the right rail below the left one \[m\] (z_R − z_L, positive lowers the right).
     CrossLevel,
-    /// Gauge deviation from nominal [m], positive wide.
+    /// Gauge deviation from nominal \[m\], positive wide.
     Gauge,
 }
 
@@ -45,11 +45,11 @@ impl Channel {
     }
 }
 
-/// FRA spectra: the factor k [-].
+/// FRA spectra: the factor k \[-\].
 pub const FRA_K: f64 = 0.25;
-/// FRA spectra: the corner frequency Ω_c [rad/m] (the same for every class).
+/// FRA spectra: the corner frequency Ω_c \[rad/m\] (the same for every class).
 pub const FRA_OMEGA_C: f64 = 0.8245;
-/// FRA classes 1–6: (A_v, A_a, Ω_s) with A in [cm²·rad/m] and Ω_s in [rad/m].
+/// FRA classes 1–6: (A_v, A_a, Ω_s) with A in \[cm²·rad/m\] and Ω_s in \[rad/m\].
 pub const FRA_TABLE: [(f64, f64, f64); 6] = [
     (1.2107, 3.3634, 0.6046),
     (1.0181, 1.2107, 0.9308),
@@ -62,15 +62,15 @@ pub const FRA_TABLE: [(f64, f64, f64); 6] = [
 /// commonly quoted with them (not confirmed against the primary source).
 pub const FRA_WAVELENGTHS: (f64, f64) = (1.524, 304.8);
 
-/// ERRI B176: Ω_c [rad/m].
+/// ERRI B176: Ω_c \[rad/m\].
 pub const ERRI_OMEGA_C: f64 = 0.8246;
-/// ERRI B176: Ω_r [rad/m].
+/// ERRI B176: Ω_r \[rad/m\].
 pub const ERRI_OMEGA_R: f64 = 0.0206;
-/// ERRI B176: Ω_s [rad/m].
+/// ERRI B176: Ω_s \[rad/m\].
 pub const ERRI_OMEGA_S: f64 = 0.4380;
-/// ERRI B176 low disturbance: (A_a, A_v, A_g) [m·rad].
+/// ERRI B176 low disturbance: (A_a, A_v, A_g) \[m·rad\].
 pub const ERRI_LOW: (f64, f64, f64) = (2.119e-7, 4.032e-7, 5.32e-8);
-/// ERRI B176 high disturbance: (A_a, A_v, A_g) [m·rad].
+/// ERRI B176 high disturbance: (A_a, A_v, A_g) \[m·rad\].
 pub const ERRI_HIGH: (f64, f64, f64) = (6.125e-7, 1.080e-6, 1.032e-7);
 /// Usual validity of the ERRI spectra: wavelengths 0.5–80 m.
 pub const ERRI_WAVELENGTHS: (f64, f64) = (0.5, 80.0);
@@ -105,7 +105,7 @@ pub enum ChannelSpectrum {
         numerator: Vec<f64>,
         /// Coefficients of Q.
         denominator: Vec<f64>,
-        /// Validity band (Ω_min, Ω_max) [rad/m].
+        /// Validity band (Ω_min, Ω_max) \[rad/m\].
         validity: (f64, f64),
     },
 }
@@ -129,7 +129,7 @@ impl ChannelSpectrum {
         Ok(ChannelSpectrum::Fra { class, channel })
     }
 
-    /// A table of (Ω [rad/m], S [m²/(rad/m)]) knots, interpolated log-log.
+    /// A table of (Ω \[rad/m\], S \[m²/(rad/m)\]) knots, interpolated log-log.
     pub fn table(omega: &[f64], psd: &[f64]) -> Result<Self> {
         if omega.len() != psd.len() || omega.len() < 2 {
             return Err(invalid(format!(
@@ -162,7 +162,7 @@ impl ChannelSpectrum {
         })
     }
 
-    /// A rational spectrum P(Ω²)/Q(Ω²) valid on `validity` [rad/m].
+    /// A rational spectrum P(Ω²)/Q(Ω²) valid on `validity` \[rad/m\].
     pub fn rational(numerator: &[f64], denominator: &[f64], validity: (f64, f64)) -> Result<Self> {
         if numerator.is_empty() || denominator.is_empty() {
             return Err(invalid(
@@ -188,7 +188,7 @@ impl ChannelSpectrum {
         })
     }
 
-    /// The band of spatial frequencies (Ω_min, Ω_max) [rad/m] where the spectrum is valid.
+    /// The band of spatial frequencies (Ω_min, Ω_max) \[rad/m\] where the spectrum is valid.
     pub fn validity(&self) -> (f64, f64) {
         match self {
             ChannelSpectrum::Fra { .. } => wavelengths_to_band(FRA_WAVELENGTHS),
@@ -217,7 +217,7 @@ impl ChannelSpectrum {
         }
     }
 
-    /// S(Ω) [m²/(rad/m)] at Ω [rad/m] (> 0; a table only within its range).
+    /// S(Ω) \[m²/(rad/m)\] at Ω \[rad/m\] (> 0; a table only within its range).
     pub fn psd(&self, omega: f64) -> Result<f64> {
         if !(omega.is_finite() && omega > 0.0) {
             return Err(invalid(format!(
@@ -292,7 +292,7 @@ impl ChannelSpectrum {
         Ok(s)
     }
 
-    /// ∫ S dΩ over [a, b] [m²] by 5-point Gauss–Legendre on geometric pieces (ratio ≤ 1.1).
+    /// ∫ S dΩ over \[a, b\] \[m²\] by 5-point Gauss–Legendre on geometric pieces (ratio ≤ 1.1).
     pub fn integral(&self, a: f64, b: f64) -> Result<f64> {
         if b <= a {
             return Ok(0.0);
@@ -316,7 +316,7 @@ impl ChannelSpectrum {
     }
 }
 
-/// Nodes and weights of 5-point Gauss–Legendre quadrature on [−1, 1] (closed forms).
+/// Nodes and weights of 5-point Gauss–Legendre quadrature on \[−1, 1\] (closed forms).
 fn gauss_legendre_5() -> ([f64; 5], [f64; 5]) {
     let r = (10.0_f64 / 7.0).sqrt();
     let x1 = (5.0 - 2.0 * r).sqrt() / 3.0;

@@ -1,7 +1,7 @@
 //! Random realisations of track irregularities from their spectra.
 //!
 //! A realisation of channel c is η_c(x) = Σ_k Re(C_ck · exp(iΩ_k x)) over frequencies Ω_k in the
-//! band [Ω_min, Ω_max]. Each frequency stands for a bin of the band, and its amplitude is
+//! band \[Ω_min, Ω_max\]. Each frequency stands for a bin of the band, and its amplitude is
 //! a_ck = sqrt(2 ∫_bin S_c dΩ), so that Σ_k a_ck²/2 = ∫_band S_c dΩ exactly (the bins tile the
 //! band). Independent channels have C_ck = a_ck·exp(iφ_ck) with phases φ uniform on [0, 2π);
 //! correlated channels mix the unit phasors through the Cholesky factor L of a given correlation
@@ -53,13 +53,13 @@ impl Method {
 /// What to synthesise.
 #[derive(Debug, Clone)]
 pub struct Synthesis {
-    /// Track length [m]: samples at x_j = j·Δx, j = 0 … n − 1 with n = length/step.
+    /// Track length \[m\]: samples at x_j = j·Δx, j = 0 … n − 1 with n = length/step.
     pub length: f64,
-    /// Sampling step Δx [m].
+    /// Sampling step Δx \[m\].
     pub step: f64,
-    /// Lowest spatial frequency of the band [rad/m] (2π / longest wavelength).
+    /// Lowest spatial frequency of the band \[rad/m\] (2π / longest wavelength).
     pub omega_min: f64,
-    /// Highest spatial frequency of the band [rad/m] (2π / shortest wavelength).
+    /// Highest spatial frequency of the band \[rad/m\] (2π / shortest wavelength).
     pub omega_max: f64,
     /// Evaluation method.
     pub method: Method,
@@ -74,16 +74,16 @@ pub struct Synthesis {
 /// A synthesised track.
 #[derive(Debug, Clone)]
 pub struct Realisation {
-    /// Sampling step [m].
+    /// Sampling step \[m\].
     pub step: f64,
-    /// One series per channel, n samples each [m].
+    /// One series per channel, n samples each \[m\].
     pub channels: Vec<Vec<f64>>,
-    /// The component frequencies Ω_k [rad/m].
+    /// The component frequencies Ω_k \[rad/m\].
     pub omega: Vec<f64>,
     /// Mean square of each channel over a period (grid) or an infinite length (components):
-    /// Σ_k |C_ck|²/2 [m²].
+    /// Σ_k |C_ck|²/2 \[m²\].
     pub variance: Vec<f64>,
-    /// Period of the realisation [m] (grid), or infinity (components).
+    /// Period of the realisation \[m\] (grid), or infinity (components).
     pub period: f64,
 }
 
