@@ -8,6 +8,8 @@ import numpy.typing as npt
 from numpy.typing import NDArray
 
 __all__ = [
+    "LINEARIZATION_DEFAULT_AMPLITUDE",
+    "LINEARIZATION_DEFAULT_FREQUENCY",
     "CompiledModel",
     "CreepTable",
     "TrackSpectrum",
@@ -48,6 +50,8 @@ __all__ = [
     "wheel_rail_geometry_gains",
 ]
 __version__: str
+LINEARIZATION_DEFAULT_AMPLITUDE: float
+LINEARIZATION_DEFAULT_FREQUENCY: float
 
 def hertz_contact(
     *,

@@ -249,6 +249,14 @@ fn model_critical_speed<'py>(
 /// Add this module's functions to `_core`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyCompiledModel>()?;
+    m.add(
+        "LINEARIZATION_DEFAULT_AMPLITUDE",
+        freightdyn_core::analysis::linear::DEFAULT_AMPLITUDE,
+    )?;
+    m.add(
+        "LINEARIZATION_DEFAULT_FREQUENCY",
+        freightdyn_core::analysis::linear::DEFAULT_FREQUENCY,
+    )?;
     m.add_function(wrap_pyfunction!(model_matrices, m)?)?;
     m.add_function(wrap_pyfunction!(model_state_matrices, m)?)?;
     m.add_function(wrap_pyfunction!(model_modes, m)?)?;

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from freightdyn import units
+from freightdyn import _core, units
 from freightdyn._plotting import require_matplotlib
 from freightdyn.analysis import critical_speed, eigen
 from freightdyn.commands._help import Formatter
@@ -223,13 +223,13 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--amplitude",
         type=float,
-        default=3.175e-3,
+        default=_core.LINEARIZATION_DEFAULT_AMPLITUDE,
         help="deflection amplitude (or RMS) of nonlinear elements [m] (3.175e-3 = 1/8 in)",
     )
     p.add_argument(
         "--frequency",
         type=float,
-        default=2.0,
+        default=_core.LINEARIZATION_DEFAULT_FREQUENCY / (2.0 * math.pi),
         help="frequency of the motion for the describing functions [Hz]",
     )
     p.add_argument(

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import copy
 import json
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -167,8 +166,8 @@ class Linearization:
     """
 
     excitation: Literal["sinusoidal", "gaussian"] = "sinusoidal"
-    amplitude: float = 3.175e-3
-    frequency: float = 2.0 * math.pi * 2.0
+    amplitude: float = _core.LINEARIZATION_DEFAULT_AMPLITUDE
+    frequency: float = _core.LINEARIZATION_DEFAULT_FREQUENCY
     elements: Mapping[str, Operating] = field(default_factory=dict)
     overrides: Mapping[str, float] = field(default_factory=dict)
 

@@ -96,14 +96,21 @@ pub struct Linearization {
     pub overrides: BTreeMap<String, f64>,
 }
 
+/// The default deflection amplitude of nonlinear elements for linearisation \[m\]: 1/8 in, a
+/// typical suspension deflection amplitude near hunting onset. The one source of this default
+/// (Python, C and the CLI read it from here).
+pub const DEFAULT_AMPLITUDE: f64 = 3.175e-3;
+
+/// The default angular frequency of the motion for linearisation \[rad/s\]: 2 Hz, the order of
+/// freight-car truck hunting frequencies.
+pub const DEFAULT_FREQUENCY: f64 = 2.0 * PI * 2.0;
+
 fn default_amplitude() -> f64 {
-    // 1/8 in: a typical suspension deflection amplitude near hunting onset.
-    3.175e-3
+    DEFAULT_AMPLITUDE
 }
 
 fn default_frequency() -> f64 {
-    // 2 Hz, the order of freight-car truck hunting frequencies.
-    2.0 * PI * 2.0
+    DEFAULT_FREQUENCY
 }
 
 impl Default for Linearization {
