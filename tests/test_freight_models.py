@@ -179,14 +179,3 @@ def test_report_linearisation_cases() -> None:
         for case in cases.values()
     ]
     assert all(s is not None for s in speeds)
-
-
-def test_benchmark_model_file_is_current() -> None:
-    # benches/benches/modal.rs reads this file (no Python in the benchmark): it must be what the
-    # builders make today, or the benchmark measures a stale model.
-    from pathlib import Path
-
-    from freightdyn.models import Model
-
-    path = Path(__file__).resolve().parents[1] / "benches" / "data" / "ln_hopper_6_23dof.toml"
-    assert Model.load(path).to_dict() == Model.from_toml(build(ln_hopper(6), "23dof").to_toml()).to_dict()

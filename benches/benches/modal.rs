@@ -1,18 +1,15 @@
 //! Eigen analysis of the 23-DOF freight car at 1000 speeds and a critical-speed search to 0.01 m/s.
 //!
-//! The model is the 23-DOF L&N hopper description written by the Python builders
-//! (`python -c "from freightdyn.models.freight import build; from freightdyn.models.presets import
-//! ln_hopper; print(build(ln_hopper(6), '23dof').to_toml())"`), checked in as
-//! `benches/data/ln_hopper_6_23dof.toml` so that the benchmark needs no Python.
+//! The model is the 23-DOF L&N hopper in configuration 6, built by the core's vehicle builders
+//! (`freightdyn_core::model::vehicles`), the same that Python and the C ABI use.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use freightdyn_core::analysis::linear::Linearization;
-use freightdyn_core::model::Model;
+use freightdyn_core::model::vehicles::vehicle;
 use std::hint::black_box;
 
 fn model() -> freightdyn_core::model::compile::CompiledModel {
-    let text = include_str!("../data/ln_hopper_6_23dof.toml");
-    Model::from_toml(text)
+    vehicle("ln-hopper", 6, "23dof")
         .and_then(|m| m.compile())
         .expect("benchmark model")
 }

@@ -12,6 +12,10 @@ pub enum CoreError {
     /// A model description is inconsistent (unknown body, DOF index out of range, ...).
     #[error("invalid model: {0}")]
     InvalidModel(String),
+    /// A named argument (a vehicle name, a configuration, a parameter) is not one of the accepted
+    /// ones; the message names it, its value and what was expected.
+    #[error("invalid input: {0}")]
+    InvalidArgument(String),
     /// An argument is out of its domain.
     #[error("invalid input: {name} = {value}: {reason}")]
     InvalidInput {
@@ -65,9 +69,9 @@ impl CoreError {
             CoreError::Contact(e) => e.kind(),
             CoreError::InvalidModel(_) => ErrorKind::InvalidModel,
             CoreError::Convergence { .. } => ErrorKind::Convergence,
-            CoreError::InvalidInput { .. } | CoreError::StepTooLarge { .. } => {
-                ErrorKind::InvalidInput
-            }
+            CoreError::InvalidInput { .. }
+            | CoreError::InvalidArgument(_)
+            | CoreError::StepTooLarge { .. } => ErrorKind::InvalidInput,
             CoreError::NonFinite { .. } => ErrorKind::Convergence,
             CoreError::Cancelled { .. } => ErrorKind::Cancelled,
         }

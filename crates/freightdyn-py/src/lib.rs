@@ -8,6 +8,7 @@ mod errors;
 mod friction;
 mod geometry;
 mod model;
+mod vehicles;
 
 use errors::run_detached;
 use freightdyn_contact::ContactError;
@@ -31,5 +32,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     friction::register(m)?;
     creep::register(m)?;
     geometry::register(m)?;
+    vehicles::register(m)?;
     Ok(())
 }

@@ -13,4 +13,5 @@ MODULES: list[str] = [
     "creep",
     "geometry",
     "profiles",
+    "init",
 ]

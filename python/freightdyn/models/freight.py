@@ -1,7 +1,9 @@
 """The report's hierarchy of lateral freight-car models (Table 2-1), built from one description.
 
-Every builder here assembles a :class:`~freightdyn.models.Model` from bodies and connection
-elements; none writes an equation. The family, after Law & Cooperrider (FRA/ORD-81/47, Table 2-1):
+The builders are Rust's (``crates/freightdyn-core/src/model/vehicles``), so Python, the C ABI and
+the benchmarks build the same vehicles: this module holds the parameter classes and hands them to
+the core as JSON; every builder assembles a :class:`~freightdyn.models.Model` from bodies and
+connection elements, none writes an equation. The family, after Law & Cooperrider (FRA/ORD-81/47, Table 2-1):
 
 ============  =====================================================================================
 model         degrees of freedom
@@ -44,9 +46,11 @@ Kinematics (x forward, y right, z down, ψ nose-right, φ right side down; ``doc
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+import json
+from dataclasses import asdict, dataclass, fields, replace
 from typing import Any
 
+from freightdyn import _core
 from freightdyn.errors import InvalidInputError
 from freightdyn.models.description import Model, WheelRailGeometry
 
@@ -138,6 +142,20 @@ class TruckParams:
             (generalized truck only).
         primary_yaw_stiffness: wheelset-to-side-frame yaw stiffness per wheelset [N·m/rad]
             (generalized truck only).
+        warp_stick_stiffness: stiffness in series with the warp friction (Jenkins element)
+            [N·m/rad]; 0 for a rigid slider.
+        lateral_stick_stiffness: stiffness in series with the lateral wedge friction [N/m]; 0 rigid.
+        roll_stick_stiffness: stiffness in series with the roll wedge friction [N·m/rad]; 0 rigid.
+        centerplate_stick_stiffness: torsional stiffness in series with the centerplate friction
+            moment [N·m/rad]; 0 rigid.
+        side_bearing_stick_stiffness: torsional stiffness in series with the side-bearing friction
+            moment [N·m/rad]; 0 rigid.
+        lateral_friction_coefficient: wedge friction coefficient μ [-] of a load-dependent lateral
+            break-out (0: constant). Then each side's wedges carry N = N₀ + k_N·d, d the compression
+            of that side's spring nest under body roll, and break out at
+            ``lateral_friction``/2 + μ·max(N, 0).
+        lateral_wedge_load: static normal load of one side's lateral wedges N₀ [N].
+        lateral_wedge_load_share: k_N as a fraction of one side's nest vertical stiffness [-].
     """
 
     half_wheelbase: float
@@ -158,6 +176,14 @@ class TruckParams:
     side_bearing_friction: float
     primary_lateral_stiffness: float
     primary_yaw_stiffness: float
+    warp_stick_stiffness: float = 0.0
+    lateral_stick_stiffness: float = 0.0
+    roll_stick_stiffness: float = 0.0
+    centerplate_stick_stiffness: float = 0.0
+    side_bearing_stick_stiffness: float = 0.0
+    lateral_friction_coefficient: float = 0.0
+    lateral_wedge_load: float = 0.0
+    lateral_wedge_load_share: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -225,217 +251,63 @@ class FreightCarParams:
             body=replace(self.body, **bd),  # type: ignore[arg-type]
         )
 
+    def to_dict(self) -> dict[str, Any]:
+        """The parameters as plain data (the core's exchange format; SI units)."""
+        ws = {f.name: getattr(self.wheelset, f.name) for f in fields(WheelsetParams)}
+        ws["geometry"] = None if self.wheelset.geometry is None else self.wheelset.geometry.to_dict()
+        return {
+            "name": self.name,
+            "description": self.description,
+            "wheelset": ws,
+            "truck": asdict(self.truck),
+            "body": asdict(self.body),
+        }
 
-# -- building blocks ------------------------------------------------------------------------------
-
-
-def _wheel_rail(
-    m: Model,
-    name: str,
-    ws: WheelsetParams,
-    lateral: dict[str, float],
-    yaw: dict[str, float],
-    torsion: dict[str, float] | None,
-) -> None:
-    m.add_wheel_rail(
-        name,
-        lateral=lateral,
-        yaw=yaw,
-        torsion=torsion,
-        f11=ws.f11,
-        f22=ws.f22,
-        f23=ws.f23,
-        f33=ws.f33,
-        creep_scale=ws.creep_scale,
-        rolling_radius=ws.rolling_radius,
-        contact_half_spacing=ws.contact_half_spacing,
-        gravitational_yaw_stiffness=ws.gravitational_yaw_stiffness,
-        **_geometry_fields(ws),
-    )
-
-
-def _geometry_fields(ws: WheelsetParams) -> dict[str, Any]:
-    """The wheel/rail element's geometry: the table if there is one, else the numbers."""
-    if ws.geometry is not None:
-        return {"geometry": ws.geometry}
-    return {k: getattr(ws, k) for k in _TABULATED}
-
-
-def _axle_torsion(m: Model, body: str, ws: WheelsetParams) -> dict[str, float]:
-    m.add_spring(f"{body}.axle", {f"{body}.axle_torsion": 1.0}, ws.axle_torsional_stiffness)
-    return {f"{body}.axle_torsion": 1.0}
-
-
-def _roller_bearing_truck(m: Model, t: str, p: FreightCarParams) -> None:
-    """Truck body ``t`` with lateral, yaw, warp; wheelsets held square in the side frames."""
-    ws, tr = p.wheelset, p.truck
-    b, d = tr.half_wheelbase, tr.side_frame_half_spacing
-    warp_coupling = 2.0 * ws.yaw_inertia + 2.0 * tr.side_frame_mass * d * d
-    m.add_body(
-        t,
-        lateral=2.0 * ws.mass + 2.0 * tr.side_frame_mass,
-        yaw=2.0 * (ws.yaw_inertia + ws.mass * b * b) + tr.frame_yaw_inertia,
-        warp=warp_coupling,
-    )
-    m.couple_mass(f"{t}.yaw", f"{t}.warp", warp_coupling)
-    for label, x in (("leading", b), ("trailing", -b)):
-        _wheel_rail(
-            m,
-            f"{t}.{label}_contact",
-            ws,
-            {f"{t}.lateral": 1.0, f"{t}.yaw": x},
-            {f"{t}.yaw": 1.0, f"{t}.warp": 1.0},
-            None,
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> FreightCarParams:
+        """From plain data as :meth:`to_dict` writes it."""
+        return cls(
+            name=str(data["name"]),
+            description=str(data["description"]),
+            wheelset=_wheelset_from_dict(data["wheelset"]),
+            truck=TruckParams(**data["truck"]),
+            body=CarBodyParams(**data["body"]),
         )
-    _warp(m, t, tr)
+
+    def to_json(self) -> str:
+        """The parameters as JSON text."""
+        return json.dumps(self.to_dict())
+
+    @classmethod
+    def from_json(cls, text: str) -> FreightCarParams:
+        """From JSON text as :meth:`to_json` writes it (and the core's presets)."""
+        return cls.from_dict(json.loads(text))
 
 
-def _warp(m: Model, t: str, tr: TruckParams) -> None:
-    m.add_spring(f"{t}.warp_stiffness", {f"{t}.warp": 1.0}, tr.warp_stiffness)
-    if tr.warp_friction > 0.0:
-        m.add_coulomb_friction(f"{t}.warp_friction", {f"{t}.warp": 1.0}, tr.warp_friction)
+def _wheelset_from_dict(data: dict[str, Any]) -> WheelsetParams:
+    d = dict(data)
+    g = d.pop("geometry", None)
+    geometry = None if g is None else WheelRailGeometry(**{k: tuple(v) for k, v in g.items()})
+    return WheelsetParams(**d, geometry=geometry)
 
 
-def _generalized_truck(m: Model, t: str, p: FreightCarParams, *, torsion: bool) -> None:
-    """Frame ``t`` (lateral, yaw, warp) and two wheelsets with their own lateral, yaw (and torsion)."""
-    ws, tr = p.wheelset, p.truck
-    b, d = tr.half_wheelbase, tr.side_frame_half_spacing
-    warp_inertia = 2.0 * tr.side_frame_mass * d * d
-    m.add_body(t, lateral=2.0 * tr.side_frame_mass, yaw=tr.frame_yaw_inertia, warp=warp_inertia)
-    m.couple_mass(f"{t}.yaw", f"{t}.warp", warp_inertia)
-    for label, x in (("leading", b), ("trailing", -b)):
-        w = f"{t}.{label}_wheelset"
-        dofs: dict[str, float | tuple[str, float]] = {"lateral": ws.mass, "yaw": ws.yaw_inertia}
-        if torsion:
-            dofs["axle_torsion"] = 0.5 * ws.wheel_polar_inertia
-        m.add_body(w, **dofs)
-        tors = _axle_torsion(m, w, ws) if torsion else None
-        _wheel_rail(m, f"{w}.contact", ws, {f"{w}.lateral": 1.0}, {f"{w}.yaw": 1.0}, tors)
-        m.add_spring(
-            f"{w}.primary_lateral",
-            {f"{w}.lateral": 1.0, f"{t}.lateral": -1.0, f"{t}.yaw": -x},
-            tr.primary_lateral_stiffness,
-        )
-        m.add_spring(
-            f"{w}.primary_yaw",
-            {f"{w}.yaw": 1.0, f"{t}.yaw": -1.0, f"{t}.warp": -1.0},
-            tr.primary_yaw_stiffness,
-        )
-    _warp(m, t, tr)
-
-
-def _body_rigid(m: Model, p: FreightCarParams, *, half: bool) -> None:
-    bd = p.body
-    if half:
-        m.add_body("body", lateral=0.5 * bd.mass, roll=0.5 * bd.roll_inertia)
-    else:
-        m.add_body("body", lateral=bd.mass, yaw=bd.yaw_inertia, roll=bd.roll_inertia)
-
-
-def _body_two_mass(m: Model, p: FreightCarParams) -> None:
-    bd = p.body
-    mh, a = 0.5 * bd.mass, bd.half_mass_offset
-    ihz = 0.5 * bd.yaw_inertia - mh * a * a
-    if ihz <= 0.0:
-        raise InvalidInputError(
-            f"half_mass_offset a = {a} m is too large for the body yaw inertia: need I_z > 2·(m/2)·a²"
-        )
-    m.add_body(
-        "body",
-        lateral=bd.mass,
-        yaw=bd.yaw_inertia,
-        roll=bd.roll_inertia,
-        bending=2.0 * (mh * a * a + ihz),
-        torsion=bd.roll_inertia,
-    )
-    m.couple_mass("body.lateral", "body.bending", 2.0 * mh * a)
-    m.add_spring("body.bending_stiffness", {"body.bending": 2.0}, bd.bending_stiffness)
-    m.add_spring("body.torsional_stiffness", {"body.torsion": 2.0}, bd.torsional_stiffness)
-
-
-def _body_point(
-    p: FreightCarParams, x: float, *, half: bool, two_mass: bool
-) -> tuple[dict[str, float], dict[str, float], dict[str, float]]:
-    """Lateral (at the centerplate), yaw and roll coordinates of the body above a truck at x."""
-    h = p.body.centerplate_depth
-    sign = 1.0 if x >= 0.0 else -1.0
-    lateral: dict[str, float] = {"body.lateral": 1.0, "body.roll": -h}
-    yaw: dict[str, float] = {}
-    roll: dict[str, float] = {"body.roll": 1.0}
-    if not half:
-        lateral["body.yaw"] = x
-        yaw["body.yaw"] = 1.0
-    if two_mass:
-        lateral["body.bending"] = abs(x)
-        lateral["body.torsion"] = -h * sign
-        yaw["body.bending"] = sign
-        roll["body.torsion"] = sign
-    return lateral, yaw, roll
-
-
-def _connect(m: Model, t: str, p: FreightCarParams, x: float, *, half: bool, two_mass: bool) -> None:
-    """Lateral suspension, roll support, centerplate and side bearings between body and truck t."""
-    tr = p.truck
-    lateral, yaw, roll = _body_point(p, x, half=half, two_mass=two_mass)
-    d_lat = {**lateral, f"{t}.lateral": -1.0}
-    m.add_spring(f"{t}.lateral_stiffness", d_lat, tr.lateral_stiffness)
-    if tr.lateral_friction > 0.0:
-        m.add_coulomb_friction(f"{t}.lateral_friction", d_lat, tr.lateral_friction)
-    if tr.lateral_damping > 0.0:
-        m.add_damper(f"{t}.lateral_damping", d_lat, tr.lateral_damping)
-    m.add_spring(f"{t}.roll_stiffness", roll, tr.roll_stiffness)
-    if tr.roll_friction > 0.0:
-        m.add_coulomb_friction(f"{t}.roll_friction", roll, tr.roll_friction)
-    d_yaw = {**yaw, f"{t}.yaw": -1.0}
-    load = 0.5 * p.body.mass * 9.80665
-    if tr.centerplate_friction > 0.0:
-        m.add_centerplate(f"{t}.centerplate", d_yaw, tr.centerplate_friction, load, tr.centerplate_radius)
-    if tr.side_bearing_preload > 0.0 and tr.side_bearing_friction > 0.0:
-        m.add_side_bearings(
-            f"{t}.side_bearings",
-            d_yaw,
-            tr.side_bearing_friction,
-            tr.side_bearing_preload,
-            tr.side_bearing_arm,
-        )
+def _wheelset_json(ws: WheelsetParams) -> str:
+    d = {f.name: getattr(ws, f.name) for f in fields(WheelsetParams)}
+    d["geometry"] = None if ws.geometry is None else ws.geometry.to_dict()
+    return json.dumps(d)
 
 
 # -- the family -----------------------------------------------------------------------------------
 
-
-def _car(p: FreightCarParams, dof: int) -> Model:
-    half = dof in (5, 11)
-    generalized = dof in (11, 17, 19, 23)
-    two_mass = dof in (19, 23)
-    torsion = dof in (11, 23)
-    m = Model(f"{p.name}/{dof}dof", f"{dof} DOF lateral model of {p.description}")
-    if two_mass:
-        _body_two_mass(m, p)
-    else:
-        _body_rigid(m, p, half=half)
-    trucks = (
-        [("truck", 0.0)]
-        if half
-        else [("front_truck", p.body.truck_half_spacing), ("rear_truck", -p.body.truck_half_spacing)]
-    )
-    for t, x in trucks:
-        if generalized:
-            _generalized_truck(m, t, p, torsion=torsion)
-        else:
-            _roller_bearing_truck(m, t, p)
-        _connect(m, t, p, x, half=half, two_mass=two_mass)
-    return m
-
-
 #: The model names of Table 2-1 and their degrees of freedom.
-MODELS: dict[str, int] = {"5dof": 5, "9dof": 9, "11dof": 11, "17dof": 17, "19dof": 19, "23dof": 23}
+MODELS: dict[str, int] = dict(_core.vehicle_models())
 
 
 def build(params: FreightCarParams, model: str = "9dof") -> Model:
     """Build one of the report's models (``"5dof"``, ``"9dof"``, ..., ``"23dof"``) for a car."""
     if model not in MODELS:
         raise InvalidInputError(f"unknown model {model!r}; choose one of {', '.join(MODELS)}")
-    return _car(params, MODELS[model])
+    return Model.from_dict(json.loads(_core.vehicle_build_car(params.to_json(), model)))
 
 
 def flexible_wheelset(
@@ -447,10 +319,5 @@ def flexible_wheelset(
     axle's torsional stiffness is ``ws.axle_torsional_stiffness`` (0 gives independently rotating
     wheels).
     """
-    m = Model(name, "Wheelset with lateral, yaw and relative wheel rotation (axle torsion)")
-    m.add_body("wheelset", lateral=ws.mass, yaw=ws.yaw_inertia, axle_torsion=0.5 * ws.wheel_polar_inertia)
-    m.add_spring("lateral_restraint", {"wheelset.lateral": 1.0}, lateral_stiffness)
-    m.add_spring("yaw_restraint", {"wheelset.yaw": 1.0}, yaw_stiffness)
-    tors = _axle_torsion(m, "wheelset", ws)
-    _wheel_rail(m, "contact", ws, {"wheelset.lateral": 1.0}, {"wheelset.yaw": 1.0}, tors)
-    return m
+    text = _core.vehicle_flexible_wheelset(_wheelset_json(ws), lateral_stiffness, yaw_stiffness, name)
+    return Model.from_dict(json.loads(text))

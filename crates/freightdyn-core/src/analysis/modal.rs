@@ -625,8 +625,7 @@ mod tests {
 
     #[test]
     fn threads_do_not_change_the_result() {
-        let text = include_str!("../../../../benches/data/ln_hopper_6_23dof.toml");
-        let model = crate::model::Model::from_toml(text)
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "23dof")
             .unwrap()
             .compile()
             .unwrap();
@@ -645,8 +644,7 @@ mod tests {
         // model's symmetry makes near-double eigenvalues, whose individual vectors are not
         // determined): 1 − ‖P v‖²/‖v‖² < 1e-10 with P the orthogonal projector on that span (for an
         // isolated eigenvalue, 1 − MAC).
-        let text = include_str!("../../../../benches/data/ln_hopper_6_23dof.toml");
-        let model = crate::model::Model::from_toml(text)
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "23dof")
             .unwrap()
             .compile()
             .unwrap();
@@ -744,8 +742,7 @@ mod tests {
     fn tracking_is_unchanged_by_the_faster_loops() {
         // The same sums in the same order: identical permutations on the 23-DOF hopper from 1 to
         // 60 m/s, and some modes really are reordered along the way.
-        let text = include_str!("../../../../benches/data/ln_hopper_6_23dof.toml");
-        let model = crate::model::Model::from_toml(text)
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "23dof")
             .unwrap()
             .compile()
             .unwrap();

@@ -1,0 +1,208 @@
+use super::*;
+use crate::model::Element;
+
+#[test]
+fn every_built_in_vehicle_builds_with_its_dofs() {
+    for (model, n) in MODELS {
+        for b in BUILT_IN.iter().filter(|b| b.freight_car) {
+            for config in 1..=b.configurations {
+                let m = vehicle(b.name, config, model).unwrap();
+                assert_eq!(m.compile().unwrap().n(), n, "{} {config} {model}", b.name);
+            }
+        }
+    }
+    for (name, n) in [
+        ("restrained-wheelset", 2),
+        ("rigid-truck", 2),
+        ("interconnected-truck", 4),
+        ("cooperrider", 7),
+    ] {
+        assert_eq!(vehicle(name, 1, "").unwrap().compile().unwrap().n(), n);
+    }
+}
+
+#[test]
+fn unknown_names_are_clear_errors() {
+    let msg = vehicle("ln-hoper", 6, "17dof").unwrap_err().to_string();
+    assert!(
+        msg.contains("ln-hoper") && msg.contains("ln-hopper"),
+        "{msg}"
+    );
+    let msg = vehicle("ln-hopper", 9, "17dof").unwrap_err().to_string();
+    assert!(msg.contains("1..8"), "{msg}");
+    let msg = vehicle("ln-hopper", 6, "12dof").unwrap_err().to_string();
+    assert!(msg.contains("12dof") && msg.contains("23dof"), "{msg}");
+    assert!(vehicle("cooperrider", 1, "9dof").is_err());
+    assert!(car_params("cooperrider", 1).is_err());
+    assert!(report_case("d").is_err());
+    for e in [vehicle("x", 1, "").unwrap_err(), ln_hopper(0).unwrap_err()] {
+        assert_eq!(e.kind(), crate::ErrorKind::InvalidInput);
+    }
+}
+
+#[test]
+fn params_round_trip_through_json() {
+    let p = ln_hopper(6).unwrap();
+    assert!(p.wheelset.geometry.is_some());
+    let q = FreightCarParams::from_json(&p.to_json().unwrap()).unwrap();
+    // serde_json's float parser may be 1 ulp off: compare to 1e-15.
+    let (a, b) = (p.wheelset.geometry.unwrap(), q.wheelset.geometry.unwrap());
+    for (x, y) in a.lateral_force.iter().zip(&b.lateral_force) {
+        assert!((x - y).abs() <= 1e-15 * x.abs());
+    }
+    assert!((p.wheelset.f22 - q.wheelset.f22).abs() <= 1e-15 * p.wheelset.f22);
+    assert_eq!(p.truck.side_bearing_preload, q.truck.side_bearing_preload);
+    assert!(FreightCarParams::from_json("{\"name\": 1}").is_err());
+}
+
+#[test]
+fn two_mass_body_needs_a_consistent_offset() {
+    let mut p = ln_hopper(6).unwrap();
+    p.body.half_mass_offset = 10.0;
+    let msg = build_car(&p, "19dof").unwrap_err().to_string();
+    assert!(msg.contains("half_mass_offset"), "{msg}");
+}
+
+#[test]
+fn case_c_imposes_its_conicity_and_keeps_the_other_gains() {
+    let p = ln_hopper(6).unwrap();
+    let c = report_case("c").unwrap();
+    let q = c.apply(&p).unwrap();
+    assert_eq!(q.wheelset.conicity, 0.2);
+    assert!(q.wheelset.geometry.is_none());
+    // A restoring lateral gravitational stiffness, as the tabulated geometry gives.
+    assert!(q.wheelset.gravitational_stiffness > 0.0);
+    assert_eq!(report_case("a").unwrap().apply(&p).unwrap(), p);
+}
+
+#[test]
+fn half_centerplate_load_is_half_the_body_weight() {
+    // Independent of the builder: W = m_body·g/2, break-out (2/3)·μ·W·R.
+    let p = ln_hopper(2).unwrap();
+    let m = build_car(&p, "9dof").unwrap();
+    let cp = m
+        .elements
+        .iter()
+        .find(|e| e.name() == "front_truck.centerplate")
+        .unwrap();
+    let Element::CenterplateFriction { load, .. } = cp else {
+        panic!("not a centerplate: {cp:?}");
+    };
+    assert!((load - 0.5 * 19_500.0 * 9.80665).abs() < 1e-9);
+}
+
+/// Refactoring regression check (temporary): the models the former Python builders wrote, dumped
+/// to the JSON file `FREIGHTDYN_LEGACY_MODELS` names, against the Rust builders, to 1e-12.
+#[test]
+fn legacy_python_builders_match() {
+    let Ok(path) = std::env::var("FREIGHTDYN_LEGACY_MODELS") else {
+        return;
+    };
+    let text = std::fs::read_to_string(path).unwrap();
+    let refs: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let mut built: Vec<(String, Model)> = Vec::new();
+    for c in 1..=8 {
+        for (name, _) in MODELS {
+            built.push((
+                format!("ln-hopper/{c}/{name}"),
+                vehicle("ln-hopper", c, name).unwrap(),
+            ));
+        }
+    }
+    for (loaded, label) in [(false, "False"), (true, "True")] {
+        for (name, _) in MODELS {
+            built.push((
+                format!("flat-car/{label}/{name}"),
+                build_car(&flat_car(loaded).unwrap(), name).unwrap(),
+            ));
+        }
+    }
+    built.push((
+        "flex".into(),
+        flexible_wheelset(
+            &ln_hopper(6).unwrap().wheelset,
+            1e6,
+            2e6,
+            "flexible_wheelset",
+        )
+        .unwrap(),
+    ));
+    built.push((
+        "restrained".into(),
+        vehicle("restrained-wheelset", 1, "").unwrap(),
+    ));
+    built.push(("rigid".into(), vehicle("rigid-truck", 1, "").unwrap()));
+    built.push((
+        "inter".into(),
+        vehicle("interconnected-truck", 1, "").unwrap(),
+    ));
+    built.push(("coop".into(), vehicle("cooperrider", 1, "").unwrap()));
+    built.push((
+        "coop-noflange".into(),
+        vehicle("cooperrider", 2, "").unwrap(),
+    ));
+    for k in ["a", "b", "c"] {
+        for c in [5, 6] {
+            let p = report_case(k)
+                .unwrap()
+                .apply(&ln_hopper(c).unwrap())
+                .unwrap();
+            built.push((format!("case/{k}/{c}"), build_car(&p, "9dof").unwrap()));
+        }
+    }
+    fn close(path: &str, a: &serde_json::Value, b: &serde_json::Value, bad: &mut Vec<String>) {
+        use serde_json::Value as V;
+        match (a, b) {
+            (V::Number(x), V::Number(y)) => {
+                let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+                if (x - y).abs() > 1e-12 * x.abs().max(y.abs()) + 1e-300 {
+                    bad.push(format!("{path}: {x} vs {y}"));
+                }
+            }
+            (V::Object(x), V::Object(y)) => {
+                let keys: std::collections::BTreeSet<_> = x.keys().chain(y.keys()).collect();
+                for k in keys {
+                    let null = V::Null;
+                    let (u, v) = (x.get(k).unwrap_or(&null), y.get(k).unwrap_or(&null));
+                    // absent and default 0 / empty are the same description
+                    let zero = |w: &V| {
+                        w.is_null()
+                            || w.as_f64() == Some(0.0)
+                            || w.as_object().is_some_and(|o| o.is_empty())
+                            || w.as_array().is_some_and(|o| o.is_empty())
+                            || w.as_str() == Some("")
+                    };
+                    if zero(u) && zero(v) {
+                        continue;
+                    }
+                    close(&format!("{path}.{k}"), u, v, bad);
+                }
+            }
+            (V::Array(x), V::Array(y)) if x.len() == y.len() => {
+                for (i, (u, v)) in x.iter().zip(y).enumerate() {
+                    close(&format!("{path}[{i}]"), u, v, bad);
+                }
+            }
+            _ => {
+                if a != b {
+                    bad.push(format!("{path}: {a} vs {b}"));
+                }
+            }
+        }
+    }
+    let mut bad = Vec::new();
+    for (key, m) in &built {
+        let ours: serde_json::Value = serde_json::from_str(&m.to_json().unwrap()).unwrap();
+        // The Python description as the core reads it (defaults filled in).
+        let theirs = Model::from_json(&refs[key].to_string()).unwrap();
+        let theirs: serde_json::Value = serde_json::from_str(&theirs.to_json().unwrap()).unwrap();
+        close(key, &theirs, &ours, &mut bad);
+    }
+    assert_eq!(built.len(), refs.as_object().unwrap().len());
+    assert!(
+        bad.is_empty(),
+        "{} differences, first: {:#?}",
+        bad.len(),
+        &bad[..bad.len().min(20)]
+    );
+}
