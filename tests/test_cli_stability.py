@@ -56,6 +56,8 @@ def test_report_case_option(capsys: pytest.CaptureFixture[str]) -> None:
         line = capsys.readouterr().out.splitlines()[0]
         return float(line.split("critical speed ")[1].split(" m/s")[0])
 
-    assert critical("c") < 0.5 * critical("a")
+    # With the presets' friction as Jenkins elements (stick stiffness in series) the ratio is 0.62
+    # (16.51 / 26.64 m/s; it was 0.36 with rigid sliders, docs/validation/stability.md).
+    assert critical("c") < 0.7 * critical("a")
     assert main(["critical-speed", "--vehicle", "no-such-car"]) != 0
     assert "built-in vehicles" in capsys.readouterr().err

@@ -156,7 +156,7 @@ def test_tabulated_geometry_is_linearised_at_the_operating_amplitude() -> None:
     # The 1:20 cone's conicity hardly depends on amplitude; the roll slope is close to −λ/l.
     n1 = geometry.linearised(amplitude=1.0e-3)
     assert n1["roll_slope"] == pytest.approx(-n1["conicity"] / p.wheelset.contact_half_spacing, rel=0.05)
-    # Beyond the table (±8 mm) the linearisation refuses.
+    # Beyond the table (±15 mm) the linearisation refuses.
     with pytest.raises(InvalidModelError, match="amplitude"):
         build(p, "9dof").matrices(20.0, Linearization(amplitude=0.02))
 

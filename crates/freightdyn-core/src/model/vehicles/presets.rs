@@ -51,7 +51,7 @@ pub const AXLE_TORSIONAL_STIFFNESS: f64 = 2.8e6;
 /// 1/8 in, the default describing-function amplitude [m].
 pub const LINEARISATION_AMPLITUDE: f64 = 3.175e-3;
 /// Half range of the presets' geometry tables [m].
-pub const TABLE_HALF_RANGE: f64 = 0.008;
+pub const TABLE_HALF_RANGE: f64 = 0.015;
 /// Row spacing of the presets' geometry tables [m].
 pub const TABLE_STEP: f64 = 0.00025;
 /// Young's modulus of wheel and rail steel [Pa].
@@ -444,22 +444,73 @@ fn wheelset(wheel_load: f64, conicity: Option<f64>) -> Result<WheelsetParams> {
     })
 }
 
+/// Elastic slip of a friction joint of the trucks before gross sliding δ_s [m]: the assumed
+/// "fraction of a millimetre" of contact and wear-plate compliance (see [`truck`]).
+pub const ELASTIC_SLIP: f64 = 2.5e-4;
+
+/// Friction coefficient of the wedge faces on the column wear plates μ [-] (dry steel on steel,
+/// representative).
+pub const WEDGE_FRICTION_COEFFICIENT: f64 = 0.3;
+
+/// Share of one side's spring-nest vertical stiffness that loads its wedges [-] (the control
+/// springs under the wedges of a constant-damped truck, representative).
+pub const WEDGE_LOAD_SHARE: f64 = 0.1;
+
 /// The 70-ton Ride Control truck of the presets.
+///
+/// **Friction elements.** Every friction joint of the truck is a Jenkins element: a spring in
+/// series with the slider, sticking elastically until its force reaches the break-out. No stick
+/// stiffness of these trucks is published (the report gives none); each is taken as the joint's
+/// break-out divided by an assumed elastic slip of [`ELASTIC_SLIP`] = 0.25 mm at the sliding
+/// surface before gross sliding, converted to an angle by the joint's lever arm. The assumption:
+/// Mindlin's partial-slip analysis of elastic contacts (R. D. Mindlin, "Compliance of elastic
+/// bodies in contact", J. Appl. Mech. 16, 1949) gives tangential displacements before gross
+/// sliding of the order of μN/(G·a) — tens of micrometres for steel contacts of centimetre size
+/// under kN loads — and the wedge's column and wear-plate flexibility and the clearances of worn
+/// surfaces add to that; a quarter of a millimetre stands for "a fraction of a millimetre", an
+/// order-of-magnitude value to be replaced by a measurement when one is at hand.
+///
+/// * lateral wedges: 8.9 kN / 0.25 mm = 3.56e7 N/m per truck (17 × the lateral suspension
+///   stiffness, so below ~0.25 mm the lateral suspension is nearly locked);
+/// * roll wedges: break-out 2·13.3 kN·0.99 m; slip 0.25 mm at ±0.99 m is 2.53e-4 rad, so
+///   2.63e4 N·m / 2.53e-4 rad = 1.04e8 N·m/rad;
+/// * warp wedges: 1.5e4 N·m at the side frames (±0.99 m): 1.5e4 / 2.53e-4 = 5.94e7 N·m/rad;
+/// * centerplate: break-out (2/3)·μ·W·R, slip at the bowl rim R = 0.1778 m: k = (2/3)·μ·W·R²/δ_s,
+///   which depends on the car (its load W) and the lubrication (μ), computed in [`stick_stiffnesses`];
+/// * side bearings: break-out 2·μ·P·arm, slip at the arm 0.635 m: k = 2·μ·P·arm²/δ_s.
+///
+/// The **lateral wedge break-out follows the wedge load**: the wedges of a side ride on control
+/// springs whose compression follows the bolster's descent into that side's spring nest, which the
+/// lateral models have as the body roll (d_sf·φ compresses the right nest, extends the left). Each
+/// side carries half the lateral break-out at the static load, N₀ = 8.9 kN / (2·μ) = 14.8 kN with
+/// μ = [`WEDGE_FRICTION_COEFFICIENT`], and k_N = [`WEDGE_LOAD_SHARE`] × the nest's 4.2e6 N/m. The
+/// lateral models have no vertical bounce coordinate, so the load change of bounce is not
+/// represented, and the roll and warp wedges' break-outs stay constant (their loads would follow
+/// the same roll, but a moment break-out on the roll coordinate itself cannot be split per side
+/// in the description). Linear and describing-function analyses use the static load (the load's
+/// oscillation does not enter the first harmonic, see `crate::elements::scalar`); simulation sees
+/// the load change.
 fn truck(preload_lbf: f64, stiffener: bool, centerplate: Centerplate) -> TruckParams {
+    let lateral_friction = 8.9e3; // [N] Ride Control wedges, ~2000 lbf per truck in lateral
+    let roll_friction = 2.0 * 1.33e4 * 0.99; // [N m] wedge friction ~3000 lbf per side at ±0.99 m
+    let warp_friction = 1.5e4; // [N m] friction wedges against warp (representative)
+    let d = 0.99; // [m] side-frame half spacing
+    let nest = 4.2e6; // [N/m] vertical stiffness of one side's spring nest (~24,000 lbf/in)
     TruckParams {
         half_wheelbase: 0.8636, // [m] 5 ft 8 in wheelbase, standard for 70-ton trucks
         side_frame_mass: 450.0, // [kg] about 1000 lb per 70-ton side frame (typical)
-        side_frame_half_spacing: 0.99, // [m] side-frame centres about 78 in apart
+        side_frame_half_spacing: d, // [m] side-frame centres about 78 in apart
         frame_yaw_inertia: 1530.0, // [kg m²] side frames at ±0.99 m (2·450·0.99² + own) and bolster
         // [N m/rad] unstiffened ~1e6; a frame brace ~10x
         warp_stiffness: if stiffener { 1.0e7 } else { 1.0e6 },
-        warp_friction: 1.5e4, // [N m] friction wedges against warp (representative)
+        warp_friction,
         lateral_stiffness: 2.1e6, // [N/m] side-frame swing plus spring shear, ~12,000 lbf/in per truck
-        lateral_friction: 8.9e3,  // [N] Ride Control wedges, ~2000 lbf per truck in lateral
+        // the whole lateral break-out follows the wedge load (below): no constant part
+        lateral_friction: 0.0,
         lateral_damping: 0.0,
-        roll_stiffness: 2.0 * 4.2e6 * 0.99 * 0.99, // [N m/rad] nests of ~24,000 lbf/in per side at ±0.99 m
-        roll_friction: 2.0 * 1.33e4 * 0.99, // [N m] wedge friction ~3000 lbf per side at ±0.99 m
-        centerplate_radius: 0.1778,         // [m] 14 in diameter centerplate (70-ton practice)
+        roll_stiffness: 2.0 * nest * d * d, // [N m/rad] nests of ~24,000 lbf/in per side at ±0.99 m
+        roll_friction,
+        centerplate_radius: 0.1778, // [m] 14 in diameter centerplate (70-ton practice)
         // [-] dry vs lubricated steel
         centerplate_friction: match centerplate {
             Centerplate::Dry => 0.35,
@@ -475,15 +526,32 @@ fn truck(preload_lbf: f64, stiffener: bool, centerplate: Centerplate) -> TruckPa
         // for that; docs/validation/stability.md shows how the 17-DOF result depends on them.
         primary_lateral_stiffness: 1.0e9, // [N/m]
         primary_yaw_stiffness: 1.4e9,     // [N m/rad]
-        warp_stick_stiffness: 0.0,
-        lateral_stick_stiffness: 0.0,
-        roll_stick_stiffness: 0.0,
+        // [N/m] 8.9 kN break-out over 0.25 mm elastic slip
+        lateral_stick_stiffness: lateral_friction / ELASTIC_SLIP,
+        // [N m/rad] slip 0.25 mm at ±0.99 m
+        roll_stick_stiffness: roll_friction / (ELASTIC_SLIP / d),
+        warp_stick_stiffness: warp_friction / (ELASTIC_SLIP / d),
+        // set per car by `stick_stiffnesses` (they depend on the car's load)
         centerplate_stick_stiffness: 0.0,
         side_bearing_stick_stiffness: 0.0,
-        lateral_friction_coefficient: 0.0,
-        lateral_wedge_load: 0.0,
-        lateral_wedge_load_share: 0.0,
+        lateral_friction_coefficient: WEDGE_FRICTION_COEFFICIENT,
+        // [N] per side: half the 8.9 kN break-out at μ = 0.3
+        lateral_wedge_load: 0.5 * lateral_friction / WEDGE_FRICTION_COEFFICIENT,
+        lateral_wedge_load_share: WEDGE_LOAD_SHARE,
     }
+}
+
+/// Set the centerplate's and side bearings' stick stiffnesses of a car: break-out moment over the
+/// angle of [`ELASTIC_SLIP`] at the bowl rim or the bearing arm [N·m/rad] (0 when the element is
+/// absent).
+pub fn stick_stiffnesses(p: &mut FreightCarParams) {
+    let t = &mut p.truck;
+    let w = 0.5 * p.body.mass * STANDARD_GRAVITY; // [N] centerplate load
+    let r = t.centerplate_radius;
+    t.centerplate_stick_stiffness = 2.0 / 3.0 * t.centerplate_friction * w * r * r / ELASTIC_SLIP;
+    let arm = t.side_bearing_arm;
+    t.side_bearing_stick_stiffness =
+        2.0 * t.side_bearing_friction * t.side_bearing_preload * arm * arm / ELASTIC_SLIP;
 }
 
 fn format_lading(t: f64) -> String {
@@ -528,7 +596,7 @@ pub fn ln_hopper(config: u32) -> Result<FreightCarParams> {
         Centerplate::Dry => "dry",
         Centerplate::Lubricated => "lubricated",
     };
-    Ok(FreightCarParams {
+    let mut p = FreightCarParams {
         name: format!("ln-hopper/{config}"),
         description: format!(
             "L&N 80-ton open hopper, configuration {config}: {wheels} wheels, lading {} ton, \
@@ -555,7 +623,9 @@ pub fn ln_hopper(config: u32) -> Result<FreightCarParams> {
             bending_stiffness: 5.0e8, // [N m/rad] lateral bending of a stiff hopper body (representative)
             torsional_stiffness: 3.0e7, // [N m/rad] open-top body, torsionally soft (representative)
         },
-    })
+    };
+    stick_stiffnesses(&mut p);
+    Ok(p)
 }
 
 /// A 70-ton flat car on the same trucks: long, low and torsionally soft (representative).
@@ -569,7 +639,7 @@ pub fn flat_car(loaded: bool) -> Result<FreightCarParams> {
     let car_mass = body + 2.0 * (2.0 * 1120.0 + 2.0 * 450.0);
     let wheel_load = car_mass * STANDARD_GRAVITY / 8.0;
     let state = if loaded { "loaded" } else { "empty" };
-    Ok(FreightCarParams {
+    let mut p = FreightCarParams {
         name: format!("flat-car/{state}"),
         description: format!("70-ton flat car, {state} (representative parameters)"),
         wheelset: wheelset(wheel_load, None)?,
@@ -586,7 +656,9 @@ pub fn flat_car(loaded: bool) -> Result<FreightCarParams> {
             bending_stiffness: 3.0e8,                          // [N m/rad]
             torsional_stiffness: 1.0e7, // [N m/rad] flat cars are torsionally soft
         },
-    })
+    };
+    stick_stiffnesses(&mut p);
+    Ok(p)
 }
 
 /// A set of equivalent linear parameters, as the report's three cases for configuration 6.
