@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -82,7 +83,9 @@ def test_init_list_and_bad_input(capsys: pytest.CaptureFixture[str]) -> None:
     assert "--out" in capsys.readouterr().err
 
 
-def test_default_gaussian_linearisation_fits_in_the_geometry_table(capsys: pytest.CaptureFixture[str]) -> None:
+def test_default_gaussian_linearisation_fits_in_the_geometry_table(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
     # The Gaussian describing function reads the table over ±4σ; σ = 1/8 in needs ±12.7 mm.
     args = ["critical-speed", "--vehicle", "ln-hopper", "--config", "6", "--excitation", "gaussian"]
     assert main(args) == 0
@@ -92,7 +95,7 @@ def test_default_gaussian_linearisation_fits_in_the_geometry_table(capsys: pytes
     assert geometry.y[0] <= -4 * 3.175e-3 and geometry.y[-1] >= 4 * 3.175e-3
 
 
-def _friction(model: Model) -> list[dict[str, object]]:
+def _friction(model: Model) -> list[dict[str, Any]]:
     kinds = ("coulomb_friction", "centerplate_friction", "side_bearings")
     return [e for e in model.to_dict()["elements"] if e["type"] in kinds]
 
@@ -107,23 +110,26 @@ def test_preset_friction_is_jenkins_with_a_quarter_millimetre_slip() -> None:
     d = t.side_frame_half_spacing
     right = elements["front_truck.lateral_friction_right"]
     load = right["load"]
-    assert isinstance(load, dict)
     # Half the truck's 8.9 kN per side at the static wedge load; the nest's compression d·φ.
     assert load["friction_coefficient"] * load["static_load"] == pytest.approx(8.9e3 / 2, rel=1e-12)
     assert load["coordinate"] == {"body.roll": pytest.approx(d)}
-    assert elements["front_truck.lateral_friction_left"]["load"]["coordinate"] == {  # type: ignore[index]
+    assert elements["front_truck.lateral_friction_left"]["load"]["coordinate"] == {
         "body.roll": pytest.approx(-d)
     }
     assert right["stick_stiffness"] == pytest.approx(8.9e3 / 2 / slip, rel=1e-12)
-    assert elements["front_truck.warp_friction"]["stick_stiffness"] == pytest.approx(1.5e4 * d / slip, rel=1e-12)
+    assert elements["front_truck.warp_friction"]["stick_stiffness"] == pytest.approx(
+        1.5e4 * d / slip, rel=1e-12
+    )
     roll = elements["front_truck.roll_friction"]
-    assert roll["stick_stiffness"] == pytest.approx(roll["break_out"] * d / slip, rel=1e-12)  # type: ignore[operator]
+    assert roll["stick_stiffness"] == pytest.approx(roll["break_out"] * d / slip, rel=1e-12)
     w, r = p.body.mass * g / 2, t.centerplate_radius
     cp = elements["front_truck.centerplate"]
     assert cp["stick_stiffness"] == pytest.approx(2 / 3 * 0.1 * w * r * r / slip, rel=1e-12)
     sb = elements["front_truck.side_bearings"]
     arm = t.side_bearing_arm
-    assert sb["stick_stiffness"] == pytest.approx(2 * 0.3 * t.side_bearing_preload * arm * arm / slip, rel=1e-12)
+    assert sb["stick_stiffness"] == pytest.approx(
+        2 * 0.3 * t.side_bearing_preload * arm * arm / slip, rel=1e-12
+    )
 
 
 def test_stuck_friction_is_its_stick_spring() -> None:

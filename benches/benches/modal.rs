@@ -1,7 +1,7 @@
 //! Eigen analysis of the 23-DOF freight car at 1000 speeds and a critical-speed search to 0.01 m/s.
 //!
 //! The model is the 23-DOF L&N hopper in configuration 6, built by the core's vehicle builders
-//! (`freightdyn_core::model::vehicles`), the same that Python and the C ABI use.
+//! (`freightdyn_core::model::vehicles`), the same that Python uses.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use freightdyn_core::analysis::linear::Linearization;

@@ -43,7 +43,6 @@ __all__ = [
     "profile_smooth",
     "spring_slider_complex_stiffness",
     "track_modes",
-    "viscous_band_harmonic_damping",
     "vehicle_apply_case",
     "vehicle_build",
     "vehicle_build_car",
@@ -55,6 +54,7 @@ __all__ = [
     "vehicle_models",
     "vehicle_report_cases",
     "vehicle_wheelset_from_geometry",
+    "viscous_band_harmonic_damping",
 ]
 __version__: str
 

@@ -1,9 +1,9 @@
 """The report's hierarchy of lateral freight-car models (Table 2-1), built from one description.
 
-The builders are Rust's (``crates/freightdyn-core/src/model/vehicles``), so Python, the C ABI and
-the benchmarks build the same vehicles: this module holds the parameter classes and hands them to
-the core as JSON; every builder assembles a :class:`~freightdyn.models.Model` from bodies and
-connection elements, none writes an equation. The family, after Law & Cooperrider (FRA/ORD-81/47, Table 2-1):
+The builders are Rust's (``crates/freightdyn-core/src/model/vehicles``), so Python and the Rust
+benchmarks build the same vehicles: this module holds the parameter classes and hands them to the
+core as JSON; every builder assembles a :class:`~freightdyn.models.Model` from bodies and connection
+elements, none writes an equation. The family, after Law & Cooperrider (FRA/ORD-81/47, Table 2-1):
 
 ============  =====================================================================================
 model         degrees of freedom

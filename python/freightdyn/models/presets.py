@@ -1,8 +1,7 @@
-"""Parameter presets (SI): the L&N hopper in its eight test configurations, the flat car, the
-report's linearisation cases.
+"""Parameter presets (SI): the L&N hopper, the flat car, the report's linearisation cases.
 
 The presets are built by the Rust core (``crates/freightdyn-core/src/model/vehicles/presets.rs``,
-where every value stands with its source or derivation beside it), so Python, the C ABI and the
+where every value stands with its source or derivation beside it), so Python and the Rust
 benchmarks use the same cars; this module hands them over as :class:`FreightCarParams`.
 
 **No public table of the L&N test car's parameters is known.** The report (FRA/ORD-81/47) names the
