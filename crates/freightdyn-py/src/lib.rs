@@ -1,6 +1,6 @@
 //! Python bindings of freightdyn: argument conversion and error mapping only, no physics.
 //!
-//! One file per domain; each has a `register` function called from [`_core`].
+//! One file per domain; each has a `register` function called from the module function `_core`.
 
 mod contact;
 mod creep;
@@ -9,6 +9,7 @@ mod friction;
 mod geometry;
 mod model;
 mod vehicles;
+mod wheel_rail;
 
 use errors::run_detached;
 use freightdyn_contact::ContactError;
@@ -33,5 +34,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     creep::register(m)?;
     geometry::register(m)?;
     vehicles::register(m)?;
+    wheel_rail::register(m)?;
     Ok(())
 }
