@@ -9,8 +9,8 @@ use freightdyn_core::model::Model;
 use std::hint::black_box;
 
 fn bench_compiled(c: &mut Criterion) {
-    let description =
-        Model::from_toml(include_str!("../data/ln_hopper_6_23dof.toml")).expect("benchmark model");
+    let description = freightdyn_core::model::vehicles::vehicle("ln-hopper", 6, "23dof")
+        .expect("benchmark model");
     let json = description.to_json().expect("JSON");
     let compiled = description.compile().expect("compiled");
     let lin = Linearization::default();

@@ -55,7 +55,15 @@ def _run(args: argparse.Namespace) -> int:
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``init`` subcommand."""
-    p = sub.add_parser("init", help="write a built-in vehicle as an editable model file (TOML)")
+    p = sub.add_parser(
+        "init",
+        help="write a built-in vehicle as an editable model file (TOML)",
+        description=(
+            "Write a built-in vehicle (--vehicle, --config, --model) as a model description file "
+            "(bodies, DOFs, elements; SI units) to edit and read back with --model-file; --list "
+            "lists the built-in vehicles."
+        ),
+    )
     p.add_argument("--list", action="store_true", help="list the built-in vehicles and exit")
     p.add_argument("--vehicle", help="built-in vehicle name (see --list)")
     p.add_argument("--config", type=int, default=1, help="vehicle configuration, from 1 (default 1)")

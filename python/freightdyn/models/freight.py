@@ -287,7 +287,22 @@ class FreightCarParams:
 def _wheelset_from_dict(data: dict[str, Any]) -> WheelsetParams:
     d = dict(data)
     g = d.pop("geometry", None)
-    geometry = None if g is None else WheelRailGeometry(**{k: tuple(v) for k, v in g.items()})
+    geometry = None
+    if g is not None:
+
+        def wheel(side: str) -> dict[str, tuple[Any, ...]] | None:
+            cols = g.get(side)
+            return None if cols is None else {c: tuple(v) for c, v in cols.items()}
+
+        geometry = WheelRailGeometry(
+            y=tuple(g["y"]),
+            delta_r=tuple(g["delta_r"]),
+            contact_angle_difference=tuple(g["contact_angle_difference"]),
+            roll=tuple(g["roll"]),
+            lateral_force=tuple(g["lateral_force"]),
+            right=wheel("right"),
+            left=wheel("left"),
+        )
     return WheelsetParams(**d, geometry=geometry)
 
 

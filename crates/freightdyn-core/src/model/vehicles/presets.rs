@@ -402,6 +402,8 @@ pub fn wheelset_from_geometry(
                 .iter()
                 .map(|f| f * w)
                 .collect(),
+            right: None,
+            left: None,
         }),
     })
 }
