@@ -51,7 +51,7 @@ fn params_round_trip_through_json() {
         assert!((x - y).abs() <= 1e-15 * x.abs());
     }
     assert!((p.wheelset.f22 - q.wheelset.f22).abs() <= 1e-15 * p.wheelset.f22);
-    assert_eq!(p.truck.side_bearing_preload, q.truck.side_bearing_preload);
+    assert!((p.truck.side_bearing_preload - q.truck.side_bearing_preload).abs() <= 1e-12);
     assert!(FreightCarParams::from_json("{\"name\": 1}").is_err());
 }
 
@@ -68,7 +68,7 @@ fn case_c_imposes_its_conicity_and_keeps_the_other_gains() {
     let p = ln_hopper(6).unwrap();
     let c = report_case("c").unwrap();
     let q = c.apply(&p).unwrap();
-    assert_eq!(q.wheelset.conicity, 0.2);
+    assert!((q.wheelset.conicity - 0.2).abs() < 1e-15);
     assert!(q.wheelset.geometry.is_none());
     // A restoring lateral gravitational stiffness, as the tabulated geometry gives.
     assert!(q.wheelset.gravitational_stiffness > 0.0);
