@@ -45,6 +45,17 @@ __all__ = [
     "spring_slider_complex_stiffness",
     "track_modes",
     "track_synthesize",
+    "vehicle_apply_case",
+    "vehicle_build",
+    "vehicle_build_car",
+    "vehicle_car_params",
+    "vehicle_classic",
+    "vehicle_flexible_wheelset",
+    "vehicle_list",
+    "vehicle_ln_configurations",
+    "vehicle_models",
+    "vehicle_report_cases",
+    "vehicle_wheelset_from_geometry",
     "viscous_band_harmonic_damping",
     "wheel_rail_forces",
     "wheel_rail_geometry_gains",
@@ -323,6 +334,23 @@ def conicity_en15302(
     half_contact_distance: float,
     nominal_radius: float,
 ) -> float: ...
+
+# -- vehicles (crates/freightdyn-py/src/vehicles.rs): parameters and models cross as JSON text --
+def vehicle_list() -> list[tuple[str, str, int, bool]]: ...
+def vehicle_models() -> list[tuple[str, int]]: ...
+def vehicle_ln_configurations() -> str: ...
+def vehicle_build(name: str, config: int = 1, model: str = "") -> str: ...
+def vehicle_car_params(name: str, config: int) -> str: ...
+def vehicle_build_car(params_json: str, model: str) -> str: ...
+def vehicle_flexible_wheelset(
+    wheelset_json: str, lateral_stiffness: float, yaw_stiffness: float, name: str
+) -> str: ...
+def vehicle_classic(kind: str, params_json: str) -> str: ...
+def vehicle_report_cases(options_json: str) -> str: ...
+def vehicle_apply_case(case_json: str, params_json: str) -> str: ...
+def vehicle_wheelset_from_geometry(
+    columns_json: str, axle_load: float, amplitude: float, body_json: str, tabulated: bool
+) -> str: ...
 def wheel_rail_forces(
     model_json: str,
     element: str,

@@ -9,6 +9,7 @@ mod friction;
 mod geometry;
 mod model;
 mod track;
+mod vehicles;
 mod wheel_rail;
 
 use errors::run_detached;
@@ -33,6 +34,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     friction::register(m)?;
     creep::register(m)?;
     geometry::register(m)?;
+    vehicles::register(m)?;
     wheel_rail::register(m)?;
     track::register(m)?;
     Ok(())

@@ -13,6 +13,7 @@ MODULES: list[str] = [
     "creep",
     "geometry",
     "profiles",
+    "init",
     "analyze",
     "track",
 ]
