@@ -48,8 +48,8 @@ pub const WHEELSET_YAW_INERTIA: f64 = 545.0;
 pub const WHEEL_POLAR_INERTIA: f64 = 36.0;
 /// G·J/L of the 6 in axle (report), L ≈ 1.5 m between hubs \[N·m/rad\].
 pub const AXLE_TORSIONAL_STIFFNESS: f64 = 2.8e6;
-/// 1/8 in, the default describing-function amplitude \[m\].
-pub const LINEARISATION_AMPLITUDE: f64 = 3.175e-3;
+/// 1/8 in, the default describing-function amplitude \[m\] (the linearisation's own default).
+pub const LINEARISATION_AMPLITUDE: f64 = crate::analysis::linear::DEFAULT_AMPLITUDE;
 /// Half range of the presets' geometry tables \[m\].
 pub const TABLE_HALF_RANGE: f64 = 0.015;
 /// Row spacing of the presets' geometry tables \[m\].
