@@ -32,7 +32,7 @@ def test_json_matches_api(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_bad_input_exit_status(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["hertz", "--normal-force", "-1"]) == 2
+    assert main(["hertz", "--normal-force", "-1"]) == 1
     assert "normal_force" in capsys.readouterr().err
 
 

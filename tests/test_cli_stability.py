@@ -32,9 +32,9 @@ def test_stability_command_writes_csv_and_plot(tmp_path: Path, capsys: pytest.Ca
 
 
 def test_unknown_vehicle(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["stability", "--vehicle", "tank-car"]) == 2
+    assert main(["stability", "--vehicle", "tank-car"]) == 1
     assert "built-in vehicles" in capsys.readouterr().err
-    assert main(["stability", "--vehicle", "ln-hopper", "--config", "9"]) == 2
+    assert main(["stability", "--vehicle", "ln-hopper", "--config", "9"]) == 1
     assert "1..8" in capsys.readouterr().err
 
 

@@ -139,8 +139,8 @@ def test_cli_single_and_cases(tmp_path: Path, capsys: pytest.CaptureFixture[str]
         assert list(rows[0]) == ["cx", "cy", "spin", "fx", "fy", "mz"]
         assert float(rows[0]["fx"]) < 0 and math.isfinite(float(rows[1]["mz"]))
     assert main(["creep", "--theory", "exact", *common, "--grid", "16", "16", "--cx", "0.002"]) == 0
-    assert main(["creep", "--theory", "fastsim", *common, "--cases", str(cases)]) == 2
+    assert main(["creep", "--theory", "fastsim", *common, "--cases", str(cases)]) == 1
     bad = tmp_path / "bad.csv"
     bad.write_text("cx,cy\n0.001,0\n")
-    assert main(["creep", "--theory", "fastsim", *common, "--cases", str(bad), "--out", str(result)]) == 2
+    assert main(["creep", "--theory", "fastsim", *common, "--cases", str(bad), "--out", str(result)]) == 1
     assert "spin" in capsys.readouterr().err

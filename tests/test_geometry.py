@@ -257,9 +257,9 @@ def test_cli_profiles(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
     assert "S1002" in capsys.readouterr().out
     bad = tmp_path / "bad.csv"
     bad.write_text("0 0\n1 1\nnan 2\n3 3\n")
-    assert main(["profiles", "--kind", "rail", str(bad)]) == 2
+    assert main(["profiles", "--kind", "rail", str(bad)]) == 1
     assert "line 3" in capsys.readouterr().err
-    assert main(["geometry", "--wheel", "nope", "--rail", "UIC60", "--out", str(tmp_path / "x.csv")]) == 2
+    assert main(["geometry", "--wheel", "nope", "--rail", "UIC60", "--out", str(tmp_path / "x.csv")]) == 1
 
 
 def test_smoothing_options_agree(table: GeometryTable) -> None:

@@ -12,6 +12,9 @@ Rust core arrive as the subclass matching their kind (the mapping is in
     ├── ConvergenceError       (also a RuntimeError) an iteration missed its tolerance
     ├── CancelledError                               a long run was interrupted; partial results kept
     └── InternalError          (also a RuntimeError) a bug in freightdyn (a caught Rust panic)
+
+Warnings: :class:`PlausibilityWarning` (a ``UserWarning``) for a value outside its usual range
+(the message names the quantity, value, unit and the usual range).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ __all__ = [
     "InvalidInputError",
     "InvalidModelError",
     "InvalidProfileError",
+    "PlausibilityWarning",
 ]
 
 
@@ -66,3 +70,10 @@ class CancelledError(FreightDynError):
 
 class InternalError(FreightDynError, RuntimeError):
     """A bug inside freightdyn (a Rust panic caught at the boundary). Please report it."""
+
+
+class PlausibilityWarning(UserWarning):
+    """A value is possible but outside its usual range (a unit mistake?).
+
+    The message names the quantity, its value and unit and the usual range.
+    """

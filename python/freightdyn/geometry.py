@@ -31,8 +31,9 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from freightdyn import _core
+from freightdyn import _args, _core
 from freightdyn._args import finite
+from freightdyn._io import atomic_write
 from freightdyn.errors import InvalidInputError
 from freightdyn.profiles import Profile
 
@@ -207,7 +208,7 @@ class GeometryTable:
     def to_csv(self, path: str | PathLike[str], *, columns: Sequence[str] = CSV_COLUMNS) -> None:
         """Write one row per y with a header line (SI units)."""
         cols = [self.columns[c] for c in columns]
-        with open(path, "w", encoding="utf-8") as f:
+        with atomic_write(path) as f:
             f.write(",".join(columns) + "\n")
             for i in range(len(self)):
                 f.write(",".join(_fmt(c[i]) for c in cols) + "\n")
@@ -311,12 +312,13 @@ def constraint_table(
     wr = wheel_right or wheel
     rr = rail_right or rail
     if y is None:
-        if not (y_step > 0 and math.isfinite(y_step) and y_max >= y_min):
-            raise InvalidInputError(f"bad grid y_min={y_min}, y_max={y_max}, y_step={y_step}")
-        n = math.floor((y_max - y_min) / y_step + 1e-9) + 1
+        n = _args.grid_count(
+            ("y_min", y_min), ("y_max", y_max), ("y_step", y_step), "m", _args.MAX_GEOMETRY_ROWS
+        )
         ys = y_min + y_step * np.arange(n, dtype=np.float64)
     else:
         ys = np.ascontiguousarray(np.asarray(y, dtype=np.float64))
+        _args.work("constraint table rows (len(y))", ys.size, _args.MAX_GEOMETRY_ROWS, "use fewer points")
     d = _core.geometry_table(
         wheel_left=(wheel.y, wheel.z, wheel.flange_back),
         wheel_right=(wr.y, wr.z, wr.flange_back),

@@ -91,7 +91,7 @@ pub struct FdFastsimOptions {
     pub nx: u32,
     /// Strips (or grid rows), 1..4096.
     pub ny: u32,
-    /// 0: elliptic (Hertzian) traction bound, 1: parabolic.
+    /// 0: elliptic (Hertzian) traction bound, 1: parabolic (other values are refused).
     pub parabolic: c_int,
     /// 0: three flexibilities L1, L2, L3 (Kalker), 1: one weighted flexibility, 2: three
     /// blended into one at larger creepage (Vollebregt 2022, as CONTACT).
@@ -112,7 +112,8 @@ pub struct FdExactOptions {
     pub ny: u32,
     /// Window factor w >= 1, or 0 for CONTACT's w = max(nx/(nx-4), ny/(ny-4)).
     pub window: f64,
-    /// 0: solve the discrete normal problem, 1: Hertz's pressure at element centres.
+    /// 0: solve the discrete normal problem, 1: Hertz's pressure at element centres (other
+    /// values are refused).
     pub hertz_pressure: c_int,
     /// Relative tolerance (e.g. 1e-7).
     pub tolerance: f64,
@@ -249,7 +250,7 @@ pub unsafe extern "C" fn fd_fastsim(
         );
         inp.nx = o.nx as usize;
         inp.ny = o.ny as usize;
-        inp.bound = if o.parabolic != 0 {
+        inp.bound = if crate::flag("parabolic", o.parabolic, "0 elliptic, 1 parabolic bound")? {
             TractionBound::Parabolic
         } else {
             TractionBound::Elliptic
@@ -342,7 +343,11 @@ fn exact_input(p: &FdCreepPatch, o: &FdExactOptions) -> Result<ExactInput, Failu
     } else {
         Some(o.window)
     };
-    inp.pressure = if o.hertz_pressure != 0 {
+    inp.pressure = if crate::flag(
+        "hertz_pressure",
+        o.hertz_pressure,
+        "0 discrete normal problem, 1 Hertz pressure",
+    )? {
         NormalPressure::Hertz
     } else {
         NormalPressure::Discrete
@@ -444,7 +449,8 @@ pub unsafe extern "C" fn fd_exact_with_workspace(
 
 /// Build a creep table for Poisson's ratio `poisson_ratio` over the `n_ratios` increasing
 /// ellipse ratios `ratios`, with `points` (odd) points per normalised-creepage axis over
-/// ±range[0..3], each entry solved with FASTSIM (`exact` = 0) or the exact theory on a
+/// ±range[0..3], each entry solved with FASTSIM (`exact_theory` = 0) or the exact theory (1; other
+/// values are refused) on a
 /// `grid` x `grid` grid. On FD_OK `*out` owns the table: free it with [`fd_creep_table_free`].
 ///
 /// # Safety
@@ -479,7 +485,7 @@ pub unsafe extern "C" fn fd_creep_table_new(
             )
         };
         let spec = TableSpec {
-            theory: if exact_theory != 0 {
+            theory: if crate::flag("exact_theory", exact_theory, "0 FASTSIM, 1 exact theory")? {
                 TableTheory::Exact
             } else {
                 TableTheory::Fastsim

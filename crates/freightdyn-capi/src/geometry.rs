@@ -24,7 +24,8 @@ pub struct FdProfilePoints {
     /// Wheels: lateral position of the flange back in profile coordinates [m]; NaN = the profile's
     /// innermost point. Ignored for rails.
     pub flange_back: f64,
-    /// Rails: non-zero when the cant is already in the profile. Ignored for wheels.
+    /// Rails: 1 when the cant is already in the profile, 0 when not (other values are refused).
+    /// Ignored for wheels.
     pub canted: c_int,
 }
 
@@ -143,7 +144,7 @@ unsafe fn profile(
         prof.flange_back = Some(p.flange_back);
     }
     if kind == ProfileKind::Rail {
-        prof.canted = p.canted != 0;
+        prof.canted = crate::flag("canted", p.canted, "0 upright rail, 1 cant in the profile")?;
     }
     Ok(prof)
 }
@@ -188,7 +189,7 @@ pub unsafe extern "C" fn fd_geometry_table_new(
 }
 
 /// [`fd_geometry_table_new`] for a yawed wheelset and/or the classical kinematics: `yaw` [rad]
-/// (|yaw| ≤ 0.1, positive turns the front to the right); `classical_kinematics` non-zero uses the
+/// (|yaw| ≤ 0.1, positive turns the front to the right); `classical_kinematics` 1 uses the
 /// small-angle constraint relations in which the roll moves the wheel points only vertically
 /// (docs/validation/geometry.md). Same return codes.
 ///
@@ -232,7 +233,11 @@ pub unsafe extern "C" fn fd_geometry_table_new_options(
         };
         let ys = grid(y_min, y_max, y_step).map_err(contact_failure)?;
         let opts = SearchOptions {
-            classical_kinematics: classical_kinematics != 0,
+            classical_kinematics: crate::flag(
+                "classical_kinematics",
+                classical_kinematics,
+                "0 exact rotation, 1 small-angle relations",
+            )?,
             ..SearchOptions::default()
         };
         let g = Geometry::new(&wl, &wr, &rl, &rr, &track, &opts)
@@ -265,6 +270,12 @@ pub unsafe extern "C" fn fd_geometry_table_query(
         // SAFETY: per the contract.
         let t = unsafe { &*table };
         let n = t.rows.len();
+        if n == 0 {
+            return Err(Failure(
+                FD_ERR_INVALID_INPUT,
+                "the table has no rows".into(),
+            ));
+        }
         let (lo, hi) = (t.rows[0].y, t.rows[n - 1].y);
         if !(y >= lo && y <= hi) {
             return Err(Failure(

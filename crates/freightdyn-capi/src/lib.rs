@@ -94,6 +94,19 @@ pub(crate) fn guard(body: impl FnOnce() -> Result<(), Failure>) -> c_int {
     }
 }
 
+/// A C boolean or two-valued enum argument: 0 or 1; anything else is FD_ERR_INVALID_INPUT
+/// naming the argument and its meaning (a stray 7 must not silently mean "yes").
+pub(crate) fn flag(name: &str, value: c_int, meaning: &str) -> Result<bool, Failure> {
+    match value {
+        0 => Ok(false),
+        1 => Ok(true),
+        v => Err(Failure(
+            FD_ERR_INVALID_INPUT,
+            format!("invalid input: {name} = {v}: must be 0 or 1 ({meaning})"),
+        )),
+    }
+}
+
 pub(crate) fn non_null<T>(p: *const T, name: &str) -> Result<(), Failure> {
     if p.is_null() {
         Err(Failure(FD_ERR_NULL_POINTER, format!("{name} is NULL")))

@@ -57,11 +57,27 @@ fn build_and_run(compiler: &str, flags: &[&str], sources: &[PathBuf], name: &str
     assert!(stdout.contains(expect), "{stdout}");
 }
 
+/// Extra compiler flags for the C programs: `FREIGHTDYN_SANITIZE=address` (set by CI) builds
+/// them with AddressSanitizer and LeakSanitizer, so that every C test also checks the library's
+/// memory use through its ABI (out-of-bounds writes to caller buffers, use after free, leaks of
+/// tables and workspaces).
+fn sanitizer_flags() -> Vec<String> {
+    match std::env::var("FREIGHTDYN_SANITIZE") {
+        Ok(s) if !s.is_empty() => vec![
+            format!("-fsanitize={s}"),
+            "-fno-omit-frame-pointer".into(),
+            "-g".into(),
+        ],
+        _ => Vec::new(),
+    }
+}
+
 fn c_program(source: &str, name: &str, expect: &str) {
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
     let include = crate_dir().join("include");
     let include = include.to_str().expect("UTF-8 path");
-    let flags = [
+    let sanitize = sanitizer_flags();
+    let mut flags = vec![
         "-std=c99",
         "-Wall",
         "-Wextra",
@@ -70,6 +86,7 @@ fn c_program(source: &str, name: &str, expect: &str) {
         "-I",
         include,
     ];
+    flags.extend(sanitize.iter().map(String::as_str));
     build_and_run(
         &cc,
         &flags,

@@ -210,6 +210,35 @@ int main(void) {
     CHECK(fd_fastsim(NULL, &o, &f) == FD_ERR_NULL_POINTER);
     CHECK(fd_kalker_coefficients(1.0, 0.25, NULL) == FD_ERR_NULL_POINTER);
 
+    /* Two-valued integer arguments other than 0 and 1 are refused, not read as "yes". */
+    p = patch(0.001, 0.0, 0.0);
+    {
+        const int bad_flags[] = {-1, 2, 5, 7, 1000};
+        for (unsigned k = 0; k < sizeof bad_flags / sizeof bad_flags[0]; ++k) {
+            FdFastsimOptions ob = fastsim_options();
+            ob.parabolic = bad_flags[k];
+            CHECK(fd_fastsim(&p, &ob, &f) == FD_ERR_INVALID_INPUT);
+            FdExactOptions eb = exact_options(12);
+            eb.hertz_pressure = bad_flags[k];
+            CHECK(fd_exact(&p, &eb, &f, NULL) == FD_ERR_INVALID_INPUT);
+            FdCreepTable *tb = NULL;
+            CHECK(fd_creep_table_new(0.28, ratios, 3, 9, range, 10, bad_flags[k], &tb) == FD_ERR_INVALID_INPUT);
+            CHECK(tb == NULL);
+        }
+        char msg[256];
+        fd_last_error_message(msg, sizeof msg);
+        CHECK(strstr(msg, "exact_theory = 1000") != NULL);
+    }
+    /* A FASTSIM window far beyond the patch is refused instead of giving nonsense. */
+    {
+        const double bad_windows[] = {0.5, 4.5, 100.0, 1e300, NAN};
+        for (unsigned k = 0; k < sizeof bad_windows / sizeof bad_windows[0]; ++k) {
+            FdFastsimOptions ow = fastsim_options();
+            ow.window = bad_windows[k];
+            CHECK(fd_fastsim(&p, &ow, &f) == FD_ERR_INVALID_INPUT);
+        }
+    }
+
     if (failures == 0) {
         printf("c creep: all checks passed\n");
         return 0;

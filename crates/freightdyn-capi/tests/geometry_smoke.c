@@ -92,6 +92,25 @@ int main(void) {
     CHECK(strstr(msg, "point 8") != NULL);
     wz[7] = saved;
     fd_geometry_table_free(NULL);
+    /* Steps far below the range (once an overflow to 0 rows) and out-of-range flags are refused. */
+    {
+        const double steps[] = {1e-30, 1e-12, 1e-300, 5e-324, 0.0, -1e-3, NAN, INFINITY};
+        for (unsigned k = 0; k < sizeof steps / sizeof steps[0]; ++k) {
+            FdGeometryTable *g = NULL;
+            CHECK(fd_geometry_table_new(&wheel, &wheel, &rail, &rail, &track, -0.005, 0.005, steps[k], &g) ==
+                  FD_ERR_INVALID_INPUT);
+            CHECK(g == NULL);
+        }
+        FdGeometryTable *g = NULL;
+        CHECK(fd_geometry_table_new_options(&wheel, &wheel, &rail, &rail, &track, -0.005, 0.005, 0.0005, 0.0, 7,
+                                            &g) == FD_ERR_INVALID_INPUT);
+        CHECK(g == NULL);
+        FdProfilePoints odd = rail;
+        odd.canted = 3;
+        CHECK(fd_geometry_table_new(&wheel, &wheel, &odd, &odd, &track, -0.005, 0.005, 0.0005, &g) ==
+              FD_ERR_INVALID_INPUT);
+        CHECK(g == NULL);
+    }
     if (failures == 0) {
         printf("c geometry: all checks passed\n");
         return 0;

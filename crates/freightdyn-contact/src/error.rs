@@ -24,23 +24,24 @@ pub enum ErrorKind {
 }
 
 impl ErrorKind {
-    /// Stable machine-readable name, also the Python exception class name.
-    pub const fn name(self) -> &'static str {
+    /// A short lower-case description of the kind ("invalid input", ...), for messages. The
+    /// names of the matching Python exceptions and C status codes belong to those faces.
+    pub const fn describe(self) -> &'static str {
         match self {
-            ErrorKind::InvalidInput => "InvalidInputError",
-            ErrorKind::InvalidProfile => "InvalidProfileError",
-            ErrorKind::ContactNotFound => "ContactNotFoundError",
-            ErrorKind::Convergence => "ConvergenceError",
-            ErrorKind::InvalidModel => "InvalidModelError",
-            ErrorKind::Cancelled => "CancelledError",
-            ErrorKind::Internal => "InternalError",
+            ErrorKind::InvalidInput => "invalid input",
+            ErrorKind::InvalidProfile => "invalid profile",
+            ErrorKind::ContactNotFound => "no contact found",
+            ErrorKind::Convergence => "no convergence",
+            ErrorKind::InvalidModel => "invalid model",
+            ErrorKind::Cancelled => "cancelled",
+            ErrorKind::Internal => "internal error",
         }
     }
 }
 
 impl fmt::Display for ErrorKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        f.write_str(self.describe())
     }
 }
 
@@ -58,6 +59,16 @@ pub enum ContactError {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// A text argument is not one of its choices.
+    #[error("invalid input: {name} = {value:?}: must be {expected}")]
+    InvalidChoice {
+        /// Name of the offending argument, as the API spells it.
+        name: &'static str,
+        /// The text that was given.
+        value: String,
+        /// The choices, e.g. "'auto', 'yes' or 'no'".
+        expected: &'static str,
+    },
     /// A profile is malformed; the message names the point or line.
     #[error("invalid profile: {0}")]
     InvalidProfile(String),
@@ -74,16 +85,26 @@ pub enum ContactError {
         /// The residual reached.
         residual: f64,
     },
+    /// The caller cancelled the computation (see [`crate::cancel`]); `completed` rows or cases
+    /// had finished.
+    #[error("cancelled after {completed} completed rows or cases")]
+    Cancelled {
+        /// How much finished before the cancellation.
+        completed: usize,
+    },
 }
 
 impl ContactError {
     /// The error's kind, for mapping to Python exceptions and C status codes.
     pub fn kind(&self) -> ErrorKind {
         match self {
-            ContactError::InvalidInput { .. } => ErrorKind::InvalidInput,
+            ContactError::InvalidInput { .. } | ContactError::InvalidChoice { .. } => {
+                ErrorKind::InvalidInput
+            }
             ContactError::InvalidProfile(_) => ErrorKind::InvalidProfile,
             ContactError::ContactNotFound(_) => ErrorKind::ContactNotFound,
             ContactError::Convergence { .. } => ErrorKind::Convergence,
+            ContactError::Cancelled { .. } => ErrorKind::Cancelled,
         }
     }
 }

@@ -257,6 +257,9 @@ pub fn ellipse_axis_ratio(curvature_ratio: f64) -> Result<f64> {
     })
 }
 
+/// Largest ratio B/A of the relative curvatures accepted by [`hertz_relative`] [-].
+pub const MAX_CURVATURE_RATIO: f64 = 1e8;
+
 /// Hertz contact for relative curvature terms A along x and B along y [1/m] (h = A x² + B y²),
 /// effective modulus E* [Pa] and normal load N [N]; the ellipse axes lie along x and y.
 pub fn hertz_relative(
@@ -282,6 +285,13 @@ pub fn hertz_relative(
     } else {
         (curvature_y, curvature_x)
     };
+    if big / small > MAX_CURVATURE_RATIO || (big / small).is_nan() {
+        return Err(ContactError::InvalidInput {
+            name: "curvature ratio B/A",
+            value: big / small,
+            reason: "above 10^8 [-]: the contact ellipse degenerates to a line (wheel/rail: 1 to about 100)",
+        });
+    }
     let kp = ellipse_axis_ratio(big / small)?;
     let kp2 = kp * kp;
     let major =
@@ -295,6 +305,16 @@ pub fn hertz_relative(
         (minor, major)
     };
     let reference = (3.0 * normal_force / (4.0 * effective_modulus * (small + big))).cbrt();
+    let outputs = [a, b, max_pressure, approach, reference];
+    if !(a > 0.0 && b > 0.0 && outputs.iter().all(|v| v.is_finite() && *v > 0.0)) {
+        return Err(ContactError::InvalidInput {
+            name: "normal_force",
+            value: normal_force,
+            reason:
+                "with these curvatures [1/m] and modulus [Pa] gives a degenerate Hertz contact \
+                     (zero, infinite or NaN semi-axes or pressure); check their units",
+        });
+    }
     Ok(HertzContact {
         a,
         b,

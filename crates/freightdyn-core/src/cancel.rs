@@ -1,32 +1,8 @@
-//! Cooperative cancellation for long computations.
-//!
-//! A long run polls its token between chunks of work (never inside the innermost step), stops at
-//! the next poll after [`CancelToken::cancel`], and returns what it has completed. The Python layer
-//! sets the token from a signal check so that Ctrl-C interrupts a simulation.
+//! Cooperative cancellation for long computations: the token of the contact crate, shared so
+//! that one token stops contact and core computations alike (see [`freightdyn_contact::cancel`]
+//! for the explicit and the ambient way of handing it to a run).
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
-
-/// A shareable flag that asks a running computation to stop.
-#[derive(Debug, Clone, Default)]
-pub struct CancelToken(Arc<AtomicBool>);
-
-impl CancelToken {
-    /// A fresh, un-cancelled token.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// Ask every holder of this token to stop.
-    pub fn cancel(&self) {
-        self.0.store(true, Ordering::Relaxed);
-    }
-
-    /// Whether cancellation was asked for.
-    pub fn is_cancelled(&self) -> bool {
-        self.0.load(Ordering::Relaxed)
-    }
-}
+pub use freightdyn_contact::cancel::{ambient, cancelled, with_token, CancelToken};
 
 #[cfg(test)]
 mod tests {

@@ -1,7 +1,7 @@
 //! Bindings of `freightdyn_contact::creep`: linear coefficients, FASTSIM, the exact theory,
 //! the saturation laws and the creep table. Conversion and error mapping only.
 
-use crate::errors::{run_detached, to_pyerr};
+use crate::errors::{run_cancellable, run_detached, to_pyerr};
 use freightdyn_contact::creep::exact::{
     exact, exact_kalker_coefficients, exact_kalker_coefficients_extrapolated, ExactInput,
     NormalPressure,
@@ -100,7 +100,7 @@ fn creep_exact_coefficients<'py>(
     n: usize,
     extrapolate: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (k, grid) = run_detached(py, || {
+    let (k, grid) = run_cancellable(py, || {
         if extrapolate {
             exact_kalker_coefficients_extrapolated(a_over_b, poisson_ratio, n)
         } else {
@@ -276,7 +276,7 @@ fn creep_exact<'py>(
     max_iterations: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let pressure = pressure_of(py, pressure)?;
-    let r = run_detached(py, || {
+    let r = run_cancellable(py, || {
         let m = material(
             shear_modulus_1,
             poisson_ratio_1,
@@ -407,7 +407,7 @@ fn creep_forces_many<'py>(
             ))
         }
     };
-    let forces = run_detached(py, || -> Result<Vec<CreepForces>, ContactError> {
+    let forces = run_cancellable(py, || -> Result<Vec<CreepForces>, ContactError> {
         let m = material(
             shear_modulus_1,
             poisson_ratio_1,
@@ -417,6 +417,7 @@ fn creep_forces_many<'py>(
         let f = coefficients(a, b, &m, scale)?;
         let mut out = Vec::with_capacity(cx.len());
         for k in 0..cx.len() {
+            freightdyn_contact::cancel::check(k)?;
             let c = creepage(cx[k], cy[k], cs[k]);
             out.push(match t {
                 T::Linear => linear_forces(&f, &c),
@@ -502,7 +503,7 @@ impl PyCreepTable {
             range: [range.0, range.1, range.2],
             grid,
         };
-        let table = run_detached(py, || CreepTable::build(&spec))?;
+        let table = run_cancellable(py, || CreepTable::build(&spec))?;
         Ok(PyCreepTable { table })
     }
 

@@ -2,7 +2,7 @@
 //!
 //! The exception classes live in `freightdyn.errors` (Python), so they can also derive from the
 //! matching built-ins (`ValueError`, `RuntimeError`); this module looks them up by the name that
-//! [`ErrorKind::name`] gives.
+//! [`exception_name`] gives.
 
 use freightdyn_contact::{ContactError, ErrorKind};
 use freightdyn_core::{CancelToken, CoreError};
@@ -10,17 +10,30 @@ use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+/// The name of the exception class in `freightdyn.errors` for an error kind.
+pub const fn exception_name(kind: ErrorKind) -> &'static str {
+    match kind {
+        ErrorKind::InvalidInput => "InvalidInputError",
+        ErrorKind::InvalidProfile => "InvalidProfileError",
+        ErrorKind::ContactNotFound => "ContactNotFoundError",
+        ErrorKind::Convergence => "ConvergenceError",
+        ErrorKind::InvalidModel => "InvalidModelError",
+        ErrorKind::Cancelled => "CancelledError",
+        _ => "InternalError",
+    }
+}
+
 /// Build the Python exception of `kind` carrying `message`.
 pub fn to_pyerr(py: Python<'_>, kind: ErrorKind, message: String) -> PyErr {
     let class = py
         .import("freightdyn.errors")
-        .and_then(|m| m.getattr(kind.name()));
+        .and_then(|m| m.getattr(exception_name(kind)));
     match class {
         Ok(cls) => match cls.call1((message.clone(),)) {
             Ok(instance) => PyErr::from_value(instance),
             Err(e) => e,
         },
-        Err(_) => PyRuntimeError::new_err(format!("{}: {message}", kind.name())),
+        Err(_) => PyRuntimeError::new_err(format!("{}: {message}", exception_name(kind))),
     }
 }
 
@@ -128,4 +141,25 @@ pub fn cancelled_with(
     }
     err.set_cause(py, Some(cause));
     err
+}
+
+/// Run a long `body` interruptibly: on a worker thread with the GIL released and a fresh cancel
+/// token installed as the worker's ambient token ([`freightdyn_core::cancel::with_token`]), which
+/// every long loop of the contact crate and the core's analyses polls. On Ctrl-C the body stops
+/// at its next poll and the interrupt (`KeyboardInterrupt`) is raised; nothing partial is kept.
+pub fn run_cancellable<T, E, F>(py: Python<'_>, body: F) -> PyResult<T>
+where
+    T: Send,
+    E: Kinded + Send,
+    F: FnOnce() -> Result<T, E> + Send,
+{
+    let cancel = CancelToken::new();
+    let token = cancel.clone();
+    let (result, interrupt) = run_interruptible(py, &cancel, move || {
+        freightdyn_core::cancel::with_token(&token, body)
+    });
+    match interrupt {
+        Some(e) => Err(e),
+        None => result,
+    }
 }

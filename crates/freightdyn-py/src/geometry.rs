@@ -1,7 +1,7 @@
 //! Bindings of `freightdyn_contact::{profile, geometry}`: profile reading, designed profiles,
 //! smoothing, the constraint table and the quasi-linear functions. Conversion only.
 
-use crate::errors::run_detached;
+use crate::errors::{run_cancellable, run_detached};
 use freightdyn_contact::geometry::{
     quasilinear, ElasticOptions, ElasticState, Geometry, SampledProfile, SearchOptions, Track,
 };
@@ -19,9 +19,11 @@ fn kind_of(kind: Option<&str>) -> Result<Option<ProfileKind>, ContactError> {
         None => Ok(None),
         Some(k) if k == "wheel" => Ok(Some(ProfileKind::Wheel)),
         Some(k) if k == "rail" => Ok(Some(ProfileKind::Rail)),
-        Some(k) => Err(ContactError::InvalidProfile(format!(
-            "kind '{k}' must be 'wheel' or 'rail'"
-        ))),
+        Some(k) => Err(ContactError::InvalidChoice {
+            name: "kind",
+            value: k,
+            expected: "'wheel' or 'rail'",
+        }),
     }
 }
 
@@ -36,10 +38,10 @@ fn options(
         "yes" | "true" => MirrorZ::Yes,
         "no" | "false" => MirrorZ::No,
         _ => {
-            return Err(ContactError::InvalidInput {
+            return Err(ContactError::InvalidChoice {
                 name: "mirror_z",
-                value: f64::NAN,
-                reason: "must be 'auto', 'yes' or 'no'",
+                value: mirror_z.to_string(),
+                expected: "'auto', 'yes' or 'no'",
             })
         }
     };
@@ -151,10 +153,10 @@ fn smoothing(
     match method.to_ascii_lowercase().as_str() {
         "spline" | "cubic" => Ok(Smoothing::CubicSpline { lambda: smoothing }),
         "quartic" | "polynomial" => Ok(Smoothing::Quartic { segment, penalty }),
-        _ => Err(ContactError::InvalidInput {
+        _ => Err(ContactError::InvalidChoice {
             name: "method",
-            value: f64::NAN,
-            reason: "must be 'spline' or 'quartic'",
+            value: method.to_string(),
+            expected: "'spline' or 'quartic'",
         }),
     }
 }
@@ -261,7 +263,7 @@ fn geometry_table<'py>(
     );
     let ys = ys.as_array().to_vec();
     let method = method.to_string();
-    let (t, place, z0, elastic) = run_detached(py, move || {
+    let (t, place, z0, elastic) = run_cancellable(py, move || {
         let wheel = |name: &str,
                      (y, z, fb): (Vec<f64>, Vec<f64>, Option<f64>)|
          -> Result<Profile, ContactError> {

@@ -1,7 +1,7 @@
 //! Bindings of `freightdyn_core::model`: the model description (JSON from Python, TOML files) and
 //! its linearised matrices.
 
-use crate::errors::run_detached;
+use crate::errors::{run_cancellable, run_detached};
 use freightdyn_core::analysis::linear::Linearization;
 use freightdyn_core::analysis::modal::{track, Modes, C64};
 use freightdyn_core::model::Model;
@@ -23,6 +23,16 @@ fn model_check(py: Python<'_>, model_json: &str) -> PyResult<(Vec<String>, Vec<S
     run_detached(py, move || {
         let c = Model::from_json(&text)?.compile()?;
         Ok::<_, CoreError>((c.dof_names, c.element_names))
+    })
+}
+
+/// Plausibility warnings of a model (JSON text); `InvalidModelError` for impossible values (see
+/// `freightdyn_core::model::plausible`).
+#[pyfunction]
+fn model_plausibility(py: Python<'_>, model_json: &str) -> PyResult<Vec<String>> {
+    let text = model_json.to_owned();
+    run_detached(py, move || {
+        freightdyn_core::model::plausible::check_plausible(&Model::from_json(&text)?)
     })
 }
 
@@ -130,7 +140,7 @@ fn model_modes<'py>(
         py.check_signals()?;
     }
     if track {
-        modes = run_detached(py, move || Ok::<_, CoreError>(modes.tracked()))?;
+        modes = run_cancellable(py, move || Ok::<_, CoreError>(modes.tracked()))?;
     }
     let s = modes.speeds;
     let vals = PyArray1::from_vec(py, c64s(&modes.eigenvalues))
@@ -193,7 +203,7 @@ fn model_critical_speed<'py>(
     tolerance: f64,
 ) -> PyResult<Option<(f64, f64, (f64, f64), Bound<'py, PyAny>)>> {
     let (text, lin) = (model_json.to_owned(), linearization_json.to_owned());
-    let found = run_detached(py, move || {
+    let found = run_cancellable(py, move || {
         Model::from_json(&text)?.compile()?.critical_speed(
             &parse_lin(&lin)?,
             v_min,
@@ -216,6 +226,7 @@ fn model_critical_speed<'py>(
 /// Add this module's functions to `_core`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model_check, m)?)?;
+    m.add_function(wrap_pyfunction!(model_plausibility, m)?)?;
     m.add_function(wrap_pyfunction!(model_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(model_from_toml, m)?)?;
     m.add_function(wrap_pyfunction!(model_matrices, m)?)?;

@@ -24,7 +24,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from freightdyn import _core
+from freightdyn import _args, _core
 from freightdyn.errors import InvalidInputError
 from freightdyn.models.description import Linearization, Model
 
@@ -144,9 +144,24 @@ def eigen(
     ``"numpy"`` hands the same state matrices to numpy's LAPACK ``geev`` (slower, an independent
     check). Both report unit-norm eigenvectors and the residuals ‖A·v − λ·v‖/‖A‖.
     """
-    v = np.atleast_1d(np.asarray(speeds, dtype=np.float64))
+    try:
+        v = np.atleast_1d(np.asarray(speeds, dtype=np.float64))
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"speeds must be numbers [m/s]: {exc}") from exc
     if v.ndim != 1 or v.size == 0:
         raise InvalidInputError("speeds must be a non-empty one-dimensional sequence")
+    if not np.all(np.isfinite(v)):
+        bad = v[~np.isfinite(v)][0]
+        raise InvalidInputError(f"speeds: {bad} m/s: every speed must be finite")
+    _args.work("speeds", v.size, _args.MAX_SPEEDS, "analyse fewer speeds (a coarser step)")
+    m = 2 * len(model.dof_names)
+    _args.work(
+        f"eigenvector storage of {v.size} speeds x {m}x{m} [bytes]",
+        16.0 * v.size * m * m,
+        _args.MAX_EIGEN_BYTES,
+        "analyse fewer speeds (a coarser step)",
+    )
+    model.plausibility(warn=True)
     if solver == "numpy":
         lam, vec, res = _numpy_modes(model, np.ascontiguousarray(v), linearization, track)
     elif solver == "rust":
@@ -197,8 +212,25 @@ def critical_speed(
     Raises:
         InvalidInputError: bad bounds, or the model is already unstable at ``v_min``.
     """
+    lo = _args.positive("v_min", v_min, "m/s")
+    hi = _args.positive("v_max", v_max, "m/s")
+    if not hi > lo:
+        raise InvalidInputError(f"v_max = {hi:g} m/s: must be > v_min = {lo:g} m/s")
+    h = _args.positive("step", step, "m/s")
+    tol = _args.positive("tolerance", tolerance, "m/s")
+    # Speeds near v_max are about 2.2e-16·v_max apart: a finer bracket cannot be bisected.
+    resolution = 8 * np.finfo(np.float64).eps * hi
+    if tol <= resolution:
+        raise InvalidInputError(
+            f"tolerance = {tol:g} m/s: below the floating-point resolution of the speeds "
+            f"({resolution:.2g} m/s at v_max = {hi:g} m/s)"
+        )
+    if h <= resolution:
+        raise InvalidInputError(f"step = {h:g} m/s: below the floating-point resolution of the speeds")
+    _args.work("critical-speed scan speeds", (hi - lo) / h, 1e6, "use a larger step")
+    model.plausibility(warn=True)
     lin = (linearization or Linearization()).to_json()
-    found = _core.model_critical_speed(model.to_json(), lin, v_min, v_max, step, tolerance)
+    found = _core.model_critical_speed(model.to_json(), lin, lo, hi, h, tol)
     if found is None:
         return None
     speed, bracket, (re, im), shape = found

@@ -14,10 +14,13 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
 import sys
 
 import numpy as np
 
+from freightdyn import _args
+from freightdyn._io import atomic_write, check_output
 from freightdyn.creep import CreepCurve, CreepTable, combined_material, creep_forces
 from freightdyn.errors import InvalidInputError
 
@@ -37,25 +40,31 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         ),
     )
     p.add_argument("--theory", choices=CHOICES, required=True, help="creep theory or law")
-    p.add_argument("--a", type=float, required=True, help="semi-axis along the rolling direction [m]")
-    p.add_argument("--b", type=float, required=True, help="lateral semi-axis [m]")
-    p.add_argument("--normal-force", type=float, required=True, help="normal force N [N]")
-    p.add_argument("--mu", type=float, required=True, help="coefficient of friction [-]")
-    p.add_argument("--shear-modulus", type=float, required=True, help="shear modulus of the wheel [Pa]")
-    p.add_argument("--poisson", type=float, required=True, help="Poisson's ratio of the wheel [-]")
-    p.add_argument("--shear-modulus-2", type=float, default=None, help="shear modulus of the rail [Pa]")
-    p.add_argument("--poisson-2", type=float, default=None, help="Poisson's ratio of the rail [-]")
+    p.add_argument(
+        "--a", type=_args.cli_positive, required=True, help="semi-axis along the rolling direction [m]"
+    )
+    p.add_argument("--b", type=_args.cli_positive, required=True, help="lateral semi-axis [m]")
+    p.add_argument("--normal-force", type=_args.cli_positive, required=True, help="normal force N [N]")
+    p.add_argument("--mu", type=_args.cli_non_negative, required=True, help="coefficient of friction [-]")
+    p.add_argument(
+        "--shear-modulus", type=_args.cli_positive, required=True, help="shear modulus of the wheel [Pa]"
+    )
+    p.add_argument("--poisson", type=_args.cli_finite, required=True, help="Poisson's ratio of the wheel [-]")
+    p.add_argument(
+        "--shear-modulus-2", type=_args.cli_positive, default=None, help="shear modulus of the rail [Pa]"
+    )
+    p.add_argument("--poisson-2", type=_args.cli_finite, default=None, help="Poisson's ratio of the rail [-]")
     p.add_argument(
         "--grid",
-        type=int,
+        type=_args.cli_positive_int,
         nargs=2,
         metavar=("NX", "NY"),
         default=None,
         help="grid for fastsim (default 20 20), exact (default 40 40) and table solves",
     )
-    p.add_argument("--cx", type=float, default=None, help="longitudinal creepage ξ [-]")
-    p.add_argument("--cy", type=float, default=None, help="lateral creepage η [-]")
-    p.add_argument("--spin", type=float, default=None, help="spin creepage φ [1/m]")
+    p.add_argument("--cx", type=_args.cli_finite, default=None, help="longitudinal creepage ξ [-]")
+    p.add_argument("--cy", type=_args.cli_finite, default=None, help="lateral creepage η [-]")
+    p.add_argument("--spin", type=_args.cli_finite, default=None, help="spin creepage φ [1/m]")
     p.add_argument("--cases", default=None, help="CSV file with columns cx, cy, spin")
     p.add_argument("--out", default=None, help="output CSV (with --cases): cx, cy, spin, fx, fy, mz")
     p.add_argument("--json", action="store_true", help="print a single case as JSON")
@@ -64,20 +73,40 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def _read_cases(path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     try:
-        with open(path, newline="") as fh:
-            rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
+        with open(path, newline="", encoding="utf-8") as fh:
+            lines = [line for line in fh if line.strip() and not line.startswith("#")]
     except OSError as exc:
-        raise InvalidInputError(f"cannot read cases file {path!r}: {exc}") from exc
+        raise InvalidInputError(f"--cases: cannot read {path!r}: {exc.strerror or exc}") from exc
+    except UnicodeDecodeError as exc:
+        raise InvalidInputError(f"--cases: {path!r} is not UTF-8 text (a binary file?)") from exc
+    if not lines:
+        raise InvalidInputError(f"--cases: {path!r} is empty (need a header cx, cy, spin and rows)")
+    # The separator: ',' (default), ';' or a tab, as the header line uses it.
+    header = lines[0]
+    delimiter = next((d for d in (",", ";", "\t") if d in header), ",")
     cols: dict[str, list[float]] = {"cx": [], "cy": [], "spin": []}
+    rows = csv.reader(lines, delimiter=delimiter)
+    names = [n.strip() for n in next(rows)]
+    index = {}
+    for c in cols:
+        if c not in names:
+            raise InvalidInputError(
+                f"--cases {path}: missing column {c!r} (need cx, cy, spin; header read as {names})"
+            )
+        index[c] = names.index(c)
     for k, row in enumerate(rows, start=2):
-        clean = {(key or "").strip(): (val or "").strip() for key, val in row.items()}
         for c in cols:
-            if c not in clean:
-                raise InvalidInputError(f"{path}: missing column {c!r} (need cx, cy, spin)")
+            text = row[index[c]].strip() if index[c] < len(row) else ""
             try:
-                cols[c].append(float(clean[c]))
+                v = float(text)
             except ValueError as exc:
-                raise InvalidInputError(f"{path}, line {k}: {c} = {clean[c]!r} is not a number") from exc
+                hint = " (decimal comma? write the decimal mark as '.')" if "," in text else ""
+                raise InvalidInputError(
+                    f"--cases {path}, line {k}: {c} = {text!r} is not a number{hint}"
+                ) from exc
+            if not math.isfinite(v):
+                raise InvalidInputError(f"--cases {path}, line {k}: {c} = {text!r} must be finite")
+            cols[c].append(v)
     return np.array(cols["cx"]), np.array(cols["cy"]), np.array(cols["spin"])
 
 
@@ -129,9 +158,10 @@ def _run_creep(args: argparse.Namespace) -> int:
             raise InvalidInputError("give either --cx/--cy/--spin or --cases, not both")
         if args.out is None:
             raise InvalidInputError("--cases needs --out")
+        check_output("--out", args.out)
         cx, cy, cs = _read_cases(args.cases)
         curve = _compute(args, cx, cy, cs)
-        with open(args.out, "w", newline="") as fh:
+        with atomic_write(args.out, newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["cx", "cy", "spin", "fx", "fy", "mz"])
             for row in zip(

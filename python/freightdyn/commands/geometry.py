@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import argparse
 
+from freightdyn import _args
+from freightdyn._io import atomic_path, check_output
 from freightdyn.geometry import (
     CSV_COLUMNS,
     ELASTIC_CSV_COLUMNS,
@@ -41,40 +43,45 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--rail", required=True, help="rail profile (left, and right unless --rail-right)")
     p.add_argument("--wheel-right", default=None, help="right wheel profile for asymmetric pairs")
     p.add_argument("--rail-right", default=None, help="right rail profile for asymmetric pairs")
-    p.add_argument("--gauge", type=float, default=1.435, help="track gauge [m] (default %(default)s)")
+    p.add_argument(
+        "--gauge", type=_args.cli_positive, default=1.435, help="track gauge [m] (default %(default)s)"
+    )
     p.add_argument(
         "--gauge-height",
-        type=float,
+        type=_args.cli_finite,
         default=0.014,
         help="depth of the gauge points below the top of rail [m] (default %(default)s)",
     )
     p.add_argument(
         "--cant",
-        type=float,
+        type=_args.cli_finite,
         default=0.025,
         help="rail inclination towards the track centre [rad] (default %(default)s, i.e. 1:40); "
         "ignored for rail files that are already canted",
     )
     p.add_argument("--rail-canted", action="store_true", help="the rail profiles already contain the cant")
     p.add_argument(
-        "--flange-back", type=float, default=1.360, help="flange-back distance [m] (default %(default)s)"
+        "--flange-back",
+        type=_args.cli_finite,
+        default=1.360,
+        help="flange-back distance [m] (default %(default)s)",
     )
     p.add_argument(
         "--wheel-flange-back-position",
-        type=float,
+        type=_args.cli_finite,
         default=None,
         help="lateral position of the flange back in the wheel profile's coordinates [m] "
         "(default: built-in value, else the profile's innermost point)",
     )
     p.add_argument(
         "--nominal-radius",
-        type=float,
+        type=_args.cli_positive,
         default=0.46,
         help="wheel radius at profile z = 0 [m] (default %(default)s)",
     )
-    p.add_argument("--y-min", type=float, default=-0.012, help="first lateral displacement [m]")
-    p.add_argument("--y-max", type=float, default=0.012, help="last lateral displacement [m]")
-    p.add_argument("--y-step", type=float, default=0.0005, help="displacement step [m]")
+    p.add_argument("--y-min", type=_args.cli_finite, default=-0.012, help="first lateral displacement [m]")
+    p.add_argument("--y-max", type=_args.cli_finite, default=0.012, help="last lateral displacement [m]")
+    p.add_argument("--y-step", type=_args.cli_positive, default=0.0005, help="displacement step [m]")
     p.add_argument(
         "--smoothing-method",
         choices=("spline", "quartic"),
@@ -82,11 +89,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="profile fit: cubic smoothing spline or piecewise quartic least squares",
     )
     p.add_argument(
-        "--smoothing", type=float, default=0.0, help="spline smoothing parameter lambda [m^3] (0 = none)"
+        "--smoothing",
+        type=_args.cli_finite,
+        default=0.0,
+        help="spline smoothing parameter lambda [m^3] (0 = none)",
     )
     p.add_argument(
         "--yaw",
-        type=float,
+        type=_args.cli_finite,
         default=0.0,
         help="wheelset yaw [rad], |yaw| <= 0.1, positive turns the front to the right (default 0)",
     )
@@ -97,7 +107,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     p.add_argument(
         "--wheel-load",
-        type=float,
+        type=_args.cli_finite,
         default=None,
         help="vertical load per wheel [N]: also write the elastic contact reference points "
         "(elastic_* columns; zero yaw only)",
@@ -108,6 +118,16 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
+    check_output("--out", args.out)
+    if args.plot:
+        check_output("--plot", args.plot, plot=True)
+    _args.grid_count(
+        ("--y-min", args.y_min),
+        ("--y-max", args.y_max),
+        ("--y-step", args.y_step),
+        "m",
+        _args.MAX_GEOMETRY_ROWS,
+    )
     wheel = load_profile(args.wheel, kind="wheel")
     rail = load_profile(args.rail, kind="rail", canted=args.rail_canted)
     wheel_r = load_profile(args.wheel_right, kind="wheel") if args.wheel_right else None
@@ -150,6 +170,7 @@ def _run(args: argparse.Namespace) -> int:
     )
     if args.plot:
         fig = plot_constraints(table)
-        fig.savefig(args.plot, dpi=110)
+        with atomic_path(args.plot) as tmp:
+            fig.savefig(tmp, dpi=110)
         print(f"wrote {args.plot}")
     return 0

@@ -11,7 +11,7 @@ import argparse
 import json
 import math
 
-from freightdyn import units
+from freightdyn import _args, units
 from freightdyn.contact import STEEL_POISSON_RATIO, STEEL_YOUNG_MODULUS, hertz
 
 __all__ = ["register"]
@@ -36,62 +36,62 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     p.add_argument(
         "--wheel-radius",
-        type=float,
+        type=_args.cli_float,
         default=DEFAULT_WHEEL_RADIUS,
         help="wheel rolling radius [m] (default %(default)s)",
     )
     p.add_argument(
         "--wheel-profile-radius",
-        type=float,
+        type=_args.cli_float,
         default=math.inf,
         help="wheel profile radius across the tread [m]; inf for a cone, negative in a "
         "flange throat (default %(default)s)",
     )
     p.add_argument(
         "--rail-radius",
-        type=float,
+        type=_args.cli_float,
         default=math.inf,
         help="rail radius along the track [m] (default %(default)s: straight rail)",
     )
     p.add_argument(
         "--rail-profile-radius",
-        type=float,
+        type=_args.cli_float,
         default=DEFAULT_RAIL_PROFILE_RADIUS,
         help="rail head profile radius [m] (default %(default)s)",
     )
     p.add_argument(
         "--angle",
-        type=float,
+        type=_args.cli_float,
         default=0.0,
         help="angle between the principal planes of wheel and rail [rad] (default 0)",
     )
     p.add_argument(
         "--normal-force",
-        type=float,
+        type=_args.cli_float,
         default=DEFAULT_NORMAL_FORCE,
         help="normal load [N] (default %(default)s)",
     )
     p.add_argument(
         "--young-modulus",
-        type=float,
+        type=_args.cli_float,
         default=STEEL_YOUNG_MODULUS,
         help="Young's modulus of the wheel [Pa] (default %(default)s)",
     )
     p.add_argument(
         "--poisson-ratio",
-        type=float,
+        type=_args.cli_float,
         default=STEEL_POISSON_RATIO,
         help="Poisson's ratio of the wheel [-] (default %(default)s)",
     )
     p.add_argument(
         "--young-modulus-2",
-        type=float,
+        type=_args.cli_float,
         default=None,
         help="Young's modulus of the rail [Pa] (default: same as the wheel)",
     )
     p.add_argument(
         "--poisson-ratio-2",
-        type=float,
+        type=_args.cli_float,
         default=None,
         help="Poisson's ratio of the rail [-] (default: same as the wheel)",
     )

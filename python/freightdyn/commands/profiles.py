@@ -2,7 +2,7 @@
 
 ``freightdyn profiles`` lists the built-in names; ``freightdyn profiles FILE...`` reads each file
 (format by extension) and prints its kind, point count and extent [mm] in the canonical frame, or
-the reason it is rejected (exit status 2).
+the reason it is rejected (exit status 1).
 """
 
 from __future__ import annotations
@@ -38,8 +38,8 @@ def _run(args: argparse.Namespace) -> int:
         try:
             p = read_profile(f, kind=args.kind)
         except FreightDynError as e:
-            print(f"{f}: rejected: {e}", file=sys.stderr)
-            status = 2
+            print(f"freightdyn profiles: error: {f}: rejected: {e}", file=sys.stderr)
+            status = 1
             continue
         print(
             f"{f}: {p.kind}, {len(p)} points, y {p.y.min() * 1e3:.2f}..{p.y.max() * 1e3:.2f} mm, "

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from freightdyn import _args
+from freightdyn._io import atomic_path, atomic_write, check_output
 from freightdyn.analysis import critical_speed, eigen
 from freightdyn.errors import InvalidInputError
 from freightdyn.models import Linearization, Model, builders, freight, presets
@@ -54,9 +56,11 @@ def _speeds(text: str, units: str) -> np.ndarray:
         start, stop, step = (float(x) for x in text.split(":"))
     except ValueError as exc:
         raise InvalidInputError(f"--speeds must be start:stop:step, got {text!r}") from exc
-    if not (0 < start <= stop and step > 0):
-        raise InvalidInputError("--speeds needs 0 < start <= stop and step > 0")
-    n = math.floor((stop - start) / step + 1e-9) + 1
+    u = "mph" if units == "mph" else "m/s"
+    _args.positive("--speeds start", start, u)
+    n = _args.grid_count(
+        ("--speeds start", start), ("--speeds stop", stop), ("--speeds step", step), u, _args.MAX_SPEEDS
+    )
     return (start + step * np.arange(n)) * _speed_factor(units)
 
 
@@ -67,6 +71,10 @@ def _case(args: argparse.Namespace) -> presets.LinearisationCase | None:
 def _model(args: argparse.Namespace) -> Model:
     if args.model_file:
         return Model.load(args.model_file)
+    if not 1 <= args.config <= 8:
+        raise InvalidInputError(
+            f"--config = {args.config}: configurations are 1-8 (ln-hopper), 1-2 (flat-car)"
+        )
     name = args.vehicle or "ln-hopper"
     if name in VEHICLES:
         return VEHICLES[name]()
@@ -93,7 +101,12 @@ def _common(p: argparse.ArgumentParser) -> None:
     src = p.add_mutually_exclusive_group()
     src.add_argument("--vehicle", help=f"built-in model: {', '.join((*CARS, *VEHICLES))}")
     src.add_argument("--model-file", type=Path, help="model description (TOML)")
-    p.add_argument("--config", type=int, default=6, help="vehicle configuration (ln-hopper: 1-8; default 6)")
+    p.add_argument(
+        "--config",
+        type=_args.cli_positive_int,
+        default=6,
+        help="vehicle configuration (ln-hopper: 1-8; default 6)",
+    )
     p.add_argument("--model", default="9dof", choices=tuple(freight.MODELS), help="model (default 9dof)")
     p.add_argument("--units", choices=("m/s", "mph"), default="m/s", help="speed units (default m/s)")
     p.add_argument(
@@ -104,13 +117,13 @@ def _common(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--amplitude",
-        type=float,
+        type=_args.cli_positive,
         default=3.175e-3,
         help="deflection amplitude (or RMS) of nonlinear elements [m] (default 1/8 in)",
     )
     p.add_argument(
         "--frequency",
-        type=float,
+        type=_args.cli_positive,
         default=2.0,
         help="frequency of the motion for the describing functions [Hz] (default 2)",
     )
@@ -134,15 +147,32 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.set_defaults(run=_run_stability)
     q = sub.add_parser("critical-speed", help="linear critical speed and the mode that goes unstable")
     _common(q)
-    q.add_argument("--v-min", type=float, default=1.0, help="lower end of the search in --units")
-    q.add_argument("--v-max", type=float, default=150.0, help="upper end of the search in --units")
-    q.add_argument("--tolerance", type=float, default=0.01, help="bracket width [m/s] (default 0.01)")
+    q.add_argument(
+        "--v-min", type=_args.cli_positive, default=1.0, help="lower end of the search in --units (default 1)"
+    )
+    q.add_argument(
+        "--v-max",
+        type=_args.cli_positive,
+        default=150.0,
+        help="upper end of the search in --units (default 150)",
+    )
+    q.add_argument(
+        "--tolerance",
+        type=_args.cli_positive,
+        default=0.01,
+        help="bracket width [m/s] (default 0.01; at least about 1e-13 m/s, the resolution of the speeds)",
+    )
     q.set_defaults(run=_run_critical)
 
 
 def _run_stability(args: argparse.Namespace) -> int:
+    if args.out:
+        check_output("--out", args.out)
+    if args.plot:
+        check_output("--plot", args.plot, plot=True)
+    speeds = _speeds(args.speeds, args.units)
     model = _model(args)
-    modes = eigen(model, _speeds(args.speeds, args.units), _lin(args))
+    modes = eigen(model, speeds, _lin(args))
     factor = _speed_factor(args.units)
     least = modes.least_damped()
     print(f"{model.name}: {len(model.dof_names)} DOF, {modes.speeds.size} speeds")
@@ -153,7 +183,7 @@ def _run_stability(args: argparse.Namespace) -> int:
         zeta, freq = modes.damping_ratio[i, j], modes.frequency[i, j]
         print(f"  {modes.speeds[i] / factor:14.4g} {zeta:15.5f} {freq:15.4f}")
     if args.out:
-        with open(args.out, "w", newline="", encoding="utf-8") as fh:
+        with atomic_write(args.out, newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["speed", "mode", "real", "imag", "frequency", "damping_ratio"])
             for i, v in enumerate(modes.speeds):
@@ -164,12 +194,15 @@ def _run_stability(args: argparse.Namespace) -> int:
     if args.plot:
         from freightdyn.analysis.plots import plot_stability
 
-        plot_stability(modes, speed_unit=args.units).savefig(args.plot, dpi=120)
+        with atomic_path(args.plot) as tmp:
+            plot_stability(modes, speed_unit=args.units).savefig(tmp, dpi=120)
         print(f"wrote {args.plot}")
     return 0
 
 
 def _run_critical(args: argparse.Namespace) -> int:
+    if not args.v_max > args.v_min:
+        raise InvalidInputError(f"--v-max = {args.v_max:g}: must be > --v-min = {args.v_min:g} {args.units}")
     model = _model(args)
     f = _speed_factor(args.units)
     cs = critical_speed(

@@ -17,6 +17,7 @@ from __future__ import annotations
 import copy
 import json
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,8 +27,10 @@ import numpy as np
 import numpy.typing as npt
 
 from freightdyn import _core
+from freightdyn._args import choice as _choice
 from freightdyn._args import finite as _finite
-from freightdyn.errors import InvalidInputError, InvalidModelError
+from freightdyn._args import positive as _positive
+from freightdyn.errors import InvalidInputError, InvalidModelError, PlausibilityWarning
 
 __all__ = ["Linearization", "Model", "Operating", "WheelRailGeometry"]
 
@@ -141,6 +144,11 @@ class Linearization:
     amplitude: float = 3.175e-3
     frequency: float = 2.0 * math.pi * 2.0
     elements: Mapping[str, Operating] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        _choice("excitation", self.excitation, ("sinusoidal", "gaussian"))
+        _positive("amplitude", self.amplitude, "m")
+        _positive("frequency", self.frequency, "rad/s")
 
     def to_json(self) -> str:
         """Serialise for the Rust core."""
@@ -360,8 +368,14 @@ class Model:
 
     @classmethod
     def from_toml(cls, text: str) -> Model:
-        """Read a model from TOML text; raises :class:`InvalidModelError` if it is inconsistent."""
-        return cls.from_dict(json.loads(_core.model_from_toml(text)))
+        """Read a model from TOML text.
+
+        Raises :class:`InvalidModelError` if it is inconsistent or physically impossible (see
+        :meth:`plausibility`), and warns about unusual values.
+        """
+        model = cls.from_dict(json.loads(_core.model_from_toml(text)))
+        model.plausibility(warn=True)
+        return model
 
     def save(self, path: str | Path) -> None:
         """Write the model to a TOML file."""
@@ -374,7 +388,27 @@ class Model:
             text = Path(path).read_text(encoding="utf-8")
         except OSError as exc:
             raise InvalidModelError(f"cannot read model file {path}: {exc}") from exc
+        except UnicodeDecodeError as exc:
+            raise InvalidModelError(
+                f"cannot read model file {path}: not UTF-8 text (a binary file?)"
+            ) from exc
         return cls.from_toml(text)
+
+    def plausibility(self, *, warn: bool = False) -> list[str]:
+        """Values outside their usual range, one message each.
+
+        Each names the element or DOF, the quantity, its value and unit and the usual range
+        (with ``warn``, also issued as :class:`~freightdyn.errors.PlausibilityWarning`).
+
+        Raises:
+            InvalidModelError: impossible values (a rolling radius of 457.2 m: millimetres given
+                as metres?) or a model without elements.
+        """
+        found = _core.model_plausibility(self.to_json())
+        if warn:
+            for text in found:
+                warnings.warn(text, PlausibilityWarning, stacklevel=3)
+        return list(found)
 
     # -- inspection and linear matrices ------------------------------------------------------
     @property

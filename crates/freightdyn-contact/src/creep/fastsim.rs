@@ -259,13 +259,7 @@ fn validate(i: &FastsimInput) -> Result<()> {
         }
     }
     if let Grid::Rectangular { window } = i.grid {
-        if !(window.is_finite() && window >= 1.0) {
-            return Err(ContactError::InvalidInput {
-                name: "window",
-                value: window,
-                reason: "the grid window factor must be finite and >= 1",
-            });
-        }
+        super::check_window(window, i.nx, i.ny)?;
     }
     Ok(())
 }

@@ -246,13 +246,19 @@ pub fn kalker_asymptotes(a_over_b: f64, poisson_ratio: f64) -> Result<[f64; 3]> 
     })
 }
 
+/// Largest ellipse ratio a/b (and inverse of the smallest) accepted by the creep coefficients:
+/// far beyond any wheel/rail contact, and inside the range where the slender-ellipse asymptotes
+/// stay finite.
+pub const MAX_ELLIPSE_RATIO: f64 = 1e4;
+
 fn check(a_over_b: f64, nu: f64) -> Result<()> {
     let r = finite("a_over_b", a_over_b)?;
-    if r <= 0.0 {
+    if !(1.0 / MAX_ELLIPSE_RATIO..=MAX_ELLIPSE_RATIO).contains(&r) {
         return Err(ContactError::InvalidInput {
             name: "a_over_b",
             value: r,
-            reason: "the ellipse ratio must be > 0",
+            reason:
+                "the ellipse ratio a/b [-] must be in [1e-4, 1e4] (wheel/rail: about 0.1 to 10)",
         });
     }
     let nu = finite("poisson_ratio", nu)?;

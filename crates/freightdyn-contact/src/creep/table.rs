@@ -134,6 +134,7 @@ impl CreepTable {
             for i in 0..m {
                 for j in 0..m {
                     for k in 0..m {
+                        crate::cancel::check(values.len() / 3)?;
                         let cr = Creepage {
                             longitudinal: grid_value(spec.range[0], m, i) * scale / (g * c * c),
                             lateral: grid_value(spec.range[1], m, j) * scale / (g * c * c),

@@ -424,6 +424,7 @@ impl Geometry {
         let mut out = Vec::with_capacity(ys.len());
         let mut guess = 0.0;
         for &y in ys {
+            crate::cancel::check(out.len())?;
             let s = self.solve_elastic(y, guess, opts)?;
             guess = s.roll;
             out.push(s);

@@ -80,7 +80,7 @@ mod table;
 pub use elastic::{ElasticContact, ElasticOptions, ElasticState};
 pub use sampled::{SampledProfile, DEFAULT_STEP, MAX_SLOPE_ANGLE, NOISE_BACKTRACK};
 use search::*;
-pub use table::{grid, ConstraintTable};
+pub use table::{grid, grid_len, ConstraintTable, MAX_TABLE_ROWS};
 
 use crate::error::{ContactError, Result};
 use crate::profile::spline::Smoothing;
@@ -249,6 +249,10 @@ struct Trig {
     cyaw: f64,
 }
 
+/// Largest spline smoothing parameter λ [m³] the contact search accepts: with profile points
+/// 0.5 mm apart, λ = 1e-4 m³ smooths over about (λ·h)^(1/4) ≈ 9 cm, the whole profile.
+pub const MAX_SPLINE_LAMBDA: f64 = 1e-4;
+
 /// Largest wheelset yaw accepted [rad].
 pub const MAX_YAW: f64 = 0.1;
 
@@ -303,6 +307,49 @@ impl Geometry {
         check_positive("flange_back_distance", track.flange_back_distance)?;
         check_positive("nominal_radius", track.nominal_radius)?;
         crate::error::finite("cant", track.cant)?;
+        // Plausibility: values beyond these are a unit mistake (millimetres for metres), not a
+        // track; the contact search would run and give nonsense.
+        for (name, v, lo, hi, reason) in [
+            (
+                "gauge",
+                track.gauge,
+                0.3,
+                2.5,
+                "track gauge [m] must be in [0.3, 2.5] (standard 1.435)",
+            ),
+            (
+                "gauge_height",
+                track.gauge_height,
+                0.0,
+                0.05,
+                "gauge-point depth [m] must be in (0, 0.05] (Europe 0.014, North America 0.015875)",
+            ),
+            (
+                "nominal_radius",
+                track.nominal_radius,
+                0.05,
+                2.0,
+                "nominal wheel radius [m] must be in [0.05, 2] (freight 0.38 to 0.46)",
+            ),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                return Err(ContactError::InvalidInput {
+                    name,
+                    value: v,
+                    reason,
+                });
+            }
+        }
+        if let Smoothing::CubicSpline { lambda } = opts.smoothing {
+            if lambda > MAX_SPLINE_LAMBDA {
+                return Err(ContactError::InvalidInput {
+                    name: "smoothing",
+                    value: lambda,
+                    reason: "spline smoothing parameter λ [m³] above 1e-4 flattens the profile (usual 0 \
+                             to 1e-7 m³; CONTACT's λ is in mm³, 1e9 times the value in m³)",
+                });
+            }
+        }
         if track.cant.abs() > 0.2 {
             return Err(ContactError::InvalidInput {
                 name: "cant",

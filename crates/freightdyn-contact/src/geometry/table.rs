@@ -13,10 +13,12 @@ impl Geometry {
     /// The constraint table at the lateral displacements `ys` [m] (any order; solved in the given
     /// order with the previous roll as the starting guess).
     pub fn table(&self, ys: &[f64]) -> Result<ConstraintTable> {
+        check_rows(ys.len())?;
         let mut rows = Vec::with_capacity(ys.len());
         let mut guess = 0.0;
         let mut hint = None;
         for &y in ys {
+            crate::cancel::check(rows.len())?;
             let (st, h) = self.solve_hinted(y, guess, hint.as_ref())?;
             guess = st.roll;
             hint = Some(h);
@@ -60,9 +62,11 @@ impl Geometry {
                 k.checked_sub(1).filter(|&p| p >= k0),
                 k.checked_sub(2).filter(|&p| p >= k0),
             );
+            crate::cancel::check(k - k0)?;
             rows[k] = self.solve(ys[k], g)?;
         }
         for k in (0..k0).rev() {
+            crate::cancel::check(ys.len() - k0 + (k0 - 1 - k))?;
             let p = k + 1;
             let q = if k + 2 < ys.len() && k + 2 <= k0 + 1 {
                 Some(k + 2)
@@ -81,8 +85,27 @@ impl Geometry {
     }
 }
 
-/// Uniform grid from `lo` to `hi` [m] with `step` [m] (checked; at most 10⁶ points).
-pub fn grid(lo: f64, hi: f64, step: f64) -> Result<Vec<f64>> {
+/// Largest number of rows of one constraint table (each row is a full contact search, about
+/// 0.2 ms, and about 300 bytes of results).
+pub const MAX_TABLE_ROWS: usize = 1_000_000;
+
+/// Refuse a table of more than [`MAX_TABLE_ROWS`] rows.
+fn check_rows(n: usize) -> Result<()> {
+    if n > MAX_TABLE_ROWS {
+        return Err(ContactError::InvalidInput {
+            name: "number of table rows",
+            value: n as f64,
+            reason: "more than the 10^6 rows a constraint table may have",
+        });
+    }
+    Ok(())
+}
+
+/// Number of points of the uniform grid `lo`, `lo + step`, … ≤ `hi`, computed in floating point
+/// so that a step far below the range's resolution cannot overflow; refused above
+/// [`MAX_TABLE_ROWS`] with the count it would need, and when the step is below the resolution
+/// of the numbers (the points would not advance).
+pub fn grid_len(lo: f64, hi: f64, step: f64) -> Result<usize> {
     crate::error::finite("y_min", lo)?;
     crate::error::finite("y_max", hi)?;
     check_positive("y_step", step)?;
@@ -93,14 +116,29 @@ pub fn grid(lo: f64, hi: f64, step: f64) -> Result<Vec<f64>> {
             reason: "must be >= y_min",
         });
     }
-    let n = ((hi - lo) / step + 1e-9).floor() as usize + 1;
-    if n > 1_000_000 {
+    let n = ((hi - lo) / step + 1e-9).floor() + 1.0;
+    if !(n <= MAX_TABLE_ROWS as f64) {
         return Err(ContactError::InvalidInput {
             name: "y_step",
             value: step,
-            reason: "more than 10^6 table rows",
+            reason: "gives more than 10^6 table rows ((y_max - y_min)/y_step + 1 > 10^6)",
         });
     }
+    let resolution = 4.0 * f64::EPSILON * lo.abs().max(hi.abs());
+    if n > 1.0 && step <= resolution {
+        return Err(ContactError::InvalidInput {
+            name: "y_step",
+            value: step,
+            reason: "is below the floating-point resolution of the displacements",
+        });
+    }
+    Ok(n as usize)
+}
+
+/// Uniform grid from `lo` to `hi` [m] with `step` [m] (checked; at most [`MAX_TABLE_ROWS`]
+/// points, see [`grid_len`]).
+pub fn grid(lo: f64, hi: f64, step: f64) -> Result<Vec<f64>> {
+    let n = grid_len(lo, hi, step)?;
     Ok((0..n).map(|i| lo + step * i as f64).collect())
 }
 

@@ -96,6 +96,34 @@ fn err(name: &str, msg: String) -> ContactError {
     ContactError::InvalidProfile(format!("'{name}': {msg}"))
 }
 
+/// Whether a data line uses the comma as its decimal mark (`30,98 9,12` or `30,98;9,12`): fields
+/// separated by blanks or semicolons of which one has a comma between two digits. Read with the
+/// comma as a separator such a line gives wrong numbers silently (y = 30, z = 98 for
+/// y = 30.98 mm, z = 9.12 mm), so the readers refuse it.
+fn decimal_comma(line: &str) -> bool {
+    let fields: Vec<&str> = line
+        .split(|c: char| c == ';' || c.is_whitespace())
+        .filter(|f| !f.is_empty())
+        .collect();
+    fields.len() >= 2
+        && fields.iter().any(|f| {
+            let b = f.as_bytes();
+            b.windows(3)
+                .any(|w| w[0].is_ascii_digit() && w[1] == b',' && w[2].is_ascii_digit())
+        })
+}
+
+fn decimal_comma_error(name: &str, line: usize, text: &str) -> ContactError {
+    err(
+        name,
+        format!(
+            "line {line}: '{}' looks like decimal commas; write the decimal mark as '.' \
+             (separators: blanks, ',' or ';')",
+            text.trim()
+        ),
+    )
+}
+
 /// Parse the numbers of a line; `None` when a token is not a number.
 fn numbers(line: &str) -> Option<Vec<f64>> {
     let mut out = Vec::new();
@@ -123,6 +151,33 @@ fn leading_numbers(line: &str) -> Option<Vec<f64>> {
         }
     }
     Some(out)
+}
+
+/// The point count a MiniProf header announces (`XYPoints=N`), if the line is that header.
+fn xy_points(name: &str, line: usize, key: &str, value: &str) -> Result<Option<usize>> {
+    if !key.trim().eq_ignore_ascii_case("xypoints") {
+        return Ok(None);
+    }
+    value.trim().parse::<usize>().map(Some).map_err(|_| {
+        err(
+            name,
+            format!("line {line}: XYPoints = '{}' is not a count", value.trim()),
+        )
+    })
+}
+
+/// Refuse a file with fewer (or more) points than its `XYPoints` header announces.
+fn check_count(name: &str, announced: Option<usize>, read: usize) -> Result<()> {
+    match announced {
+        Some(n) if n != read => Err(err(
+            name,
+            format!(
+                "the XYPoints header announces {n} points, the file holds {read} (truncated or \
+                 edited file?)"
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 fn strip_comment(line: &str) -> &str {
@@ -181,6 +236,9 @@ pub fn read_csv(text: &str, name: &str, kind: ProfileKind, opts: &ReadOptions) -
         let l = strip_comment(line);
         if l.is_empty() {
             continue;
+        }
+        if decimal_comma(l) {
+            return Err(decimal_comma_error(name, k + 1, l));
         }
         match numbers(l) {
             Some(v) if !v.is_empty() => {
@@ -328,6 +386,7 @@ pub fn read_simpack(
 /// Read a MiniProf rail `.ban` file (columns named by `ColumnDef`, X lateral, Y vertical, mm).
 pub fn read_miniprof_ban(text: &str, name: &str, opts: &ReadOptions) -> Result<Profile> {
     let (mut iy, mut iz) = (0usize, 1usize);
+    let mut announced = None;
     let mut raw = Raw::new();
     for (k, line) in text.lines().enumerate() {
         let ln = k + 1;
@@ -348,6 +407,9 @@ pub fn read_miniprof_ban(text: &str, name: &str, opts: &ReadOptions) -> Result<P
                     format!("line {ln}: header line '{t}' after the points"),
                 ));
             }
+            if let Some(n) = xy_points(name, ln, key, value)? {
+                announced = Some(n);
+            }
             if key.trim().eq_ignore_ascii_case("columndef") {
                 let cols: Vec<String> = value
                     .split(',')
@@ -364,11 +426,15 @@ pub fn read_miniprof_ban(text: &str, name: &str, opts: &ReadOptions) -> Result<P
             }
             continue;
         }
+        if decimal_comma(t) {
+            return Err(decimal_comma_error(name, ln, t));
+        }
         let v = leading_numbers(t)
             .ok_or_else(|| err(name, format!("line {ln}: not a row of numbers: '{t}'")))?;
         let (y, z) = data_point(name, &v, ln, iy, iz)?;
         raw.push(y, z, ln);
     }
+    check_count(name, announced, raw.y.len())?;
     finish(raw, name, ProfileKind::Rail, 1e-3, opts, false)
 }
 
@@ -378,9 +444,17 @@ pub fn read_miniprof_whl(text: &str, name: &str, opts: &ReadOptions) -> Result<P
     let mut raw = Raw::new();
     let has_marker = text.contains("(Sd/Sh/qR)");
     let mut in_data = !has_marker;
+    let mut announced = None;
     for (k, line) in text.lines().enumerate() {
         let ln = k + 1;
         let t = line.trim();
+        if let Some((key, value)) = t.trim_matches('"').split_once('=') {
+            if raw.y.is_empty() {
+                if let Some(n) = xy_points(name, ln, key, value)? {
+                    announced = Some(n);
+                }
+            }
+        }
         if !in_data {
             if t.contains("(Sd/Sh/qR)") {
                 in_data = true;
@@ -392,6 +466,9 @@ pub fn read_miniprof_whl(text: &str, name: &str, opts: &ReadOptions) -> Result<P
         if t.is_empty() {
             continue;
         }
+        if decimal_comma(t) {
+            return Err(decimal_comma_error(name, ln, t));
+        }
         match leading_numbers(t) {
             Some(v) if !v.is_empty() => {
                 let (y, z) = data_point(name, &v, ln, 0, 1)?;
@@ -401,6 +478,7 @@ pub fn read_miniprof_whl(text: &str, name: &str, opts: &ReadOptions) -> Result<P
             _ => return Err(err(name, format!("line {ln}: not a row of numbers: '{t}'"))),
         }
     }
+    check_count(name, announced, raw.y.len())?;
     finish(raw, name, ProfileKind::Wheel, 1e-3, opts, false)
 }
 
@@ -627,5 +705,52 @@ mod tests {
         let tip = w.anchor();
         assert!(w.y[tip] < 0.5 * (w.y[0] + w.y[w.len() - 1]));
         assert_eq!(w.kind, ProfileKind::Wheel);
+    }
+
+    #[test]
+    fn decimal_commas_are_refused_in_every_text_format() {
+        let o = ReadOptions::default();
+        for line in ["30,98 9,12", "30,98;9,12", "-1,5\t2,25"] {
+            let ban = format!("\"ColumnDef=X,Y\"\n-10,-5\n{line}\n");
+            let e = read_miniprof_ban(&ban, "t.ban", &o)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("decimal commas"), "{e}");
+            let whl = format!("(Sd/Sh/qR)\n0 -20\n{line}\n");
+            let e = read_miniprof_whl(&whl, "t.whl", &o)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("decimal commas"), "{e}");
+            let csv = format!("0 0\n{line}\n");
+            let e = read_csv(&csv, "t.csv", ProfileKind::Rail, &o)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("decimal commas"), "{e}");
+        }
+        // Commas as separators (with or without blanks) stay accepted.
+        assert!(!decimal_comma("-10, -5, 0, 0"));
+        assert!(!decimal_comma("-10,-5,0,0"));
+        assert!(!decimal_comma("1.5 2.5"));
+    }
+
+    #[test]
+    fn a_point_count_other_than_the_xypoints_header_is_refused() {
+        let o = ReadOptions::default();
+        let pts = "-10,-5,0,0\n-5,-0.5,0,0\n0,0,0,0\n5,-0.5,0,0\n10,-5,0,0\n";
+        for n in [4usize, 6, 100] {
+            let ban = format!("XYPoints={n}\n\"ColumnDef=X,Y,A,C\"\n{pts}");
+            let e = read_miniprof_ban(&ban, "t.ban", &o)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains(&format!("announces {n} points, the file holds 5")),
+                "{e}"
+            );
+        }
+        let ban = format!("XYPoints=5\n\"ColumnDef=X,Y,A,C\"\n{pts}");
+        assert_eq!(read_miniprof_ban(&ban, "t.ban", &o).unwrap().len(), 5);
+        let whl = "XYPoints=9\n(Sd/Sh/qR)\n0 -20\n2 10\n10 28\n20 10\n40 0\n80 -2\n";
+        let e = read_miniprof_whl(whl, "t.whl", &o).unwrap_err().to_string();
+        assert!(e.contains("announces 9 points, the file holds 6"), "{e}");
     }
 }

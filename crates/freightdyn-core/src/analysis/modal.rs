@@ -294,7 +294,9 @@ fn residual(a: &[f64], m: usize, lambda: C64, vecs: &[C64], j: usize) -> f64 {
 
 /// Order the modes of every step like those of step 0 (see the module docs). Inputs are
 /// speed-major as in [`Modes`]; returns the permutations, `perm[i * m + j]` = column at step i of
-/// the mode that is column j at step 0.
+/// the mode that is column j at step 0. Polls the calling thread's ambient cancel token
+/// ([`crate::cancel`]) at every step and stops early when it asks (the remaining steps keep
+/// their order; a caller that installs a token discards the result on cancellation).
 pub fn track(values: &[C64], vectors: &[C64], steps: usize, m: usize) -> Vec<usize> {
     let mut perm = vec![0usize; steps * m];
     for (j, p) in perm.iter_mut().take(m).enumerate() {
@@ -308,6 +310,12 @@ pub fn track(values: &[C64], vectors: &[C64], steps: usize, m: usize) -> Vec<usi
     let mut norms = vec![0.0; m];
     let mut dots = vec![zero; m];
     for i in 1..steps {
+        if crate::cancel::cancelled() {
+            for (k, p) in perm[i * m..].iter_mut().enumerate() {
+                *p = k % m;
+            }
+            break;
+        }
         let prev_vecs = &vectors[(i - 1) * m * m..i * m * m];
         let new_vecs = &vectors[i * m * m..(i + 1) * m * m];
         norms.iter_mut().for_each(|x| *x = 0.0);
@@ -407,6 +415,9 @@ impl CompiledModel {
         threads: usize,
     ) -> Result<Modes> {
         let m = 2 * self.n();
+        // Worker threads do not see the caller's ambient token: hand it over explicitly.
+        let ambient = crate::cancel::ambient();
+        let cancel = cancel.or(ambient.as_ref());
         let threads = threads.clamp(1, speeds.len().max(1));
         let linear = self.linearise(lin)?;
         let linear = &linear;
@@ -469,6 +480,12 @@ impl CompiledModel {
 
     /// First speed in [v_min, v_max] [m/s] where a root crosses into the right half plane:
     /// scanned at `step`, bisected to `tolerance` [m/s]. `Ok(None)` when stable throughout.
+    ///
+    /// Every loop has a guaranteed end: the scan takes at most [`MAX_SCAN_SPEEDS`] steps
+    /// (refused up front beyond, with the count it would need), a step or tolerance below the
+    /// floating-point resolution of the speeds is refused, and the bisection stops when the
+    /// midpoint no longer splits the bracket. Each eigen solution polls the calling thread's
+    /// ambient cancel token ([`crate::cancel`]) and returns [`CoreError::Cancelled`] when asked.
     pub fn critical_speed(
         &self,
         lin: &Linearization,
@@ -477,18 +494,20 @@ impl CompiledModel {
         step: f64,
         tolerance: f64,
     ) -> Result<Option<CriticalSpeed>> {
-        let valid = v_min.is_finite() && v_max.is_finite() && 0.0 < v_min && v_min < v_max;
-        let positive = |x: f64| x.is_finite() && x > 0.0;
-        if !(valid && positive(step) && positive(tolerance)) {
-            return Err(CoreError::InvalidInput {
-                name: "speed range",
-                value: v_min,
-                reason: "need 0 < v_min < v_max, step > 0 and tolerance > 0",
-            });
-        }
+        let scan = critical_speed_plan(v_min, v_max, step, tolerance)?;
         let linear = self.linearise(lin)?;
         let mut work = ModalWork::new(2 * self.n());
-        if rightmost_with(&linear, &mut work, v_min)?.re > 0.0 {
+        let mut evaluations = 0usize;
+        let mut unstable = |v: f64, work: &mut ModalWork| -> Result<bool> {
+            if crate::cancel::cancelled() {
+                return Err(CoreError::Cancelled {
+                    completed: evaluations,
+                });
+            }
+            evaluations += 1;
+            Ok(rightmost_with(&linear, work, v)?.re > 0.0)
+        };
+        if unstable(v_min, &mut work)? {
             return Err(CoreError::InvalidInput {
                 name: "v_min",
                 value: v_min,
@@ -496,10 +515,9 @@ impl CompiledModel {
             });
         }
         let (mut lo, mut hi) = (v_min, None);
-        let mut v = v_min;
-        while v < v_max {
-            v = (v + step).min(v_max);
-            if rightmost_with(&linear, &mut work, v)?.re > 0.0 {
+        for i in 1..=scan {
+            let v = (v_min + step * i as f64).min(v_max);
+            if unstable(v, &mut work)? {
                 hi = Some(v);
                 break;
             }
@@ -508,7 +526,10 @@ impl CompiledModel {
         let Some(mut hi) = hi else { return Ok(None) };
         while hi - lo > tolerance {
             let mid = 0.5 * (lo + hi);
-            if rightmost_with(&linear, &mut work, mid)?.re > 0.0 {
+            if !(mid > lo && mid < hi) {
+                break; // the bracket is one ulp wide: no further progress is possible
+            }
+            if unstable(mid, &mut work)? {
                 hi = mid;
             } else {
                 lo = mid;
@@ -530,6 +551,66 @@ impl CompiledModel {
     }
 }
 
+/// Most speeds the critical-speed scan evaluates ((v_max − v_min)/step).
+pub const MAX_SCAN_SPEEDS: usize = 1_000_000;
+
+/// Check the arguments of [`CompiledModel::critical_speed`] and return the number of scan
+/// steps: 0 < v_min < v_max finite [m/s], step and tolerance finite, > 0 and above the
+/// floating-point resolution of the speeds [m/s], at most [`MAX_SCAN_SPEEDS`] scan steps.
+pub fn critical_speed_plan(v_min: f64, v_max: f64, step: f64, tolerance: f64) -> Result<usize> {
+    let bad = |name: &'static str, value: f64, reason: &'static str| {
+        Err(CoreError::InvalidInput {
+            name,
+            value,
+            reason,
+        })
+    };
+    if !(v_min.is_finite() && v_min > 0.0) {
+        return bad("v_min", v_min, "must be finite and > 0 [m/s]");
+    }
+    if !(v_max.is_finite() && v_max > v_min) {
+        return bad("v_max", v_max, "must be finite and > v_min [m/s]");
+    }
+    for (name, v) in [("step", step), ("tolerance", tolerance)] {
+        if !(v.is_finite() && v > 0.0) {
+            return bad(name, v, "must be finite and > 0 [m/s]");
+        }
+    }
+    // Speeds near v_max are spaced by about 2.2e-16·v_max; a bracket or step of a few of those
+    // cannot be split or advanced.
+    let resolution = 8.0 * f64::EPSILON * v_max;
+    if v_max - v_min <= resolution {
+        return bad(
+            "v_max",
+            v_max,
+            "is within the floating-point resolution of v_min (about 1e-15 relative)",
+        );
+    }
+    if tolerance <= resolution {
+        return bad(
+            "tolerance",
+            tolerance,
+            "is below the floating-point resolution of the speeds (about 2e-15·v_max [m/s])",
+        );
+    }
+    if step <= resolution {
+        return bad(
+            "step",
+            step,
+            "is below the floating-point resolution of the speeds (about 2e-15·v_max [m/s])",
+        );
+    }
+    let count = ((v_max - v_min) / step).ceil();
+    if count > MAX_SCAN_SPEEDS as f64 {
+        return bad(
+            "step",
+            step,
+            "needs more than 10^6 scan speeds ((v_max - v_min)/step); use a larger step",
+        );
+    }
+    Ok(count as usize)
+}
+
 fn modes_serial(
     linear: &LinearModel,
     speeds: &[f64],
@@ -545,7 +626,7 @@ fn modes_serial(
     let mut work = ModalWork::new(m);
     let mut a = Vec::new();
     for (i, &v) in speeds.iter().enumerate() {
-        if cancel.is_some_and(|c| c.is_cancelled()) {
+        if cancel.is_some_and(|c| c.is_cancelled()) || crate::cancel::cancelled() {
             return Err(CoreError::Cancelled { completed: i });
         }
         linear.state_matrix_into(v, &mut a)?;
@@ -591,6 +672,26 @@ pub struct CriticalSpeed {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_critical_speed_plan_refuses_endless_or_unbounded_work() {
+        let p = critical_speed_plan;
+        assert_eq!(p(1.0, 100.0, 1.0, 0.01).unwrap(), 99);
+        // Below the resolution of the speeds: would never shrink or advance.
+        for (tol, step) in [(1e-15, 1.0), (1e-14, 1.0), (0.01, 1e-17), (0.01, 1e-15)] {
+            assert!(p(1.0, 100.0, step, tol).is_err(), "tol {tol} step {step}");
+        }
+        // A range narrower than one ulp, and too many scan speeds.
+        assert!(p(1.0, 1.0 + f64::EPSILON, 1e-3, 1e-3).is_err());
+        let e = p(1.0, 100.0, 1e-6, 0.01).unwrap_err().to_string();
+        assert!(e.contains("10^6"), "{e}");
+        for bad in [f64::NAN, f64::INFINITY, -1.0, 0.0] {
+            assert!(p(bad, 100.0, 1.0, 0.01).is_err());
+            assert!(p(1.0, bad, 1.0, 0.01).is_err());
+            assert!(p(1.0, 100.0, bad, 0.01).is_err());
+            assert!(p(1.0, 100.0, 1.0, bad).is_err());
+        }
+    }
+
     use super::*;
     use faer::Mat;
 

@@ -26,6 +26,7 @@
 //! rolling-radius difference (effective conicity) and gravitational stiffness.
 
 pub mod compile;
+pub mod plausible;
 
 use crate::error::{CoreError, Result};
 use serde::{Deserialize, Serialize};

@@ -217,13 +217,7 @@ fn validate(i: &ExactInput) -> Result<()> {
         }
     }
     if let Some(w) = i.window {
-        if !(w.is_finite() && w >= 1.0) {
-            return Err(ContactError::InvalidInput {
-                name: "window",
-                value: w,
-                reason: "the grid window factor must be finite and >= 1",
-            });
-        }
+        super::check_window(w, i.nx, i.ny)?;
     }
     let tol = positive("tolerance", i.tolerance)?;
     if tol >= 1.0 {
@@ -552,6 +546,7 @@ fn solve(input: &ExactInput, ws: &mut ExactWorkspace, mode: Sweep) -> Result<Exa
         }
         let mut converged = false;
         for _ in 0..input.max_iterations {
+            crate::cancel::check(0)?;
             tang_its += 1;
             let change = match sweeper.as_mut() {
                 Some(sw) => sw.sweep(tang, inf, bx, by),

@@ -168,6 +168,7 @@ pub(super) fn solve_normal(
     let (mut g_old, mut delta) = (1.0, 0.0);
     let mut approach = 0.0;
     for it in 1..=max_it {
+        crate::cancel::check(0)?;
         inf.apply(p, u);
         let (mut sum, mut cnt) = (0.0, 0usize);
         for k in 0..n {
