@@ -18,12 +18,13 @@ import importlib
 import os
 import re
 import sys
+import warnings
 from collections.abc import Sequence
 from typing import NoReturn
 
 from freightdyn import __version__
 from freightdyn.commands import MODULES
-from freightdyn.errors import FreightDynError
+from freightdyn.errors import FreightDynError, PlausibilityWarning
 
 __all__ = ["EXIT_STATUSES", "main"]
 
@@ -88,7 +89,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     debug = bool(args.debug) or os.environ.get("FREIGHTDYN_DEBUG", "") not in ("", "0")
     command = f"freightdyn {args.command}"
     try:
-        status: int = args.run(args)
+        with warnings.catch_warnings():
+            # Plausibility warnings: one line each on stderr, the run goes on.
+            warnings.simplefilter("always", PlausibilityWarning)
+            warnings.showwarning = lambda message, *_a, **_k: print(
+                f"{command}: warning: {message}", file=sys.stderr
+            )
+            status: int = args.run(args)
     except KeyboardInterrupt:
         if debug:
             raise

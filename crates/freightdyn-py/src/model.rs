@@ -12,8 +12,15 @@ use numpy::{
 use pyo3::prelude::*;
 
 fn parse_lin(lin_json: &str) -> Result<Linearization, CoreError> {
-    serde_json::from_str(lin_json)
-        .map_err(|e| CoreError::InvalidModel(format!("cannot read linearisation: {e}")))
+    // The text comes from `Linearization.to_json`; a syntax error means a non-finite number
+    // (Python writes NaN), which is reported as such rather than as a JSON position.
+    serde_json::from_str(lin_json).map_err(|e| {
+        CoreError::InvalidModel(if e.is_syntax() {
+            "linearisation: an amplitude or frequency is not a finite number".to_string()
+        } else {
+            format!("cannot read linearisation: {e}")
+        })
+    })
 }
 
 /// Validate a model (JSON text); returns (DOF names, element names).

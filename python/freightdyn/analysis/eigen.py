@@ -161,7 +161,7 @@ def eigen(
         _args.MAX_EIGEN_BYTES,
         "analyse fewer speeds (a coarser step)",
     )
-    model.plausibility(warn=True)
+    model.plausibility()  # impossible values raise; unusual ones are the caller's to ask for
     if solver == "numpy":
         lam, vec, res = _numpy_modes(model, np.ascontiguousarray(v), linearization, track)
     elif solver == "rust":
@@ -228,7 +228,7 @@ def critical_speed(
     if h <= resolution:
         raise InvalidInputError(f"step = {h:g} m/s: below the floating-point resolution of the speeds")
     _args.work("critical-speed scan speeds", (hi - lo) / h, 1e6, "use a larger step")
-    model.plausibility(warn=True)
+    model.plausibility()  # impossible values raise; unusual ones are the caller's to ask for
     lin = (linearization or Linearization()).to_json()
     found = _core.model_critical_speed(model.to_json(), lin, lo, hi, h, tol)
     if found is None:

@@ -71,10 +71,6 @@ def _case(args: argparse.Namespace) -> presets.LinearisationCase | None:
 def _model(args: argparse.Namespace) -> Model:
     if args.model_file:
         return Model.load(args.model_file)
-    if not 1 <= args.config <= 8:
-        raise InvalidInputError(
-            f"--config = {args.config}: configurations are 1-8 (ln-hopper), 1-2 (flat-car)"
-        )
     name = args.vehicle or "ln-hopper"
     if name in VEHICLES:
         return VEHICLES[name]()

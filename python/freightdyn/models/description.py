@@ -158,14 +158,20 @@ class Linearization:
             }
             for name, op in self.elements.items()
         }
-        return json.dumps(
-            {
-                "excitation": self.excitation,
-                "amplitude": self.amplitude,
-                "frequency": self.frequency,
-                "elements": ops,
-            }
-        )
+        try:
+            return json.dumps(
+                {
+                    "excitation": self.excitation,
+                    "amplitude": self.amplitude,
+                    "frequency": self.frequency,
+                    "elements": ops,
+                },
+                allow_nan=False,
+            )
+        except ValueError as exc:
+            raise InvalidInputError(
+                "linearisation: an element's amplitude or frequency is not finite"
+            ) from exc
 
 
 class Model:
@@ -359,7 +365,12 @@ class Model:
     def to_json(self) -> str:
         """The description as JSON text (the exchange format with the Rust core)."""
         if self._json is None:
-            self._json = json.dumps(self._data)
+            try:
+                self._json = json.dumps(self._data, allow_nan=False)
+            except ValueError as exc:
+                raise InvalidModelError(
+                    f"model {self._data.get('name', '')!r}: a value is not a finite number (NaN or infinity)"
+                ) from exc
         return self._json
 
     def to_toml(self) -> str:

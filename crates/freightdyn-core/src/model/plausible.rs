@@ -7,8 +7,10 @@
 //! are those of freight and passenger rolling stock on standard-gauge track: wheel radii of
 //! 0.3–0.55 m (a 33 in freight wheel is 0.419 m; Law & Cooperrider 1981 use 0.419 m), half
 //! contact-point spacing about 0.75 m, linear creep coefficients f11, f22 of a few MN to some
-//! tens of MN, body masses from about 10 kg (an axle box) to about 130 t (a loaded car body; the generalised
-//! masses of car-body bending reach about 260 t).
+//! tens of MN, body masses from about 10 kg (an axle box) to about 130 t (a loaded car body; the
+//! generalised masses of car-body bending modes reach about 1000 t). The limits of what is
+//! possible are wide on purpose: the validation models approach rigid limits with stiffnesses of
+//! 1e13 N/m and creep coefficients of 1e10 N.
 
 use super::{DofKind, Element, Model};
 use crate::error::{CoreError, Result};
@@ -44,7 +46,7 @@ const CREEP_COEFFICIENT: Range = Range {
     quantity: "creep coefficient f11/f22",
     unit: "N",
     usual: (1e5, 1e8),
-    possible: (0.0, 1e10),
+    possible: (0.0, 1e12),
 };
 const CREEP_SCALE: Range = Range {
     quantity: "creep_scale",
@@ -55,26 +57,26 @@ const CREEP_SCALE: Range = Range {
 const MASS: Range = Range {
     quantity: "mass (translational inertia)",
     unit: "kg",
-    usual: (1.0, 5e5),
-    possible: (1e-3, 1e7),
+    usual: (1.0, 2e6),
+    possible: (1e-3, 1e8),
 };
 const MOMENT_OF_INERTIA: Range = Range {
     quantity: "moment of inertia",
     unit: "kg·m²",
     usual: (0.1, 1e7),
-    possible: (1e-4, 1e9),
+    possible: (1e-4, 1e10),
 };
 const STIFFNESS: Range = Range {
     quantity: "stiffness",
     unit: "N/m or N·m/rad",
     usual: (0.0, 1e10),
-    possible: (0.0, 1e13),
+    possible: (0.0, 1e16),
 };
 const DAMPING: Range = Range {
     quantity: "damping",
     unit: "N·s/m or N·m·s/rad",
     usual: (0.0, 1e8),
-    possible: (0.0, 1e11),
+    possible: (0.0, 1e13),
 };
 const FRICTION_COEFFICIENT: Range = Range {
     quantity: "friction_coefficient",

@@ -235,6 +235,12 @@ impl FftSweep {
         by: f64,
     ) -> f64 {
         let nx = tang.nx;
+        // A sweep of a large grid takes a good part of a second: stop inside it when cancelled
+        // (the infinite change keeps the iteration from taking the partial sweep as converged;
+        // the solver's next poll returns the cancellation).
+        if crate::cancel::cancelled() {
+            return f64::INFINITY;
+        }
         if hi - lo <= BASE_ROWS {
             let mut change = 0.0_f64;
             for j in lo..hi {
@@ -250,6 +256,9 @@ impl FftSweep {
         }
         let mid = lo + (hi - lo) / 2;
         let c1 = self.rows_sweep(tang, inf, lo, mid, bx, by);
+        if c1.is_infinite() {
+            return c1; // cancelled
+        }
         let mut any = false;
         for k in lo * nx..mid * nx {
             self.dpx[k] = tang.px[k] - self.p0x[k];
