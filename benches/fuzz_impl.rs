@@ -284,8 +284,12 @@ fn model_target(rng: &mut Rng) -> impl FnOnce() -> Result<bool, ErrorKind> {
         let compiled = model.compile().map_err(|e| e.kind())?;
         let lin = Default::default();
         let m = compiled.linear_matrices(10.0, &lin).map_err(|e| e.kind())?;
-        Ok(warnings.iter().all(|w| !w.is_empty())
-            && m.mass.iter().chain(&m.stiffness).all(|v| v.is_finite()))
+        let ok = warnings.iter().all(|w| !w.is_empty())
+            && m.mass.iter().chain(&m.stiffness).all(|v| v.is_finite());
+        if !ok && std::env::var("FD_FUZZ_VERBOSE").is_ok() {
+            eprintln!("non-finite matrices from the model:\n{text}");
+        }
+        Ok(ok)
     }
 }
 
@@ -306,7 +310,17 @@ fn numeric_target(rng: &mut Rng) -> impl FnOnce() -> Result<bool, ErrorKind> {
     let x: Vec<f64> = (0..8).map(|_| rng.float()).collect();
     let which = rng.below(4);
     let (nx, ny) = (1 + rng.below(64), 1 + rng.below(64));
-    move || match which {
+    move || {
+        let r = numeric_case(which, &x, nx, ny);
+        if let Ok(false) = r {
+            eprintln!("non-finite result: case {which}, inputs {x:?}, grid {nx}x{ny}");
+        }
+        r
+    }
+}
+
+fn numeric_case(which: usize, x: &[f64], nx: usize, ny: usize) -> Result<bool, ErrorKind> {
+    match which {
         0 => {
             let h = hertz_relative(x[0].abs(), x[1].abs(), x[2].abs(), x[3].abs())
                 .map_err(|e| e.kind())?;

@@ -28,7 +28,7 @@ def test_random_command_lines_never_raise(seed: int, tmp_path_factory: pytest.Te
         status = main(argv)
     assert status in (0, 1, 2), (argv, status, err.getvalue())
     assert "Traceback" not in err.getvalue()
-    if status != 0 and "--help" not in argv:
+    if status != 0 and "--help" not in argv and argv[0] != "profiles":  # profiles: a line per file
         lines = [ln for ln in err.getvalue().splitlines() if ln.strip()]
         assert len(lines) == 1, (argv, err.getvalue())
     assert not [p for p in Path(tmp).iterdir() if ".partial" in p.name]

@@ -45,7 +45,8 @@ def run(n: int, seed: int) -> int:
                 print(f"TRACEBACK {argv!r}: {type(exc).__name__}: {exc}")
                 continue
             statuses[status] += 1
-            if status not in (0, 141) and "--help" not in argv:
+            # `profiles FILE...` reports one line per rejected file.
+            if status not in (0, 141) and "--help" not in argv and argv[0] != "profiles":
                 if len([ln for ln in err.getvalue().splitlines() if ln.strip()]) != 1:
                     multiline += 1
                     print(f"MULTILINE {argv!r}: {err.getvalue()!r}")

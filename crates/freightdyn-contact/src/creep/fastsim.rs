@@ -246,9 +246,7 @@ fn validate(i: &FastsimInput) -> Result<()> {
             reason: "the coefficient of friction must be >= 0",
         });
     }
-    finite("longitudinal_creepage", i.creepage.longitudinal)?;
-    finite("lateral_creepage", i.creepage.lateral)?;
-    finite("spin_creepage", i.creepage.spin)?;
+    i.creepage.check()?;
     for (name, n) in [("nx", i.nx), ("ny", i.ny)] {
         if n == 0 || n > MAX_GRID {
             return Err(ContactError::InvalidInput {

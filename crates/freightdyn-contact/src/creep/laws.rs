@@ -55,10 +55,7 @@ fn check_load(normal_force: f64, friction: f64) -> Result<()> {
 }
 
 fn check_creepage(c: &Creepage) -> Result<()> {
-    finite("longitudinal_creepage", c.longitudinal)?;
-    finite("lateral_creepage", c.lateral)?;
-    finite("spin_creepage", c.spin)?;
-    Ok(())
+    c.check()
 }
 
 /// Linear creep forces (coefficients `f`) saturated by Shen, Hedrick and Elkins' use of the

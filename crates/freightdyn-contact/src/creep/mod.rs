@@ -143,6 +143,49 @@ pub struct Creepage {
     pub spin: f64,
 }
 
+/// Largest |ξ|, |η| accepted [-]: creepage 1 is 100 % slip; beyond 10 nothing rolls, and the
+/// products with the creep coefficients would overflow into non-finite forces.
+pub const MAX_CREEPAGE: f64 = 10.0;
+
+/// Largest |φ| accepted [1/m]: the spin of wheel/rail contacts is at most a few 1/m (sin δ / r).
+pub const MAX_SPIN: f64 = 1e3;
+
+impl Creepage {
+    /// Finite creepages within [`MAX_CREEPAGE`] and [`MAX_SPIN`], else
+    /// [`crate::ContactError::InvalidInput`] naming the creepage.
+    pub fn check(&self) -> Result<()> {
+        for (name, v, max, reason) in [
+            (
+                "longitudinal_creepage",
+                self.longitudinal,
+                MAX_CREEPAGE,
+                "|ξ| [-] must be finite and <= 10 (1 is 100 % slip)",
+            ),
+            (
+                "lateral_creepage",
+                self.lateral,
+                MAX_CREEPAGE,
+                "|η| [-] must be finite and <= 10 (1 is 100 % slip)",
+            ),
+            (
+                "spin_creepage",
+                self.spin,
+                MAX_SPIN,
+                "|φ| [1/m] must be finite and <= 1000 (wheel/rail: a few 1/m)",
+            ),
+        ] {
+            if v.is_nan() || v.abs() > max {
+                return Err(ContactError::InvalidInput {
+                    name,
+                    value: v,
+                    reason,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Total creep forces on body 1 (the wheel).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CreepForces {

@@ -84,6 +84,12 @@ const FRICTION_COEFFICIENT: Range = Range {
     usual: (0.0, 1.0),
     possible: (0.0, 5.0),
 };
+const COORDINATE_COEFFICIENT: Range = Range {
+    quantity: "coordinate coefficient",
+    unit: "m/m, m/rad or rad/m",
+    usual: (0.0, 20.0),
+    possible: (0.0, 1e4),
+};
 const LENGTH: Range = Range {
     quantity: "length",
     unit: "m",
@@ -103,6 +109,29 @@ impl Range {
             ));
         } else if value < lo || value > hi {
             warnings.push(format!("{text} is outside the usual range {lo}..{hi} {u}"));
+        }
+    }
+}
+
+/// The coordinates an element acts along.
+fn coordinates(e: &Element) -> Vec<&super::Coordinate> {
+    match e {
+        Element::Spring { deflection, .. }
+        | Element::Damper { deflection, .. }
+        | Element::CoulombFriction { deflection, .. }
+        | Element::Clearance { deflection, .. }
+        | Element::HardeningSpring { deflection, .. }
+        | Element::CenterplateFriction { deflection, .. }
+        | Element::SideBearings { deflection, .. } => vec![deflection],
+        Element::WheelRail {
+            lateral,
+            yaw,
+            torsion,
+            ..
+        } => {
+            let mut v = vec![lateral, yaw];
+            v.extend(torsion.as_ref());
+            v
         }
     }
 }
@@ -140,6 +169,14 @@ pub fn check_plausible(model: &Model) -> Result<Vec<String>> {
     for e in &model.elements {
         let owner = format!("element '{}'", e.name());
         let (err, warn) = (&mut errors, &mut warnings);
+        // The coefficients of the coordinates (lever arms, ±1): beyond 1e4 the element's
+        // stiffness times their square overflows into non-finite matrices.
+        for coordinate in coordinates(e) {
+            for (dof, c) in coordinate {
+                let at = format!("{owner} (DOF {dof})");
+                COORDINATE_COEFFICIENT.check(&at, c.abs(), err, warn);
+            }
+        }
         match e {
             Element::Spring { stiffness, .. } => STIFFNESS.check(&owner, *stiffness, err, warn),
             Element::Damper { damping, .. } => DAMPING.check(&owner, *damping, err, warn),

@@ -204,9 +204,7 @@ fn validate(i: &ExactInput) -> Result<()> {
             reason: "the coefficient of friction must be >= 0",
         });
     }
-    finite("longitudinal_creepage", i.creepage.longitudinal)?;
-    finite("lateral_creepage", i.creepage.lateral)?;
-    finite("spin_creepage", i.creepage.spin)?;
+    i.creepage.check()?;
     for (name, n) in [("nx", i.nx), ("ny", i.ny)] {
         if !(5..=512).contains(&n) {
             return Err(ContactError::InvalidInput {
