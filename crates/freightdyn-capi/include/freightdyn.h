@@ -101,7 +101,7 @@ typedef struct {
   uint32_t nx;
   // Strips (or grid rows), 1..4096.
   uint32_t ny;
-  // 0: elliptic (Hertzian) traction bound, 1: parabolic.
+  // 0: elliptic (Hertzian) traction bound, 1: parabolic (other values are refused).
   int parabolic;
   // 0: three flexibilities L1, L2, L3 (Kalker), 1: one weighted flexibility, 2: three
   // blended into one at larger creepage (Vollebregt 2022, as CONTACT).
@@ -132,7 +132,8 @@ typedef struct {
   uint32_t ny;
   // Window factor w >= 1, or 0 for CONTACT's w = max(nx/(nx-4), ny/(ny-4)).
   double window;
-  // 0: solve the discrete normal problem, 1: Hertz's pressure at element centres.
+  // 0: solve the discrete normal problem, 1: Hertz's pressure at element centres (other
+  // values are refused).
   int hertz_pressure;
   // Relative tolerance (e.g. 1e-7).
   double tolerance;
@@ -167,7 +168,8 @@ typedef struct {
   // Wheels: lateral position of the flange back in profile coordinates [m]; NaN = the profile's
   // innermost point. Ignored for rails.
   double flange_back;
-  // Rails: non-zero when the cant is already in the profile. Ignored for wheels.
+  // Rails: 1 when the cant is already in the profile, 0 when not (other values are refused).
+  // Ignored for wheels.
   int canted;
 } FdProfilePoints;
 
@@ -363,7 +365,8 @@ int fd_exact_with_workspace(FdExactWorkspace *workspace,
 
 // Build a creep table for Poisson's ratio `poisson_ratio` over the `n_ratios` increasing
 // ellipse ratios `ratios`, with `points` (odd) points per normalised-creepage axis over
-// ±range[0..3], each entry solved with FASTSIM (`exact` = 0) or the exact theory on a
+// ±range[0..3], each entry solved with FASTSIM (`exact_theory` = 0) or the exact theory (1; other
+// values are refused) on a
 // `grid` x `grid` grid. On FD_OK `*out` owns the table: free it with [`fd_creep_table_free`].
 //
 // # Safety
@@ -411,7 +414,7 @@ int fd_geometry_table_new(const FdProfilePoints *wheel_left,
                           FdGeometryTable **out);
 
 // [`fd_geometry_table_new`] for a yawed wheelset and/or the classical kinematics: `yaw` [rad]
-// (|yaw| ≤ 0.1, positive turns the front to the right); `classical_kinematics` non-zero uses the
+// (|yaw| ≤ 0.1, positive turns the front to the right); `classical_kinematics` 1 uses the
 // small-angle constraint relations in which the roll moves the wheel points only vertically
 // (docs/validation/geometry.md). Same return codes.
 //
