@@ -267,9 +267,7 @@ fn model_target(rng: &mut Rng) -> impl FnOnce() -> Result<bool, ErrorKind> {
         if rng.below(2) == 0 && !nums.is_empty() {
             let (a, b) = nums[rng.below(nums.len())];
             let rep = if rng.below(2) == 0 {
-                format!("{:e}", rng.float())
-                    .replace("NaN", "nan")
-                    .replace("inf", "inf")
+                format!("{:e}", rng.float()).replace("NaN", "nan")
             } else {
                 rng.pick(MODEL_TOKENS).to_string()
             };

@@ -34,6 +34,7 @@ __all__ = [
     "model_from_toml",
     "model_matrices",
     "model_modes",
+    "model_plausibility",
     "model_state_matrices",
     "model_to_toml",
     "profile_builtin",

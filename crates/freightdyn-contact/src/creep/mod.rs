@@ -206,6 +206,37 @@ pub fn linear_forces(f: &CreepCoefficients, c: &Creepage) -> CreepForces {
     }
 }
 
+/// Largest window factor of a rectangular creep grid [-]: the grid [−w·a, w·a] × [−w·b, w·b]
+/// covers the contact ellipse with a margin; usual values are 1 to 1.2 (CONTACT's default
+/// nx/(nx − 4)).
+pub const MAX_WINDOW: f64 = 4.0;
+
+/// Fewest grid elements across the contact ellipse in each direction (nx/w and ny/w).
+pub const MIN_ELEMENTS_ACROSS: f64 = 4.0;
+
+/// The window factor `w` [-] of a rectangular grid of `nx` × `ny` elements: finite, in
+/// [1, [`MAX_WINDOW`]], and leaving at least [`MIN_ELEMENTS_ACROSS`] elements across the
+/// ellipse (a window far beyond the patch resolves it by one or no element and gives nonsense:
+/// a doubled force or zero).
+pub(crate) fn check_window(w: f64, nx: usize, ny: usize) -> crate::error::Result<()> {
+    use crate::error::ContactError;
+    if !(w.is_finite() && (1.0..=MAX_WINDOW).contains(&w)) {
+        return Err(ContactError::InvalidInput {
+            name: "window",
+            value: w,
+            reason: "the grid window factor [-] must be in [1, 4] (usual 1 to 1.2)",
+        });
+    }
+    if (nx.min(ny) as f64) < MIN_ELEMENTS_ACROSS * w {
+        return Err(ContactError::InvalidInput {
+            name: "window",
+            value: w,
+            reason: "leaves fewer than 4 grid elements across the ellipse (need nx/w, ny/w >= 4)",
+        });
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -239,35 +270,4 @@ mod tests {
         let h = creep_coefficients(0.006, 0.006, &m, 0.5).unwrap();
         assert!((h.f33 - 0.5 * f.f33).abs() < 1e-12 * f.f33);
     }
-}
-
-/// Largest window factor of a rectangular creep grid [-]: the grid [−w·a, w·a] × [−w·b, w·b]
-/// covers the contact ellipse with a margin; usual values are 1 to 1.2 (CONTACT's default
-/// nx/(nx − 4)).
-pub const MAX_WINDOW: f64 = 4.0;
-
-/// Fewest grid elements across the contact ellipse in each direction (nx/w and ny/w).
-pub const MIN_ELEMENTS_ACROSS: f64 = 4.0;
-
-/// The window factor `w` [-] of a rectangular grid of `nx` × `ny` elements: finite, in
-/// [1, [`MAX_WINDOW`]], and leaving at least [`MIN_ELEMENTS_ACROSS`] elements across the
-/// ellipse (a window far beyond the patch resolves it by one or no element and gives nonsense:
-/// a doubled force or zero).
-pub(crate) fn check_window(w: f64, nx: usize, ny: usize) -> crate::error::Result<()> {
-    use crate::error::ContactError;
-    if !(w.is_finite() && (1.0..=MAX_WINDOW).contains(&w)) {
-        return Err(ContactError::InvalidInput {
-            name: "window",
-            value: w,
-            reason: "the grid window factor [-] must be in [1, 4] (usual 1 to 1.2)",
-        });
-    }
-    if (nx.min(ny) as f64) < MIN_ELEMENTS_ACROSS * w {
-        return Err(ContactError::InvalidInput {
-            name: "window",
-            value: w,
-            reason: "leaves fewer than 4 grid elements across the ellipse (need nx/w, ny/w >= 4)",
-        });
-    }
-    Ok(())
 }
