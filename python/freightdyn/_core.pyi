@@ -36,6 +36,7 @@ __all__ = [
     "model_critical_speed",
     "model_matrices",
     "model_modes",
+    "model_plausibility",
     "model_state_matrices",
     "profile_builtin",
     "profile_builtin_names",
@@ -394,3 +395,4 @@ def track_synthesize(
     components: int | None = None,
     correlation: list[float] | None = None,
 ) -> dict[str, Any]: ...
+def model_plausibility(model_json: str) -> list[str]: ...

@@ -1,7 +1,7 @@
 //! Bindings of `freightdyn_core::model`: the compiled-model handle (a model description validated
 //! and compiled once, from JSON or TOML, reused by every analysis call) and its analyses.
 
-use crate::errors::run_detached;
+use crate::errors::{run_cancellable, run_detached};
 use freightdyn_core::analysis::linear::Linearization;
 use freightdyn_core::analysis::modal::{track, Modes, C64};
 use freightdyn_core::model::compile::CompiledModel;
@@ -13,8 +13,15 @@ use numpy::{
 use pyo3::prelude::*;
 
 fn parse_lin(lin_json: &str) -> Result<Linearization, CoreError> {
-    serde_json::from_str(lin_json)
-        .map_err(|e| CoreError::InvalidModel(format!("cannot read linearisation: {e}")))
+    // The text comes from `Linearization.to_json`; a syntax error means a non-finite number
+    // (Python writes NaN), which is reported as such rather than as a JSON position.
+    serde_json::from_str(lin_json).map_err(|e| {
+        CoreError::InvalidModel(if e.is_syntax() {
+            "linearisation: an amplitude or frequency is not a finite number".to_string()
+        } else {
+            format!("cannot read linearisation: {e}")
+        })
+    })
 }
 
 /// A model description validated and compiled once (DOFs numbered, coordinates resolved, mass
@@ -23,6 +30,16 @@ fn parse_lin(lin_json: &str) -> Result<Linearization, CoreError> {
 pub struct PyCompiledModel {
     model: Model,
     compiled: CompiledModel,
+}
+
+/// Plausibility warnings of a model (JSON text); `InvalidModelError` for impossible values (see
+/// `freightdyn_core::model::plausible`).
+#[pyfunction]
+fn model_plausibility(py: Python<'_>, model_json: &str) -> PyResult<Vec<String>> {
+    let text = model_json.to_owned();
+    run_detached(py, move || {
+        freightdyn_core::model::plausible::check_plausible(&Model::from_json(&text)?)
+    })
 }
 
 impl PyCompiledModel {
@@ -167,7 +184,7 @@ fn model_modes<'py>(
         py.check_signals()?;
     }
     if track {
-        modes = run_detached(py, move || Ok::<_, CoreError>(modes.tracked()))?;
+        modes = run_cancellable(py, move || Ok::<_, CoreError>(modes.tracked()))?;
     }
     let s = modes.speeds;
     let vals = PyArray1::from_vec(py, c64s(&modes.eigenvalues))
@@ -230,7 +247,7 @@ fn model_critical_speed<'py>(
     tolerance: f64,
 ) -> PyResult<Option<(f64, f64, (f64, f64), Bound<'py, PyAny>)>> {
     let lin = linearization_json.to_owned();
-    let found = run_detached(py, move || {
+    let found = run_cancellable(py, move || {
         model
             .compiled
             .critical_speed(&parse_lin(&lin)?, v_min, v_max, step, tolerance)
@@ -257,6 +274,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "LINEARIZATION_DEFAULT_FREQUENCY",
         freightdyn_core::analysis::linear::DEFAULT_FREQUENCY,
     )?;
+    m.add_function(wrap_pyfunction!(model_plausibility, m)?)?;
     m.add_function(wrap_pyfunction!(model_matrices, m)?)?;
     m.add_function(wrap_pyfunction!(model_state_matrices, m)?)?;
     m.add_function(wrap_pyfunction!(model_modes, m)?)?;

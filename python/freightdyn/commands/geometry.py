@@ -21,6 +21,8 @@ from typing import Any, Literal
 
 import numpy as np
 
+from freightdyn import _args
+from freightdyn._io import atomic_path, check_output
 from freightdyn._plotting import require_matplotlib
 from freightdyn.commands._help import Formatter
 from freightdyn.errors import InvalidInputError
@@ -134,16 +136,18 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--rail", required=True, help="rail profile (left, and right unless --rail-right)")
     p.add_argument("--wheel-right", default=None, help="right wheel profile for asymmetric pairs")
     p.add_argument("--rail-right", default=None, help="right rail profile for asymmetric pairs")
-    p.add_argument("--gauge", type=float, default=1.435, help="track gauge [m]")
+    p.add_argument(
+        "--gauge", type=_args.cli_positive, default=1.435, help="track gauge [m] (default %(default)s)"
+    )
     p.add_argument(
         "--gauge-height",
-        type=float,
+        type=_args.cli_finite,
         default=0.014,
         help="depth of the gauge points below the top of rail [m]",
     )
     p.add_argument(
         "--cant",
-        type=float,
+        type=_args.cli_finite,
         default=0.025,
         help="rail inclination towards the track centre [rad] (0.025 = 1:40); "
         "not applied to rails that are already canted (--rail-canted)",
@@ -151,7 +155,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--flange-back", type=float, default=1.360, help="flange-back distance [m]")
     p.add_argument(
         "--nominal-radius",
-        type=float,
+        type=_args.cli_positive,
         default=0.46,
         help="wheel radius at wheel-profile z = 0 [m]",
     )
@@ -162,9 +166,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         ("rail-right", "rail", True),
     ):
         _profile_options(p, side, kind, right)
-    p.add_argument("--y-min", type=float, default=-0.012, help="first lateral displacement [m]")
-    p.add_argument("--y-max", type=float, default=0.012, help="last lateral displacement [m]")
-    p.add_argument("--y-step", type=float, default=0.0005, help="displacement step [m]")
+    p.add_argument("--y-min", type=_args.cli_finite, default=-0.012, help="first lateral displacement [m]")
+    p.add_argument("--y-max", type=_args.cli_finite, default=0.012, help="last lateral displacement [m]")
+    p.add_argument("--y-step", type=_args.cli_positive, default=0.0005, help="displacement step [m]")
     p.add_argument(
         "--smoothing-method",
         choices=("spline", "quartic"),
@@ -173,7 +177,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     p.add_argument(
         "--smoothing",
-        type=float,
+        type=_args.cli_finite,
         default=0.0,
         help="smoothing parameter λ of the cubic smoothing spline [m³]: 0 interpolates the points "
         "(designed profiles); about 1e-8 for measured (MiniProf) profiles. CONTACT's SMOOTH is the "
@@ -181,7 +185,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     p.add_argument(
         "--yaw",
-        type=float,
+        type=_args.cli_finite,
         default=0.0,
         help="wheelset yaw [rad], |yaw| <= 0.1, positive turns the front to the right",
     )
@@ -192,7 +196,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     p.add_argument(
         "--wheel-load",
-        type=float,
+        type=_args.cli_finite,
         default=None,
         help="vertical load per wheel [N]: also write the elastic contact reference points "
         "(elastic_* columns; zero yaw only)",
@@ -259,8 +263,17 @@ def _contacts_at_ends(table: GeometryTable, flags: dict[str, str]) -> list[str]:
 
 
 def _run(args: argparse.Namespace) -> int:
+    check_output("--out", args.out)
     if args.plot:
+        check_output("--plot", args.plot, plot=True)
         require_matplotlib()
+    _args.grid_count(
+        ("--y-min", args.y_min),
+        ("--y-max", args.y_max),
+        ("--y-step", args.y_step),
+        "m",
+        _args.MAX_GEOMETRY_ROWS,
+    )
     wheel = _load(args, "wheel", "wheel")
     rail = _load(args, "rail", "rail")
     wheel_r = _load(args, "wheel-right", "wheel") if args.wheel_right else None
@@ -312,6 +325,7 @@ def _run(args: argparse.Namespace) -> int:
     )
     if args.plot:
         fig = plot_constraints(table)
-        fig.savefig(args.plot, dpi=110)
+        with atomic_path(args.plot) as tmp:
+            fig.savefig(tmp, dpi=110)
         print(f"wrote {args.plot}")
     return 0

@@ -3,7 +3,7 @@
 ``freightdyn profiles`` lists the built-in names; ``freightdyn profiles FILE...`` reads each file
 (format by extension, reader options as :func:`freightdyn.profiles.read_profile`) and prints its
 kind, point count and extent [mm] in the canonical frame, or the reason it is rejected (exit
-status 2), and warns when a rail looks mirrored.
+status 1), and warns when a rail looks mirrored.
 """
 
 from __future__ import annotations
@@ -64,8 +64,8 @@ def _run(args: argparse.Namespace) -> int:
                 canted=args.canted,
             )
         except FreightDynError as e:
-            print(f"{f}: rejected: {e}", file=sys.stderr)
-            status = 2
+            print(f"freightdyn profiles: error: {f}: rejected: {e}", file=sys.stderr)
+            status = 1
             continue
         print(
             f"{f}: {p.kind}, {len(p)} points, y {p.y.min() * 1e3:.2f}..{p.y.max() * 1e3:.2f} mm, "

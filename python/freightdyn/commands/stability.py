@@ -26,7 +26,8 @@ from typing import Any
 
 import numpy as np
 
-from freightdyn import _core, units
+from freightdyn import _args, _core, units
+from freightdyn._io import atomic_path, atomic_write, check_output
 from freightdyn._plotting import require_matplotlib
 from freightdyn.analysis import critical_speed, eigen
 from freightdyn.commands._help import Formatter
@@ -102,9 +103,10 @@ def _speeds(text: str, unit: str) -> np.ndarray:
         start, stop, step = (float(x) for x in text.split(":"))
     except ValueError as exc:
         raise InvalidInputError(f"--speeds must be start:stop:step, got {text!r}") from exc
-    if not (0 < start <= stop and step > 0):
-        raise InvalidInputError(f"--speeds {text}: needs 0 < start <= stop and step > 0 [{unit}]")
-    n = math.floor((stop - start) / step + 1e-9) + 1
+    _args.positive("--speeds start", start, unit)
+    n = _args.grid_count(
+        ("--speeds start", start), ("--speeds stop", stop), ("--speeds step", step), unit, _args.MAX_SPEEDS
+    )
     return (start + step * np.arange(n)) * _speed_factor(unit)
 
 
@@ -222,13 +224,13 @@ def _common(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--amplitude",
-        type=float,
+        type=_args.cli_positive,
         default=_core.LINEARIZATION_DEFAULT_AMPLITUDE,
         help="deflection amplitude (or RMS) of nonlinear elements [m] (3.175e-3 = 1/8 in)",
     )
     p.add_argument(
         "--frequency",
-        type=float,
+        type=_args.cli_positive,
         default=_core.LINEARIZATION_DEFAULT_FREQUENCY / (2.0 * math.pi),
         help="frequency of the motion for the describing functions [Hz]",
     )
@@ -294,17 +296,23 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         formatter_class=fmt,
     )
     _common(q)
-    q.add_argument("--v-min", type=float, default=1.0, help="lower end of the search in --units")
-    q.add_argument("--v-max", type=float, default=150.0, help="upper end of the search in --units")
-    q.add_argument("--tolerance", type=float, default=0.01, help="bracket width in --units")
+    q.add_argument("--v-min", type=_args.cli_positive, default=1.0, help="lower end of the search in --units")
+    q.add_argument(
+        "--v-max", type=_args.cli_positive, default=150.0, help="upper end of the search in --units"
+    )
+    q.add_argument("--tolerance", type=_args.cli_positive, default=0.01, help="bracket width in --units")
     q.set_defaults(run=_run_critical)
 
 
 def _run_stability(args: argparse.Namespace) -> int:
+    if args.out:
+        check_output("--out", args.out)
     if args.plot:
+        check_output("--plot", args.plot, plot=True)
         require_matplotlib()
+    speeds = _speeds(args.speeds, args.units)
     model = _model(args)
-    modes = eigen(model, _speeds(args.speeds, args.units), _lin(args))
+    modes = eigen(model, speeds, _lin(args))
     factor = _speed_factor(args.units)
     least = modes.least_damped()
     print(f"{model.name}: {len(model.dof_names)} DOF, {modes.speeds.size} speeds")
@@ -316,7 +324,7 @@ def _run_stability(args: argparse.Namespace) -> int:
         print(f"  {modes.speeds[i] / factor:14.4g} {zeta:15.5f} {freq:15.4f}")
     if args.out:
         column = _speed_column(args.units)
-        with open(args.out, "w", newline="", encoding="utf-8") as fh:
+        with atomic_write(args.out, newline="") as fh:
             w = csv.writer(fh)
             w.writerow([column, "mode", "real", "imag", "frequency", "damping_ratio"])
             for i, v in enumerate(modes.speeds):
@@ -330,7 +338,8 @@ def _run_stability(args: argparse.Namespace) -> int:
         from freightdyn.analysis.plots import plot_stability
 
         fig: Any = plot_stability(modes, speed_unit=args.units)
-        fig.savefig(args.plot, dpi=120)
+        with atomic_path(args.plot) as tmp:
+            fig.savefig(tmp, dpi=120)
         print(f"wrote {args.plot}")
     return 0
 
@@ -341,6 +350,8 @@ def _speed_column(unit: str) -> str:
 
 
 def _run_critical(args: argparse.Namespace) -> int:
+    if not args.v_max > args.v_min:
+        raise InvalidInputError(f"--v-max = {args.v_max:g}: must be > --v-min = {args.v_min:g} {args.units}")
     model = _model(args)
     f = _speed_factor(args.units)
     lin = _lin(args)

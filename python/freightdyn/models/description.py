@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import copy
 import json
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,8 +26,10 @@ import numpy as np
 import numpy.typing as npt
 
 from freightdyn import _core
+from freightdyn._args import choice as _choice
 from freightdyn._args import finite as _finite
-from freightdyn.errors import InvalidInputError, InvalidModelError
+from freightdyn._args import positive as _positive
+from freightdyn.errors import InvalidInputError, InvalidModelError, PlausibilityWarning
 
 __all__ = ["Linearization", "Model", "Operating", "WheelRailGeometry"]
 
@@ -171,6 +174,11 @@ class Linearization:
     elements: Mapping[str, Operating] = field(default_factory=dict)
     overrides: Mapping[str, float] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        _choice("excitation", self.excitation, ("sinusoidal", "gaussian"))
+        _positive("amplitude", self.amplitude, "m")
+        _positive("frequency", self.frequency, "rad/s")
+
     def to_json(self) -> str:
         """Serialise for the Rust core."""
         ops = {
@@ -179,15 +187,21 @@ class Linearization:
             }
             for name, op in self.elements.items()
         }
-        return json.dumps(
-            {
-                "excitation": self.excitation,
-                "amplitude": self.amplitude,
-                "frequency": self.frequency,
-                "elements": ops,
-                "overrides": {k: float(v) for k, v in self.overrides.items()},
-            }
-        )
+        try:
+            return json.dumps(
+                {
+                    "excitation": self.excitation,
+                    "amplitude": self.amplitude,
+                    "frequency": self.frequency,
+                    "elements": ops,
+                    "overrides": {k: float(v) for k, v in self.overrides.items()},
+                },
+                allow_nan=False,
+            )
+        except ValueError as exc:
+            raise InvalidInputError(
+                "linearisation: an element's amplitude or frequency, or an override, is not finite"
+            ) from exc
 
 
 class Model:
@@ -417,7 +431,12 @@ class Model:
     def to_json(self) -> str:
         """The description as JSON text (the exchange format with the Rust core)."""
         if self._json is None:
-            self._json = json.dumps(self._data)
+            try:
+                self._json = json.dumps(self._data, allow_nan=False)
+            except ValueError as exc:
+                raise InvalidModelError(
+                    f"model {self._data.get('name', '')!r}: a value is not a finite number (NaN or infinity)"
+                ) from exc
         return self._json
 
     def to_toml(self) -> str:
@@ -426,11 +445,16 @@ class Model:
 
     @classmethod
     def from_toml(cls, text: str) -> Model:
-        """Read a model from TOML text; raises :class:`InvalidModelError` if it is inconsistent."""
+        """Read a model from TOML text.
+
+        Raises :class:`InvalidModelError` if it is inconsistent or physically impossible (see
+        :meth:`plausibility`), and warns about unusual values.
+        """
         compiled = _core.CompiledModel.from_toml(text)
-        m = cls.from_dict(json.loads(compiled.to_json()))
-        m._compiled = compiled
-        return m
+        model = cls.from_dict(json.loads(compiled.to_json()))
+        model._compiled = compiled
+        model.plausibility(warn=True)
+        return model
 
     def save(self, path: str | Path) -> None:
         """Write the model to a TOML file."""
@@ -443,7 +467,27 @@ class Model:
             text = Path(path).read_text(encoding="utf-8")
         except OSError as exc:
             raise InvalidModelError(f"cannot read model file {path}: {exc}") from exc
+        except UnicodeDecodeError as exc:
+            raise InvalidModelError(
+                f"cannot read model file {path}: not UTF-8 text (a binary file?)"
+            ) from exc
         return cls.from_toml(text)
+
+    def plausibility(self, *, warn: bool = False) -> list[str]:
+        """Values outside their usual range, one message each.
+
+        Each names the element or DOF, the quantity, its value and unit and the usual range
+        (with ``warn``, also issued as :class:`~freightdyn.errors.PlausibilityWarning`).
+
+        Raises:
+            InvalidModelError: impossible values (a rolling radius of 457.2 m: millimetres given
+                as metres?) or a model without elements.
+        """
+        found = _core.model_plausibility(self.to_json())
+        if warn:
+            for text in found:
+                warnings.warn(text, PlausibilityWarning, stacklevel=3)
+        return list(found)
 
     # -- inspection and linear matrices ------------------------------------------------------
     @property

@@ -246,9 +246,7 @@ fn validate(i: &FastsimInput) -> Result<()> {
             reason: "the coefficient of friction must be >= 0",
         });
     }
-    finite("longitudinal_creepage", i.creepage.longitudinal)?;
-    finite("lateral_creepage", i.creepage.lateral)?;
-    finite("spin_creepage", i.creepage.spin)?;
+    i.creepage.check()?;
     for (name, n) in [("nx", i.nx), ("ny", i.ny)] {
         if n == 0 || n > MAX_GRID {
             return Err(ContactError::InvalidInput {
@@ -259,13 +257,7 @@ fn validate(i: &FastsimInput) -> Result<()> {
         }
     }
     if let Grid::Rectangular { window } = i.grid {
-        if !(window.is_finite() && window >= 1.0) {
-            return Err(ContactError::InvalidInput {
-                name: "window",
-                value: window,
-                reason: "the grid window factor must be finite and >= 1",
-            });
-        }
+        super::check_window(window, i.nx, i.ny)?;
     }
     Ok(())
 }

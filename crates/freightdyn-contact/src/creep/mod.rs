@@ -143,6 +143,49 @@ pub struct Creepage {
     pub spin: f64,
 }
 
+/// Largest |ξ|, |η| accepted \[-\]: creepage 1 is 100 % slip; beyond 10 nothing rolls, and the
+/// products with the creep coefficients would overflow into non-finite forces.
+pub const MAX_CREEPAGE: f64 = 10.0;
+
+/// Largest |φ| accepted \[1/m\]: the spin of wheel/rail contacts is at most a few 1/m (sin δ / r).
+pub const MAX_SPIN: f64 = 1e3;
+
+impl Creepage {
+    /// Finite creepages within [`MAX_CREEPAGE`] and [`MAX_SPIN`], else
+    /// [`crate::ContactError::InvalidInput`] naming the creepage.
+    pub fn check(&self) -> Result<()> {
+        for (name, v, max, reason) in [
+            (
+                "longitudinal_creepage",
+                self.longitudinal,
+                MAX_CREEPAGE,
+                "|ξ| [-] must be finite and <= 10 (1 is 100 % slip)",
+            ),
+            (
+                "lateral_creepage",
+                self.lateral,
+                MAX_CREEPAGE,
+                "|η| [-] must be finite and <= 10 (1 is 100 % slip)",
+            ),
+            (
+                "spin_creepage",
+                self.spin,
+                MAX_SPIN,
+                "|φ| [1/m] must be finite and <= 1000 (wheel/rail: a few 1/m)",
+            ),
+        ] {
+            if v.is_nan() || v.abs() > max {
+                return Err(ContactError::InvalidInput {
+                    name,
+                    value: v,
+                    reason,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Total creep forces on body 1 (the wheel).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CreepForces {
@@ -161,6 +204,37 @@ pub fn linear_forces(f: &CreepCoefficients, c: &Creepage) -> CreepForces {
         fy: -f.f22 * c.lateral - f.f23 * c.spin,
         mz: f.f23 * c.lateral - f.f33 * c.spin,
     }
+}
+
+/// Largest window factor of a rectangular creep grid \[-\]: the grid \[−w·a, w·a\] × \[−w·b, w·b\]
+/// covers the contact ellipse with a margin; usual values are 1 to 1.2 (CONTACT's default
+/// nx/(nx − 4)).
+pub const MAX_WINDOW: f64 = 4.0;
+
+/// Fewest grid elements across the contact ellipse in each direction (nx/w and ny/w).
+pub const MIN_ELEMENTS_ACROSS: f64 = 4.0;
+
+/// The window factor `w` \[-\] of a rectangular grid of `nx` × `ny` elements: finite, in
+/// \[1, [`MAX_WINDOW`]\], and leaving at least [`MIN_ELEMENTS_ACROSS`] elements across the
+/// ellipse (a window far beyond the patch resolves it by one or no element and gives nonsense:
+/// a doubled force or zero).
+pub(crate) fn check_window(w: f64, nx: usize, ny: usize) -> crate::error::Result<()> {
+    use crate::error::ContactError;
+    if !(w.is_finite() && (1.0..=MAX_WINDOW).contains(&w)) {
+        return Err(ContactError::InvalidInput {
+            name: "window",
+            value: w,
+            reason: "the grid window factor [-] must be in [1, 4] (usual 1 to 1.2)",
+        });
+    }
+    if (nx.min(ny) as f64) < MIN_ELEMENTS_ACROSS * w {
+        return Err(ContactError::InvalidInput {
+            name: "window",
+            value: w,
+            reason: "leaves fewer than 4 grid elements across the ellipse (need nx/w, ny/w >= 4)",
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
