@@ -174,14 +174,14 @@ def test_errors_are_one_line(run_csv: Path, tmp_path: Path, capsys: pytest.Captu
         ["analyze", "psd", "--input", str(run_csv), "--combine", "bad"],
     ]
     for args in cases:
-        assert main(args) == 2, args
+        assert main(args) == 1, args
         err = capsys.readouterr().err.strip()
         assert err.startswith("freightdyn analyze: error:") and "\n" not in err, err
     const = _csv(tmp_path / "c.csv", {"c": np.ones(1000)}, FS)
-    assert main(["analyze", "randdec", "--input", str(const)]) == 2
+    assert main(["analyze", "randdec", "--input", str(const)]) == 1
     assert "constant" in capsys.readouterr().err
     nan = tmp_path / "n.csv"
     nan.write_text("t,x\n" + "".join(f"{i / FS},{'nan' if i == 50 else math.sin(i)}\n" for i in range(500)))
-    assert main(["analyze", "logdec", "--input", str(nan)]) == 2
+    assert main(["analyze", "logdec", "--input", str(nan)]) == 1
     assert "NaN" in capsys.readouterr().err
     assert not list(tmp_path.glob(".*"))

@@ -437,9 +437,9 @@ def test_cli_synthesis_and_measured_psd(tmp_path: Path, capsys: pytest.CaptureFi
     )
     assert main(["track", "--input", str(out), "--units", "m", "--psd"]) == 0
     assert "PSD values" in capsys.readouterr().out
-    assert main([*argv, "--wavelength-min", "0.2"]) == 2
+    assert main([*argv, "--wavelength-min", "0.2"]) == 1
     assert "Nyquist" in capsys.readouterr().err
-    assert main(["track", "--input", str(out), "--psd"]) == 2
+    assert main(["track", "--input", str(out), "--psd"]) == 1
     assert "has no unit" in capsys.readouterr().err
 
 

@@ -60,10 +60,10 @@ def test_init_writes_an_editable_model_file(tmp_path: Path, capsys: pytest.Captu
         np.testing.assert_allclose(a, b, rtol=1e-14, atol=1e-14 * np.abs(a).max())
     assert [p.name for p in tmp_path.iterdir()] == ["car.toml"]  # no temporary file left behind
     # An existing file is kept unless --force; a missing directory is a clear error.
-    assert main(args) == 2
+    assert main(args) == 1
     assert "--force" in capsys.readouterr().err
     assert main([*args, "--force"]) == 0
-    assert main(["init", "--vehicle", "cooperrider", "--out", str(tmp_path / "no" / "c.toml")]) == 2
+    assert main(["init", "--vehicle", "cooperrider", "--out", str(tmp_path / "no" / "c.toml")]) == 1
     err = capsys.readouterr().err
     assert "does not exist" in err and len(err.strip().splitlines()) == 1
     # An edited file is read back by the analyses.
@@ -77,9 +77,9 @@ def test_init_list_and_bad_input(capsys: pytest.CaptureFixture[str]) -> None:
     listing = capsys.readouterr().out
     for v in built_in_vehicles():
         assert v.name in listing
-    assert main(["init", "--vehicle", "tank-car", "--out", "x.toml"]) == 2
+    assert main(["init", "--vehicle", "tank-car", "--out", "x.toml"]) == 1
     assert "built-in vehicles" in capsys.readouterr().err
-    assert main(["init", "--vehicle", "ln-hopper"]) == 2
+    assert main(["init", "--vehicle", "ln-hopper"]) == 1
     assert "--out" in capsys.readouterr().err
 
 
