@@ -36,9 +36,9 @@ COMMANDS: dict[str, dict[str, list[str]]] = {
         "--normal-force": ["1e5", *NUM],
         "--mu": ["0.3", *NUM],
         "--shear-modulus": ["8.2e10", *NUM],
-        "--poisson": ["0.28", *NUM],
+        "--poisson-ratio": ["0.28", *NUM],
         "--shear-modulus-2": ["8.2e10", *NUM],
-        "--poisson-2": ["0.28", *NUM],
+        "--poisson-ratio-2": ["0.28", *NUM],
         "--grid": ["8 8", "10 12", "0 5", "5", "abc 3", "-1 4", "9000 9000"],
         "--cx": NUM,
         "--cy": NUM,
@@ -88,7 +88,7 @@ COMMANDS: dict[str, dict[str, list[str]]] = {
 
 #: Heavier options left out unless a cheap value is chosen (keeps each run short).
 REQUIRED = {
-    "creep": ["--theory", "--a", "--b", "--normal-force", "--mu", "--shear-modulus", "--poisson"],
+    "creep": ["--theory", "--a", "--b", "--normal-force", "--mu", "--shear-modulus", "--poisson-ratio"],
     "geometry": ["--wheel", "--rail"],
 }
 

@@ -121,7 +121,7 @@ def test_geometry_per_side_options_and_builtin_errors(
     err = capsys.readouterr().err
     assert "--rail-right-mirror-y" in err and "--rail-mirror-y)" not in err, err
     # reader options do not apply to built-in profiles
-    assert main([*base, "--rail", "UIC60", "--rail-mirror-y"]) == 2
+    assert main([*base, "--rail", "UIC60", "--rail-mirror-y"]) == 1
     assert "built-in" in capsys.readouterr().err
 
 
@@ -260,7 +260,7 @@ def test_options_that_do_not_apply_are_errors(tmp_path: Path, capsys: pytest.Cap
         ["--vehicle", "wickens-wheelset", "--case", "c"],
     ]
     for extra in cases:
-        assert main(["critical-speed", *extra]) == 2, extra
+        assert main(["critical-speed", *extra]) == 1, extra
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and "Traceback" not in err, err
 
@@ -321,7 +321,7 @@ def test_plot_without_matplotlib_fails_before_computing(
     )
     called = []
     monkeypatch.setattr("freightdyn.commands.stability.eigen", lambda *a, **k: called.append(1))
-    assert main(["stability", "--vehicle", "wickens-wheelset", "--plot", str(tmp_path / "f.png")]) == 2
+    assert main(["stability", "--vehicle", "wickens-wheelset", "--plot", str(tmp_path / "f.png")]) == 1
     assert "pip install 'freightdyn[plot]'" in capsys.readouterr().err and not called
     assert (
         main(
@@ -337,7 +337,7 @@ def test_plot_without_matplotlib_fails_before_computing(
                 str(tmp_path / "g.png"),
             ]
         )
-        == 2
+        == 1
     )
     assert _plotting.MISSING in capsys.readouterr().err
     assert not (tmp_path / "g.csv").exists()

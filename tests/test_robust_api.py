@@ -118,8 +118,8 @@ def test_decimal_commas_are_refused_not_misread(fmt: str, text: str) -> None:
         parse_profile(text, format=fmt, kind="rail" if fmt != "whl" else "wheel")  # type: ignore[arg-type]
 
 
-@pytest.mark.parametrize("announced", [3, 12, 1000])
-def test_a_file_that_disagrees_with_its_point_count_is_refused(announced: int) -> None:
+@pytest.mark.parametrize("announced", [12, 1000])
+def test_a_file_with_fewer_points_than_announced_is_refused(announced: int) -> None:
     pts = "".join(f"{y},{-0.02 * y * y}\n" for y in range(-20, 21, 5))  # 9 points
     text = f'XYPoints={announced}\n"ColumnDef=X,Y"\n{pts}'
     with pytest.raises(InvalidProfileError, match=f"announces {announced} points, the file holds 9"):

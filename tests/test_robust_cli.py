@@ -32,7 +32,7 @@ CREEP = [
     "0.3",
     "--shear-modulus",
     "8.2e10",
-    "--poisson",
+    "--poisson-ratio",
     "0.28",
 ]
 GEOM = ["geometry", "--wheel", "S1002", "--rail", "UIC60"]
@@ -101,7 +101,7 @@ def _cases(f: dict[str, Path], tmp: Path) -> list[tuple[list[str], str]]:
         ([*CREEP, "--cases", str(f["semicolon"]), "--out", out], "cx"),
         ([*CREEP, "--cases", str(f["semicolon"]), "--out", missing], "--out"),
         ([*_replace(CREEP, "--theory", "exact"), "--grid", "600", "600", "--cx", "1e-3"], "nx"),
-        (_replace(CREEP, "--poisson", "0.9"), "poisson"),
+        (_replace(CREEP, "--poisson-ratio", "0.9"), "poisson"),
         (_replace(_replace(CREEP, "--theory", "table"), "--b", "1e-9"), "a_over_b"),
         (CREEP[:3] + CREEP[5:], "--a"),
         ([*CREEP, "--out", out], "--out"),

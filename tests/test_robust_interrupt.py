@@ -27,7 +27,7 @@ pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
 
 CREEP_EXACT = (
     "creep --theory exact --grid 512 512 --a 0.006 --b 0.004 --normal-force 1e5 --mu 0.3 "
-    "--shear-modulus 8.2e10 --poisson 0.28 --cx 1e-3 --cy 0 --spin 0"
+    "--shear-modulus 8.2e10 --poisson-ratio 0.28 --cx 1e-3 --cy 0 --spin 0"
 )
 LONG_COMMANDS = {
     # About 120 000 contact searches (more than ten seconds).

@@ -166,10 +166,12 @@ fn xy_points(name: &str, line: usize, key: &str, value: &str) -> Result<Option<u
     })
 }
 
-/// Refuse a file with fewer (or more) points than its `XYPoints` header announces.
+/// Refuse a file with fewer points than its `XYPoints` header announces (a truncated file). More
+/// points than announced are accepted: measured files of the CONTACT distribution have them
+/// (`avg_low2.ban`: 526 points under a header of 525).
 fn check_count(name: &str, announced: Option<usize>, read: usize) -> Result<()> {
     match announced {
-        Some(n) if n != read => Err(err(
+        Some(n) if n > read => Err(err(
             name,
             format!(
                 "the XYPoints header announces {n} points, the file holds {read} (truncated or \
@@ -734,10 +736,13 @@ mod tests {
     }
 
     #[test]
-    fn a_point_count_other_than_the_xypoints_header_is_refused() {
+    fn fewer_points_than_the_xypoints_header_are_refused() {
         let o = ReadOptions::default();
         let pts = "-10,-5,0,0\n-5,-0.5,0,0\n0,0,0,0\n5,-0.5,0,0\n10,-5,0,0\n";
-        for n in [4usize, 6, 100] {
+        // More points than announced are read (measured files have them).
+        let more = format!("XYPoints=4\n\"ColumnDef=X,Y,A,C\"\n{pts}");
+        assert_eq!(read_miniprof_ban(&more, "t.ban", &o).unwrap().len(), 5);
+        for n in [6usize, 100] {
             let ban = format!("XYPoints={n}\n\"ColumnDef=X,Y,A,C\"\n{pts}");
             let e = read_miniprof_ban(&ban, "t.ban", &o)
                 .unwrap_err()
