@@ -14,10 +14,10 @@ which is 0 at Ω = 0 (a double zero: long wavelengths are invisible) and at ΩL/
 wavelengths λ = L/(2n) = L/2, L/4, …, and is largest (2) at λ = L/(2n + 1).
 
 The inverse cannot divide by H near its zeros. :func:`alignment_from_mco` uses a Tikhonov-
-regularised inverse G = H/(H² + ε²): where |H| ≫ ε it tends to 1/H with relative error
-≈ ε²/H² (below 1 % where |H| ≥ 10ε), and near a zero it goes to 0 instead of infinity, so
+regularised inverse G = H/(H² + ε²): where ``|H| ≫ ε`` it tends to 1/H with relative error
+≈ ε²/H² (below 1 % where ``|H| ≥ 10ε``), and near a zero it goes to 0 instead of infinity, so
 measurement noise there is suppressed instead of amplified. The report's compensation of the EM-80
-data divided the measured spectrum by |H|² (:func:`compensate_mco_psd` with ``regularisation=None``),
+data divided the measured spectrum by ``|H|²`` (:func:`compensate_mco_psd` with ``regularisation=None``),
 which is what put "the two large peaks" into Figure 4-2: near the zeros the division amplifies
 whatever the chord measured there (noise, rounding, the car's own motion). The report does not
 give the EM-80's chord; with the 62 ft chord the first two zeros are at 31 ft (9.45 m) and
@@ -111,7 +111,7 @@ def alignment_from_mco(
     chord : float
         Chord length L [m].
     regularisation : float
-        ε of the inverse G = H/(H² + ε²) [-]; components with |H| ≥ 10ε come back within 1 %.
+        ε of the inverse G = H/(H² + ε²) [-]; components with ``|H| ≥ 10ε`` come back within 1 %.
         The mean (Ω = 0) is not recoverable and is returned as 0.
     """
     m = np.asarray(mco, dtype=np.float64)
