@@ -2,7 +2,7 @@
 //!
 //! Every spectrum here is one-sided in the spatial angular frequency Ω \[rad/m\] and returns
 //! S(Ω) \[m²/(rad/m)\], so the variance of the irregularity over a band is ∫ S dΩ. The published
-//! constants come from `../shared/refdata/track_psd.md` (FRA: Hamid & Yang as given by Garg &
+//! constants are those of `tests/data/track_psd_constants.md` (FRA: Hamid & Yang as given by Garg &
 //! Dukkipati, *Dynamics of Railway Vehicle Systems*, 1984; ERRI / ORE B176); their confidence is
 //! stated in `docs/validation/track.md`.
 
