@@ -417,25 +417,9 @@ impl CompiledModel {
 mod tests {
     use super::*;
 
-    use crate::model::{ConstraintFunctions, CreepCoefficients, Model};
+    use crate::model::{ConstraintFunctions, Model};
 
-    fn params() -> WheelRailParams {
-        WheelRailParams {
-            creep: CreepCoefficients {
-                f11: 9.0e6,
-                f22: 8.0e6,
-                f23: 1.5e4,
-                f33: 60.0,
-            },
-            conicity: 0.07,
-            rolling_radius: 0.42,
-            contact_half_spacing: 0.75,
-            gravitational_stiffness: 2.0e5,
-            gravitational_yaw_stiffness: -3.0e4,
-            contact_angle_slope: 9.0,
-            roll_slope: -0.09,
-        }
-    }
+    use crate::elements::wheel_rail::tests::{linear_table, params};
 
     #[test]
     fn wheel_rail_gains_equal_the_creep_forces_of_each_wheel() {
@@ -512,16 +496,7 @@ mod tests {
         // The describing function of a linear function is its slope (any amplitude inside the
         // table, sinusoidal or Gaussian), so linear tables must give the numeric element exactly.
         let p = params();
-        let y: Vec<f64> = (0..81).map(|i| -0.02 + 0.0005 * i as f64).collect();
-        let g = ConstraintFunctions {
-            delta_r: y.iter().map(|v| 2.0 * p.conicity * v).collect(),
-            contact_angle_difference: y.iter().map(|v| p.contact_angle_slope * v).collect(),
-            roll: y.iter().map(|v| p.roll_slope * v).collect(),
-            lateral_force: y.iter().map(|v| -p.gravitational_stiffness * v).collect(),
-            right: None,
-            left: None,
-            y,
-        };
+        let g = linear_table(&p);
         let direct = wheelset_model(None, &p).compile().unwrap();
         let tabulated = wheelset_model(Some(g), &p).compile().unwrap();
         for excitation in [Excitation::Sinusoidal, Excitation::Gaussian] {
@@ -551,16 +526,7 @@ mod tests {
         // Linear tables (conicity 0.07) with the conicity imposed as 0.2 must equal the numeric
         // element with conicity 0.2; a spring's stiffness override replaces its gain.
         let p = params();
-        let y: Vec<f64> = (0..81).map(|i| -0.02 + 0.0005 * i as f64).collect();
-        let g = ConstraintFunctions {
-            delta_r: y.iter().map(|v| 2.0 * p.conicity * v).collect(),
-            contact_angle_difference: y.iter().map(|v| p.contact_angle_slope * v).collect(),
-            roll: y.iter().map(|v| p.roll_slope * v).collect(),
-            lateral_force: y.iter().map(|v| -p.gravitational_stiffness * v).collect(),
-            y,
-            right: None,
-            left: None,
-        };
+        let g = linear_table(&p);
         let tabulated = wheelset_model(Some(g), &p).compile().unwrap();
         let imposed = WheelRailParams { conicity: 0.2, ..p };
         let mut direct = wheelset_model(None, &imposed);

@@ -183,7 +183,8 @@ impl ScalarLaw {
             ScalarLaw::Hardening(k, k3) => k * d + k3 * d * d * d,
             ScalarLaw::Coulomb(_) => match state {
                 ElementState::Slider { stuck: true } => 0.0,
-                _ => break_out * v.signum() * (v != 0.0) as u8 as f64,
+                _ if v == 0.0 => 0.0,
+                _ => break_out * v.signum(),
             },
             ScalarLaw::Jenkins(ks, _) => {
                 let z = match state {

@@ -65,4 +65,4 @@ pub fn wheel_rail_gains(p: &WheelRailParams, speed: f64) -> ([[f64; 3]; 3], [[f6
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

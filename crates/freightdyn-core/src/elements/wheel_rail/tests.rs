@@ -14,7 +14,9 @@ use freightdyn_contact::profile::builtin;
 
 const V: f64 = 27.0;
 
-fn params() -> WheelRailParams {
+/// A wheel/rail element's parameters with every term non-zero (shared with the linearisation
+/// tests).
+pub(crate) fn params() -> WheelRailParams {
     WheelRailParams {
         creep: CreepCoefficients {
             f11: 9.0e6,
@@ -84,7 +86,9 @@ fn mismatch(j: &[[f64; 6]; 3], p: &WheelRailParams, rows: &[usize]) -> f64 {
 
 const STEPS: [f64; 6] = [1e-7, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6];
 
-fn linear_table(p: &WheelRailParams) -> ConstraintFunctions {
+/// Constraint functions linear in y with the slopes of `p`, over ±20 mm (shared with the
+/// linearisation tests).
+pub(crate) fn linear_table(p: &WheelRailParams) -> ConstraintFunctions {
     let y: Vec<f64> = (0..81).map(|i| -0.02 + 0.0005 * i as f64).collect();
     ConstraintFunctions {
         delta_r: y.iter().map(|v| 2.0 * p.conicity * v).collect(),
