@@ -321,6 +321,7 @@ class Model:
         roll_slope: float = 0.0,
         geometry: WheelRailGeometry | None = None,
         contact: Mapping[str, Any] | None = None,
+        position: float = 0.0,
     ) -> Model:
         """Wheel/rail forces of one wheelset (linear creep of both wheels, geometry, gravity).
 
@@ -355,6 +356,8 @@ class Model:
                 [-], ``axle_load`` [N], ``material``, ``ellipse`` {a, b} [m],
                 ``creep_at_ellipse``, ``flange`` {clearance [m], stiffness [N/m]}); ``None``: the
                 linear element. See :func:`freightdyn.models.wheel_rail_forces`.
+            position: longitudinal position of the axle in the vehicle, positive forward [m]; a
+                track input reaches this wheelset (x_lead − position)/V after the leading one.
         """
         extra: dict[str, Any] = {} if torsion is None else {"torsion": dict(torsion)}
         if contact_angle_slope != 0.0:
@@ -365,6 +368,8 @@ class Model:
             extra["geometry"] = geometry.to_dict()
         if contact is not None:
             extra["contact"] = dict(contact)
+        if position != 0.0:
+            extra["position"] = position
         return self.add_element(
             "wheel_rail",
             name,

@@ -337,6 +337,7 @@ impl CompiledModel {
                     yaw,
                     torsion,
                     element,
+                    ..
                 } => {
                     if !element.is_linear() {
                         check_operating(name, amp, freq)?;
@@ -487,6 +488,7 @@ mod tests {
             roll_slope: num(p.roll_slope),
             geometry: geometry.map(Box::new),
             contact: None,
+            position: 0.0,
         });
         m
     }

@@ -200,6 +200,7 @@ impl<'a> ModelSystem<'a> {
                     yaw,
                     torsion,
                     element,
+                    ..
                 } => wheel_rail.push(WheelRailTerms {
                     rows: [Some(lateral), Some(yaw), torsion.as_ref()],
                     law: element,

@@ -30,6 +30,8 @@ pub enum Resolved {
         yaw: Sparse,
         /// Relative wheel rotation coordinate, if modelled.
         torsion: Option<Sparse>,
+        /// Longitudinal position of the axle, positive forward \[m\].
+        position: f64,
         /// The element: its linear parameters (creep scale applied; the geometry numbers are
         /// replaced by describing functions of its tables when it has them), its geometry and
         /// its nonlinear force law.
@@ -259,8 +261,10 @@ impl Model {
                     roll_slope,
                     geometry,
                     contact,
+                    position,
                     ..
                 } => {
+                    let position = check(&format!("{ctx}: position"), *position, false)?;
                     let s = p("creep_scale", *creep_scale)?;
                     let r0 = p("rolling_radius", *rolling_radius)?;
                     let l = p("contact_half_spacing", *contact_half_spacing)?;
@@ -317,6 +321,7 @@ impl Model {
                             Some(t) => Some(resolve(t, &format!("{ctx} (torsion)"))?),
                             None => None,
                         },
+                        position,
                         element: Box::new(WheelRailLaw::new(
                             params,
                             geometry.clone(),

@@ -284,6 +284,11 @@ pub enum Element {
         /// and, with `creep_at_ellipse`, the centred creep coefficients.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         contact: Option<Box<WheelRailContact>>,
+        /// Longitudinal position of the wheelset's axle in the vehicle, positive forward (towards
+        /// the direction of travel) \[m\]. A track input reaches this wheelset after the delay
+        /// (x_max − x)/V, x_max being the leading wheelset's position. Default 0.
+        #[serde(default, skip_serializing_if = "is_zero")]
+        position: f64,
     },
 }
 

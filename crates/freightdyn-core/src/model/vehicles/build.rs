@@ -193,6 +193,7 @@ impl Builder {
         lateral: Coordinate,
         yaw: Coordinate,
         torsion: Option<Coordinate>,
+        position: f64,
         c: &Contact<'_>,
     ) -> Result<()> {
         // Built through the description's serde form, so that fields the element gains later
@@ -213,6 +214,7 @@ impl Builder {
             "gravitational_yaw_stiffness": c.gravitational_yaw_stiffness,
             "contact_angle_slope": numbers(c.contact_angle_slope),
             "roll_slope": numbers(c.roll_slope),
+            "position": position,
         });
         if let Some(t) = torsion {
             e["torsion"] = serde_json::json!(t);

@@ -111,6 +111,7 @@ pub fn restrained_wheelset(p: &RestrainedWheelsetParams) -> Result<Model> {
         coord(&[("wheelset.lateral", 1.0)]),
         coord(&[("wheelset.yaw", 1.0)]),
         None,
+        0.0,
         &c,
     )?;
     Ok(m.model)
@@ -193,6 +194,7 @@ pub fn rigid_truck(p: &RigidTruckParams) -> Result<Model> {
             coord(&[("truck.lateral", 1.0), ("truck.yaw", x)]),
             coord(&[("truck.yaw", 1.0)]),
             None,
+            x,
             &c,
         )?;
     }
@@ -260,7 +262,7 @@ pub fn interconnected_truck(p: &InterconnectedTruckParams) -> Result<Model> {
         p.rolling_radius,
         p.contact_half_spacing,
     );
-    for name in ["leading", "trailing"] {
+    for (name, x) in [("leading", b), ("trailing", -b)] {
         let w = format!("{name}_wheelset");
         m.body(
             &w,
@@ -274,6 +276,7 @@ pub fn interconnected_truck(p: &InterconnectedTruckParams) -> Result<Model> {
             coord(&[(&format!("{w}.lateral"), 1.0)]),
             coord(&[(&format!("{w}.yaw"), 1.0)]),
             None,
+            x,
             &c,
         )?;
     }
@@ -359,6 +362,7 @@ pub fn cooperrider_bogie(p: &CooperriderParams) -> Result<Model> {
             coord(&[(&wl, 1.0)]),
             coord(&[(&wy, 1.0)]),
             None,
+            x,
             &c,
         )?;
         // Primary lateral springs (two axle boxes) at axle height, h1 below the frame's c.g.

@@ -98,7 +98,8 @@ fn warp(m: &mut Builder, t: &str, tr: &TruckParams) {
 }
 
 /// Truck body `t` with lateral, yaw, warp; wheelsets held square in the side frames.
-fn roller_bearing_truck(m: &mut Builder, t: &str, p: &FreightCarParams) -> Result<()> {
+/// `xt` is the truck centre's longitudinal position in the car, positive forward \[m\].
+fn roller_bearing_truck(m: &mut Builder, t: &str, xt: f64, p: &FreightCarParams) -> Result<()> {
     let (ws, tr) = (&p.wheelset, &p.truck);
     let (b, d) = (tr.half_wheelbase, tr.side_frame_half_spacing);
     let warp_coupling = 2.0 * ws.yaw_inertia + 2.0 * tr.side_frame_mass * d * d;
@@ -126,6 +127,7 @@ fn roller_bearing_truck(m: &mut Builder, t: &str, p: &FreightCarParams) -> Resul
             coord(&[(&lat, 1.0), (&yaw, x)]),
             coord(&[(&yaw, 1.0), (&wrp, 1.0)]),
             None,
+            xt + x,
             &c,
         )?;
     }
@@ -134,7 +136,14 @@ fn roller_bearing_truck(m: &mut Builder, t: &str, p: &FreightCarParams) -> Resul
 }
 
 /// Frame `t` (lateral, yaw, warp) and two wheelsets with their own lateral, yaw (and torsion).
-fn generalized_truck(m: &mut Builder, t: &str, p: &FreightCarParams, torsion: bool) -> Result<()> {
+/// `xt` is the truck centre's longitudinal position in the car, positive forward \[m\].
+fn generalized_truck(
+    m: &mut Builder,
+    t: &str,
+    xt: f64,
+    p: &FreightCarParams,
+    torsion: bool,
+) -> Result<()> {
     let (ws, tr) = (&p.wheelset, &p.truck);
     let (b, d) = (tr.half_wheelbase, tr.side_frame_half_spacing);
     let warp_inertia = 2.0 * tr.side_frame_mass * d * d;
@@ -167,6 +176,7 @@ fn generalized_truck(m: &mut Builder, t: &str, p: &FreightCarParams, torsion: bo
             coord(&[(&wl, 1.0)]),
             coord(&[(&wy, 1.0)]),
             tors,
+            xt + x,
             &c,
         )?;
         m.spring(
@@ -384,9 +394,9 @@ pub fn build_car(p: &FreightCarParams, model: &str) -> Result<Model> {
     };
     for (t, x) in trucks {
         if generalized {
-            generalized_truck(&mut m, t, p, torsion)?;
+            generalized_truck(&mut m, t, x, p, torsion)?;
         } else {
-            roller_bearing_truck(&mut m, t, p)?;
+            roller_bearing_truck(&mut m, t, x, p)?;
         }
         connect(&mut m, t, p, x, half, two_mass);
     }
@@ -434,6 +444,7 @@ pub fn flexible_wheelset(
         coord(&[("wheelset.lateral", 1.0)]),
         coord(&[("wheelset.yaw", 1.0)]),
         Some(tors),
+        0.0,
         &contact(ws),
     )?;
     Ok(m.model)

@@ -90,3 +90,35 @@ fn half_centerplate_load_is_half_the_body_weight() {
     };
     assert!((load - 0.5 * 19_500.0 * 9.80665).abs() < 1e-9);
 }
+
+#[test]
+fn wheelsets_sit_at_the_truck_centres_plus_or_minus_half_the_wheelbase() {
+    use crate::model::compile::Resolved;
+    let p = presets::ln_hopper(6).unwrap();
+    let (l, b) = (p.body.truck_half_spacing, p.truck.half_wheelbase);
+    for model in ["9dof", "17dof", "23dof"] {
+        let c = vehicle("ln-hopper", 6, model).unwrap().compile().unwrap();
+        let mut x: Vec<f64> = c
+            .elements
+            .iter()
+            .filter_map(|e| match e {
+                Resolved::WheelRail { position, .. } => Some(*position),
+                _ => None,
+            })
+            .collect();
+        x.sort_by(|a, b| b.total_cmp(a));
+        let expected = [l + b, l - b, -l + b, -l - b];
+        assert_eq!(x.len(), 4, "{model}");
+        for (got, want) in x.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-12, "{model}: {got} vs {want}");
+        }
+    }
+    let c = vehicle("restrained-wheelset", 1, "")
+        .unwrap()
+        .compile()
+        .unwrap();
+    assert!(c
+        .elements
+        .iter()
+        .all(|e| !matches!(e, Resolved::WheelRail { position, .. } if *position != 0.0)));
+}
