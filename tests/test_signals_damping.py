@@ -203,3 +203,20 @@ def test_half_power_refuses_unresolved_peak(sdof_records: dict[float, np.ndarray
 def test_log_decrement_refuses_noise() -> None:
     with pytest.raises(InvalidInputError, match=r"half.cycle"):
         log_decrement(np.random.default_rng(2).standard_normal(4000), 100.0)
+
+
+def test_signature_shapes_both_recover_the_mode(sdof_records: dict[float, np.ndarray]) -> None:
+    # The report's decaying sine (six parameters) and the single-mode autocorrelation shape (three)
+    # describe the same level-crossing signature; "auto" picks the latter for level triggers.
+    x = sdof_records[0.1]
+    fd = math.sqrt(1 - 0.1**2)
+    auto = random_decrement(x, FS)
+    assert auto.details["shape"] == "autocorrelation"
+    sine = random_decrement(x, FS, shape="sine")
+    assert sine.details["shape"] == "sine"
+    for est in (auto, sine):
+        assert est.frequency == pytest.approx(fd, rel=0.01)
+        assert est.damping_ratio == pytest.approx(0.1, rel=0.10)
+    assert random_decrement(x, FS, trigger="zero").details["shape"] == "sine"
+    with pytest.raises(InvalidInputError, match="shape"):
+        random_decrement(x, FS, shape="cosine")  # type: ignore[arg-type]

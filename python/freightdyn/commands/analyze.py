@@ -238,6 +238,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--band", help="LOW:HIGH [Hz] where the mode is sought")
     p.add_argument("--prefilter", action="store_true", help="band-pass to --band first")
     p.add_argument("--f-hint", type=float, help="starting frequency of the fit [Hz]")
+    p.add_argument(
+        "--shape",
+        choices=("auto", "sine", "autocorrelation"),
+        default="auto",
+        help="signature model: the report's decaying sine with bias and trend, or a mode's "
+        "autocorrelation shape (default %(default)s: autocorrelation for level/positive triggers "
+        "without --prefilter)",
+    )
     p.add_argument("--min-triggers", type=int, default=100, help="fewest triggers accepted (default 100)")
     p.add_argument(
         "--n-blocks", type=int, default=10, help="blocks for the confidence intervals (default 10)"
@@ -474,6 +482,7 @@ def _run_randdec(args: argparse.Namespace) -> int:
         min_triggers=args.min_triggers,
         n_blocks=args.n_blocks,
         confidence=args.confidence,
+        shape=args.shape,
     )
     print(
         f"{name}: random decrement, {est.n_triggers} triggers ({args.trigger}), fit over "

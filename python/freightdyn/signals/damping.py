@@ -45,6 +45,7 @@ __all__ = [
 ]
 
 Trigger = Literal["level", "positive", "zero", "extremum"]
+Shape = Literal["auto", "sine", "autocorrelation"]
 
 #: Fraction of the peak PSD down to which the single-mode shape is fitted (half_power, peak="fit").
 _FIT_LEVEL = 0.1
@@ -547,28 +548,39 @@ def randdec_signature(
     return sums, counts
 
 
-def _design(t: FloatArray, sigma: float, omega: float) -> FloatArray:
+def _design(t: FloatArray, sigma: float, omega: float, shape: str = "sine") -> FloatArray:
+    """Columns of the signature model at decay rate ``sigma`` [1/s] and frequency ``omega`` [rad/s].
+
+    ``"sine"``: e^{−σt}cos ωt, e^{−σt}sin ωt, 1, t (free amplitude and phase, bias and trend).
+    ``"autocorrelation"``: the single column e^{−σt}(cos ωt + (σ/ω) sin ωt), the shape of a
+    single mode's autocorrelation under white noise (zero slope at τ = 0, no bias or trend).
+    """
     e = np.exp(-sigma * t)
+    if shape == "autocorrelation":
+        return (e * (np.cos(omega * t) + (sigma / omega) * np.sin(omega * t)))[:, None]
     return np.column_stack((e * np.cos(omega * t), e * np.sin(omega * t), np.ones_like(t), t))
 
 
-def _residual(theta: FloatArray, t: FloatArray, y: FloatArray) -> FloatArray:
-    a = _design(t, theta[0], theta[1])
+def _residual(theta: FloatArray, t: FloatArray, y: FloatArray, shape: str) -> FloatArray:
+    a = _design(t, theta[0], theta[1], shape)
     coef, *_ = np.linalg.lstsq(a, y, rcond=None)
     return np.asarray(a @ coef - y, dtype=np.float64)
 
 
 def _fit_decay(
-    t: FloatArray, y: FloatArray, f_guess: float, zeta_guess: float | None = None
+    t: FloatArray, y: FloatArray, f_guess: float, zeta_guess: float | None = None, shape: str = "sine"
 ) -> tuple[float, float, FloatArray, float]:
-    """Least-squares fit of A e^{−σt} cos(ω t + φ) + b + c t; returns (σ, ω, linear coefficients, rms)."""
+    """Least-squares fit of the signature model ``shape`` (see :func:`_design`).
+
+    Returns (σ [1/s], ω [rad/s], the coefficients of e^{−σt}cos ωt, e^{−σt}sin ωt, 1 and t, rms).
+    """
     w0 = 2 * np.pi * f_guess
     if zeta_guess is None:
         best = (math.inf, 0.0, 0.0)
         for wf in np.linspace(0.7, 1.3, 13):
             for z in np.geomspace(0.003, 0.6, 13):
                 w = w0 * wf
-                r = _residual(np.array([z * w, w]), t, y)
+                r = _residual(np.array([z * w, w]), t, y, shape)
                 c = float(r @ r)
                 if c < best[0]:
                     best = (c, z * w, w)
@@ -576,10 +588,16 @@ def _fit_decay(
     else:
         x0 = np.array([zeta_guess * w0, w0])
     sol = optimize.least_squares(
-        _residual, x0, args=(t, y), bounds=([0.0, 0.2 * w0], [np.inf, 5.0 * w0]), x_scale=[w0 * 0.05, w0]
+        _residual,
+        x0,
+        args=(t, y, shape),
+        bounds=([0.0, 0.2 * w0], [np.inf, 5.0 * w0]),
+        x_scale=[w0 * 0.05, w0],
     )
     sigma, omega = float(sol.x[0]), float(sol.x[1])
-    coef, *_ = np.linalg.lstsq(_design(t, sigma, omega), y, rcond=None)
+    coef, *_ = np.linalg.lstsq(_design(t, sigma, omega, shape), y, rcond=None)
+    if shape == "autocorrelation":
+        coef = np.array([coef[0], coef[0] * sigma / omega, 0.0, 0.0])
     return sigma, omega, np.asarray(coef, dtype=np.float64), float(np.sqrt(np.mean(sol.fun**2)))
 
 
@@ -637,13 +655,15 @@ def random_decrement(
     min_triggers: int = 100,
     n_blocks: int = 10,
     confidence: float = 0.95,
+    shape: Shape = "auto",
 ) -> RandomDecrement:
     """Frequency and damping ratio of the dominant mode by the Random Decrement technique.
 
     The record (mean removed) is averaged over the windows that start at each trigger; the
     resulting signature is fitted by least squares with ``A e^{−σ τ} cos(ω_d τ + φ) + b + c τ`` (the
-    report's "exponentially decaying sine wave that includes bias and trend"), giving
-    f_d = ω_d/(2π), f_n = √(ω_d² + σ²)/(2π), ζ = σ/(2π f_n).
+    report's "exponentially decaying sine wave that includes bias and trend") or, for the level and
+    positive-point triggers, with the shape of a single mode's autocorrelation (see ``shape``),
+    giving f_d = ω_d/(2π), f_n = √(ω_d² + σ²)/(2π), ζ = σ/(2π f_n).
 
     Parameters
     ----------
@@ -676,12 +696,25 @@ def random_decrement(
         their spread gives the confidence intervals (batch means, Student t).
     confidence
         Level of the intervals [-].
+    shape
+        Signature model. ``"sine"``: the report's decaying sine with free phase, bias and trend.
+        ``"autocorrelation"``: A e^{−σ τ}(cos ω_d τ + (σ/ω_d) sin ω_d τ), which is what the level and
+        positive-point signatures of a stationary Gaussian response of one mode under white noise
+        are (a multiple of R(τ)); three parameters instead of six, so less scatter: at ζ = 0.3 the
+        frequency's standard deviation over seeds falls from 0.84 % to 0.56 % and at ζ = 0.2 from
+        0.65 % to 0.43 % (``docs/validation/signals.md``). ``"auto"`` (default): the autocorrelation
+        shape for the ``level`` and ``positive`` triggers without ``prefilter``, the sine otherwise
+        (a zero or extremum trigger, or a band-pass filter, changes the signature's phase).
 
     Raises
     ------
     InvalidInputError
         Fewer than ``min_triggers`` triggers, bad input, or a signature the fit cannot describe.
     """
+    if shape not in ("auto", "sine", "autocorrelation"):
+        raise InvalidInputError(f"shape must be 'auto', 'sine' or 'autocorrelation', got {shape!r}")
+    if shape == "auto":
+        shape = "autocorrelation" if trigger in ("level", "positive") and not prefilter else "sine"
     fs = sampling_rate(fs)
     a = series("x", x, min_length=64)
     a = a - a.mean()
@@ -748,7 +781,7 @@ def random_decrement(
     t = np.arange(n_sig) / fs
     if fit_length is None:
         m = min(n_now, max(8, int(3 * period)))
-        sigma, omega, coef, _ = _fit_decay(t[:m], sig[:m], f0)
+        sigma, omega, coef, _ = _fit_decay(t[:m], sig[:m], f0, None, shape)
         for _ in range(4):
             cycle = 2 * np.pi / omega
             want = math.log(1 / fl) / sigma if sigma > 0 else math.inf
@@ -761,7 +794,7 @@ def random_decrement(
             if m_new == m:
                 break
             m = m_new
-            sigma, omega, coef, _ = _fit_decay(t[:m], sig[:m], omega / (2 * np.pi), sigma / omega)
+            sigma, omega, coef, _ = _fit_decay(t[:m], sig[:m], omega / (2 * np.pi), sigma / omega, shape)
         if m >= n_sig:
             notes.append(
                 "the automatic fit length reached the signature length limit; a longer record may help"
@@ -772,7 +805,7 @@ def random_decrement(
         guess = (f0, None)
     n_sig = n_now
     t = t[:n_sig]
-    sigma, omega, coef, rms = _fit_decay(t[:m], sig[:m], *guess)
+    sigma, omega, coef, rms = _fit_decay(t[:m], sig[:m], *guess, shape)
     fn = math.hypot(omega, sigma) / (2 * np.pi)
     fd = omega / (2 * np.pi)
     zeta = sigma / (2 * np.pi * fn)
@@ -788,7 +821,7 @@ def random_decrement(
         for b in range(nb):
             sb = sums[b, :m] / counts[b]
             try:
-                s_b, w_b, _, _ = _fit_decay(t[:m], sb, fd, zeta)
+                s_b, w_b, _, _ = _fit_decay(t[:m], sb, fd, zeta, shape)
             except (ValueError, np.linalg.LinAlgError):
                 continue
             fn_b = math.hypot(w_b, s_b) / (2 * np.pi)
@@ -820,6 +853,7 @@ def random_decrement(
                 "decay_rate": sigma,
             },
             "n_blocks": nb,
+            "shape": shape,
             "units": {
                 "n_triggers": "-",
                 "fit_length": "s",
