@@ -73,15 +73,24 @@ pub struct CreepTable {
     values: Vec<f64>,
 }
 
+/// Stretch α of the grid map v = r·sinh(αu)/sinh(α), u uniform in \[−1, 1\]: the points are
+/// α/sinh(α) ≈ 0.30 of the uniform spacing at zero creepage (where the forces turn fastest) and
+/// coarser towards saturation. The interpolation is a cubic Hermite in the creepage v itself on
+/// these unequally spaced nodes, with node slopes from the three-point formula that is exact for
+/// quadratics, so the linear theory's slope at small creepage is kept. (Interpolating in the map
+/// variable instead follows F(v(u)), whose shape the map distorts: with the earlier map
+/// v = r·u|u| it read √v-like forces, up to 11× the linear value at 0.1 % of the first step.)
+const STRETCH: f64 = 3.0;
+
 fn grid_value(range: f64, m: usize, k: usize) -> f64 {
-    let t = -1.0 + 2.0 * k as f64 / (m - 1) as f64;
-    range * t * t.abs()
+    let u = -1.0 + 2.0 * k as f64 / (m - 1) as f64;
+    range * (STRETCH * u).sinh() / STRETCH.sinh()
 }
 
 /// Fractional grid position of a normalised creepage already inside the range.
 fn position(range: f64, m: usize, v: f64) -> f64 {
-    let t = v.signum() * (v.abs() / range).sqrt();
-    ((t + 1.0) * 0.5 * (m - 1) as f64).clamp(0.0, (m - 1) as f64)
+    let u = (v / range * STRETCH.sinh()).asinh() / STRETCH;
+    ((u + 1.0) * 0.5 * (m - 1) as f64).clamp(0.0, (m - 1) as f64)
 }
 
 impl CreepTable {
@@ -214,20 +223,49 @@ impl CreepTable {
             position(r[1], m, psi * f),
             position(r[2], m, phi * f),
         ];
-        // Catmull–Rom (cubic Hermite) weights on each creepage axis, linear in ln(a/b).
+        // Cubic Hermite weights on each creepage axis (node slopes by the three-point formula on
+        // the unequal nodes), linear in ln(a/b).
         let mut idx = [[0usize; 4]; 3];
         let mut wts = [[0.0f64; 4]; 3];
         for ax in 0..3 {
-            let p = pos[ax];
-            let i = (p.floor() as usize).min(m - 2);
-            let t = p - i as f64;
+            let i = (pos[ax].floor() as usize).min(m - 2);
+            let x = |k: usize| grid_value(r[ax], m, k);
+            let (x0, x1) = (x(i), x(i + 1));
+            let h = x1 - x0;
+            let v = [chi * f, psi * f, phi * f][ax];
+            let t = ((v - x0) / h).clamp(0.0, 1.0);
             let (t2, t3) = (t * t, t * t * t);
-            wts[ax] = [
-                0.5 * (-t3 + 2.0 * t2 - t),
-                0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
-                0.5 * (-3.0 * t3 + 4.0 * t2 + t),
-                0.5 * (t3 - t2),
-            ];
+            let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+            let h10 = t3 - 2.0 * t2 + t;
+            let h01 = -2.0 * t3 + 3.0 * t2;
+            let h11 = t3 - t2;
+            // Node slopes as weights on the stencil f(i−1), f(i), f(i+1), f(i+2): the three-point
+            // formula on the unequal nodes (exact for quadratics), one-sided at the table's ends.
+            let slope = |j: usize| -> [f64; 4] {
+                let mut w = [0.0; 4];
+                let mut put = |node: usize, v: f64| w[node + 1 - i] += v;
+                if j == 0 {
+                    let hr = x(1) - x(0);
+                    put(0, -1.0 / hr);
+                    put(1, 1.0 / hr);
+                } else if j == m - 1 {
+                    let hl = x(m - 1) - x(m - 2);
+                    put(m - 1, 1.0 / hl);
+                    put(m - 2, -1.0 / hl);
+                } else {
+                    let (hl, hr) = (x(j) - x(j - 1), x(j + 1) - x(j));
+                    put(j - 1, -hr / (hl * (hl + hr)));
+                    put(j, (hr - hl) / (hl * hr));
+                    put(j + 1, hl / (hr * (hl + hr)));
+                }
+                w
+            };
+            let (s0, s1) = (slope(i), slope(i + 1));
+            let mut w = [0.0, h00, h01, 0.0];
+            for q in 0..4 {
+                w[q] += h * (h10 * s0[q] + h11 * s1[q]);
+            }
+            wts[ax] = w;
             for (q, slot) in idx[ax].iter_mut().enumerate() {
                 *slot = (i as isize + q as isize - 1).clamp(0, m as isize - 1) as usize;
             }
@@ -378,6 +416,42 @@ mod tests {
         // Interpolation error of 17-point axes and three ellipse ratios at off-grid points:
         // measured 0.1–1.5 % of μN (largest at a/b = 0.7, between the table's 0.5 and 1).
         assert!(worst < 0.02, "worst {worst}");
+    }
+
+    #[test]
+    fn small_creepages_keep_the_linear_slope() {
+        // Between zero and the first grid point the table must follow FASTSIM's own linear
+        // behaviour (F ∝ creepage), not a root-like curve: 1e-4 to 0.5 of the first step, at the
+        // default 21 points per axis (first node v₁ = 0.046 normalised; 20 × 20 FASTSIM is
+        // exactly linear to v ≈ 0.03 and bends after it, which sets the cubic's error inside the
+        // first cell: measured at most 1.3 % of |F|, at half the step; 2 % asserted, the same
+        // bound as the off-grid test above. Before the fix the table read 3.5× FASTSIM here.)
+        let spec = TableSpec {
+            points: 21,
+            ..small_spec()
+        };
+        let table = CreepTable::build(&spec).unwrap();
+        let m = CreepMaterial::equal(82e9, 0.28).unwrap();
+        let (a, b, n, mu) = (0.006, 0.006, 1e5, 0.3);
+        let k = 82e9 * a * b / (mu * n);
+        let first = grid_value(spec.range[0], spec.points, spec.points / 2 + 1);
+        for frac in [1e-4, 1e-3, 1e-2, 0.1, 0.5] {
+            for (sx, sy) in [(1.0, 0.0), (0.0, 1.0), (0.6, -0.8)] {
+                let cr = Creepage {
+                    longitudinal: sx * frac * first / k,
+                    lateral: sy * frac * first / k,
+                    spin: 0.0,
+                };
+                let t = table.forces(a, b, n, mu, 82e9, &cr).unwrap();
+                let mut inp = FastsimInput::new(a, b, n, mu, m, cr);
+                inp.nx = 20;
+                inp.ny = 20;
+                let d = fastsim_totals(&inp).unwrap();
+                let size = d.fx.hypot(d.fy);
+                let err = (t.fx - d.fx).hypot(t.fy - d.fy) / size;
+                assert!(err < 0.02, "{frac} ({sx}, {sy}): {err} of |F| = {size} N");
+            }
+        }
     }
 
     #[test]
