@@ -1,0 +1,317 @@
+"""The configuration of ``freightdyn study``: one TOML file, validated key by key.
+
+The built-in configuration (:func:`default_config`) is the report's L&N hopper in its eight test
+configurations; ``freightdyn init --study FILE`` writes it out to edit, and
+``freightdyn study --config FILE`` reads it back. Every physical value is in SI units (the unit
+stands in brackets in the comments of the written file); every key is checked on reading, and an
+unknown key, a wrong type or a value out of range raises
+:class:`~freightdyn.errors.InvalidInputError` naming the key (``[creep] scales``), the value and
+the expected unit.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from freightdyn.errors import InvalidInputError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+__all__ = ["FIELDS", "StudyConfig", "default_config", "load_config", "parse_config"]
+
+
+@dataclass(frozen=True)
+class Field:
+    """One key of the configuration file.
+
+    Attributes:
+        section: the TOML table the key lives in.
+        key: the key.
+        kind: ``"float"``, ``"int"``, ``"str"``, ``"floats"``, ``"ints"``, ``"strs"`` or ``"pairs"``
+            (a list of two-string lists).
+        unit: the unit of the value (``"m/s"``, ``"-"`` for a ratio, ``""`` for names).
+        minimum: the smallest allowed value (numbers; exclusive when ``strict``).
+        strict: whether ``minimum`` itself is refused.
+        help: what the key means.
+    """
+
+    section: str
+    key: str
+    kind: str
+    unit: str
+    minimum: float | None
+    strict: bool
+    help: str
+
+
+def _f(section: str, key: str, kind: str, unit: str, help: str, minimum: float | None = 0.0) -> Field:
+    return Field(section, key, kind, unit, minimum, True, help)
+
+
+#: Every key of the file, in the order it is written: (section, key) → field.
+FIELDS: dict[tuple[str, str], Field] = {
+    (f.section, f.key): f
+    for f in (
+        _f("study", "vehicle", "str", "", "built-in freight car: ln-hopper or flat-car", None),
+        _f("study", "configurations", "ints", "", "configurations of the vehicle (ln-hopper 1-8)", 0),
+        _f("study", "models", "strs", "", "models of the critical-speed table (5dof ... 23dof)", None),
+        _f("study", "v_min", "float", "m/s", "lower end of every critical-speed search"),
+        _f("study", "v_max", "float", "m/s", "upper end of every critical-speed search"),
+        _f("study", "step", "float", "m/s", "scan step of the critical-speed search"),
+        _f("study", "tolerance", "float", "m/s", "bracket width of the critical speed"),
+        _f("stability", "configuration", "int", "", "configuration of the root-locus plots (Figure 2-3)", 0),
+        _f("stability", "speeds", "floats", "m/s", "start, stop, step of the root-locus speeds"),
+        _f("geometry", "pairs", "pairs", "", "built-in wheel and rail profile of each pair (Figure 2-2)", None),
+        _f("geometry", "y_max", "float", "m", "largest lateral displacement of the tables"),
+        _f("geometry", "y_step", "float", "m", "step of the lateral displacement"),
+        _f("torsion", "ratios", "floats", "-", "axle torsional stiffness / nominal (Figure 3-1)"),
+        _f("torsion", "lateral_restraint", "float", "N/m", "lateral spring of the flexible wheelset"),
+        _f("torsion", "yaw_restraint", "float", "N·m/rad", "yaw spring of the flexible wheelset"),
+        _f("torsion", "speeds", "floats", "m/s", "start, stop, step of the flexible wheelset's scan"),
+        _f("torsion", "car_ratios", "floats", "-", "axle stiffness / nominal for the full 23 DOF car"),
+        _f("creep", "scales", "floats", "-", "factors on Kalker's creep coefficients"),
+        _f("creep", "configurations", "ints", "", "configurations of the creep-scaling study", 0),
+        _f("creep", "models", "strs", "", "models of the creep-scaling study", None),
+        _f("creep", "restraint_factors", "floats", "-", "factors on warp and centerplate stiffness"),
+        _f("body_flexibility", "factors", "floats", "-", "factors on car-body bending and torsion stiffness"),
+        _f("body_flexibility", "configurations", "ints", "", "ln-hopper configurations (Figure 3-2)", 0),
+        _f("interaxle", "shear", "floats", "N/m", "primary lateral (shear) stiffness per wheelset"),
+        _f("interaxle", "bending", "floats", "N·m/rad", "primary yaw (bending) stiffness per wheelset"),
+        _f("interaxle", "configuration", "int", "", "configuration of Figure 3-3", 0),
+        _f("profiles", "configuration", "int", "", "configuration of the N (new AAR) axles (Figure 3-4)", 0),
+        _f("profiles", "conicity", "float", "-", "effective conicity of the profiled P wheels"),
+        _f("profiles", "gravitational_stiffness_factor", "float", "-", "P's k_gy over N's"),
+        _f("asymmetric_loading", "configuration", "int", "", "loaded configuration", 0),
+        _f("asymmetric_loading", "shifts", "floats", "-", "front axle-load change / mean (rear −)"),
+    )
+}
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """The inputs of every study (SI units; see :data:`FIELDS` for each key's meaning and unit)."""
+
+    vehicle: str = "ln-hopper"
+    configurations: tuple[int, ...] = (1, 2, 3, 4, 5, 6, 7, 8)
+    models: tuple[str, ...] = ("9dof", "17dof", "19dof", "23dof")
+    v_min: float = 1.0
+    v_max: float = 100.0
+    step: float = 1.0
+    tolerance: float = 0.01
+    stability_configuration: int = 6
+    stability_speeds: tuple[float, ...] = (2.0, 40.0, 0.5)
+    geometry_pairs: tuple[tuple[str, str], ...] = (("CONE_1_20", "CROWNED_RAIL"), ("CONE_1_40", "CROWNED_RAIL"))
+    geometry_y_max: float = 0.012
+    geometry_y_step: float = 0.00025
+    torsion_ratios: tuple[float, ...] = (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0)
+    torsion_lateral_restraint: float = 1.0e6
+    torsion_yaw_restraint: float = 1.0e6
+    torsion_speeds: tuple[float, ...] = (5.0, 150.0, 0.5)
+    torsion_car_ratios: tuple[float, ...] = (0.5, 1.0, 2.0, 5.0, 10.0, 30.0, 100.0)
+    creep_scales: tuple[float, ...] = (0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
+    creep_configurations: tuple[int, ...] = (6, 7, 8)
+    creep_models: tuple[str, ...] = ("9dof", "17dof")
+    creep_restraint_factors: tuple[float, ...] = (1.0, 10.0, 100.0)
+    body_flexibility_factors: tuple[float, ...] = (0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0)
+    body_flexibility_configurations: tuple[int, ...] = (6, 7)
+    interaxle_shear: tuple[float, ...] = (1e5, 3e5, 1e6, 3e6, 1e7, 3e7, 1e8, 1e9)
+    interaxle_bending: tuple[float, ...] = (1e5, 1e6, 1e7, 1e8, 1e9)
+    interaxle_configuration: int = 6
+    profiles_configuration: int = 6
+    profiles_conicity: float = 0.31
+    profiles_gravitational_stiffness_factor: float = 3.0
+    asymmetric_loading_configuration: int = 7
+    asymmetric_loading_shifts: tuple[float, ...] = (-0.2, -0.1, 0.0, 0.1, 0.2)
+
+    def quick(self) -> StudyConfig:
+        """A reduced version (fewer configurations, sweep points and speeds) for ``--quick``."""
+
+        def thin(values: tuple[Any, ...], most: int) -> tuple[Any, ...]:
+            if len(values) <= most:
+                return values
+            idx = sorted({round(i * (len(values) - 1) / (most - 1)) for i in range(most)})
+            return tuple(values[i] for i in idx)
+
+        start, stop, _ = self.stability_speeds
+        t0, t1, _ = self.torsion_speeds
+        return replace(
+            self,
+            configurations=tuple(
+                sorted(
+                    set(thin(self.configurations, 2))
+                    | ({self.stability_configuration} & set(self.configurations))
+                )
+            ),
+            step=max(self.step, 2.0),
+            tolerance=max(self.tolerance, 0.05),
+            stability_speeds=(start, stop, max((stop - start) / 30.0, self.stability_speeds[2])),
+            geometry_pairs=self.geometry_pairs[:1],
+            geometry_y_step=max(self.geometry_y_step, 0.0005),
+            torsion_ratios=thin(self.torsion_ratios, 4),
+            torsion_speeds=(t0, t1, max((t1 - t0) / 60.0, self.torsion_speeds[2])),
+            torsion_car_ratios=thin(self.torsion_car_ratios, 3),
+            creep_scales=thin(self.creep_scales, 3),
+            creep_configurations=thin(self.creep_configurations, 2),
+            creep_models=self.creep_models[:1],
+            creep_restraint_factors=thin(self.creep_restraint_factors, 2),
+            body_flexibility_factors=thin(self.body_flexibility_factors, 3),
+            body_flexibility_configurations=self.body_flexibility_configurations[:1],
+            interaxle_shear=thin(self.interaxle_shear, 3),
+            interaxle_bending=thin(self.interaxle_bending, 3),
+            asymmetric_loading_shifts=thin(self.asymmetric_loading_shifts, 3),
+        )
+
+    def to_toml(self) -> str:
+        """The configuration as a TOML file with each key's unit and meaning in a comment."""
+        lines = ["# freightdyn study configuration (SI units; `freightdyn study --config FILE`)"]
+        section = ""
+        for (sec, key), f in FIELDS.items():
+            if sec != section:
+                lines += ["", f"[{sec}]"]
+                section = sec
+            value = getattr(self, _attr(sec, key))
+            unit = f" [{f.unit}]" if f.unit else ""
+            lines.append(f"{key} = {_toml_value(value)}  # {f.help}{unit}")
+        return "\n".join(lines) + "\n"
+
+    def to_dict(self) -> dict[str, dict[str, Any]]:
+        """The configuration as nested plain data (section → key → value), as the file holds it."""
+        out: dict[str, dict[str, Any]] = {}
+        for (sec, key), _ in FIELDS.items():
+            v = getattr(self, _attr(sec, key))
+            out.setdefault(sec, {})[key] = [list(x) if isinstance(x, tuple) else x for x in v] if isinstance(
+                v, tuple
+            ) else v
+        return out
+
+
+def _attr(section: str, key: str) -> str:
+    return key if section == "study" else f"{section}_{key}"
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, tuple):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+def default_config() -> StudyConfig:
+    """The built-in configuration: the L&N hopper in its eight configurations."""
+    return StudyConfig()
+
+
+def _number(where: str, f: Field, v: object, integer: bool) -> float | int:
+    unit = f" [{f.unit}]" if f.unit and f.unit != "-" else (" [-]" if f.unit == "-" else "")
+    want = "an integer" if integer else "a number"
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or (integer and not isinstance(v, int)):
+        raise InvalidInputError(f"{where} = {v!r}: expected {want}{unit} ({f.help})")
+    if not math.isfinite(v):
+        raise InvalidInputError(f"{where} = {v!r}: expected a finite number{unit}")
+    if f.minimum is not None and not v > f.minimum:
+        raise InvalidInputError(f"{where} = {v!r}: expected {want} > {f.minimum:g}{unit} ({f.help})")
+    return int(v) if integer else float(v)
+
+
+def _value(f: Field, v: object) -> Any:
+    where = f"[{f.section}] {f.key}"
+    if f.kind == "str":
+        if not isinstance(v, str) or not v:
+            raise InvalidInputError(f"{where} = {v!r}: expected a name ({f.help})")
+        return v
+    if f.kind in ("float", "int"):
+        return _number(where, f, v, f.kind == "int")
+    if not isinstance(v, list) or not v:
+        raise InvalidInputError(f"{where} = {v!r}: expected a non-empty list ({f.help})")
+    if f.kind == "strs":
+        if not all(isinstance(x, str) and x for x in v):
+            raise InvalidInputError(f"{where} = {v!r}: expected a list of names ({f.help})")
+        return tuple(v)
+    if f.kind == "pairs":
+        if not all(isinstance(x, list) and len(x) == 2 and all(isinstance(s, str) for s in x) for x in v):
+            raise InvalidInputError(f"{where} = {v!r}: expected a list of [wheel, rail] name pairs")
+        return tuple((str(x[0]), str(x[1])) for x in v)
+    integer = f.kind == "ints"
+    return tuple(_number(f"{where}[{i}]", f, x, integer) for i, x in enumerate(v))
+
+
+def parse_config(data: Mapping[str, Any], base: StudyConfig | None = None) -> StudyConfig:
+    """A configuration from parsed TOML (section → key → value); missing keys keep ``base``'s value.
+
+    Raises:
+        InvalidInputError: an unknown section or key, a wrong type, or a value out of range; the
+            message names the key and its expected unit.
+    """
+    changes: dict[str, Any] = {}
+    sections = {s for s, _ in FIELDS}
+    for sec, table in data.items():
+        if sec not in sections:
+            raise InvalidInputError(f"unknown section [{sec}]; known: {', '.join(sorted(sections))}")
+        if not isinstance(table, Mapping):
+            raise InvalidInputError(f"[{sec}] must be a table of keys")
+        for key, v in table.items():
+            f = FIELDS.get((sec, key))
+            if f is None:
+                known = ", ".join(k for s, k in FIELDS if s == sec)
+                raise InvalidInputError(f"[{sec}] {key}: unknown key; known keys: {known}")
+            changes[_attr(sec, key)] = _value(f, v)
+    cfg = replace(base or default_config(), **changes)
+    _check(cfg)
+    return cfg
+
+
+def _check(cfg: StudyConfig) -> None:
+    if not cfg.v_max > cfg.v_min:
+        raise InvalidInputError(
+            f"[study] v_max = {cfg.v_max:g} m/s: must be > [study] v_min = {cfg.v_min:g} m/s"
+        )
+    for name in ("stability_speeds", "torsion_speeds"):
+        sec, key = name.split("_")
+        v = getattr(cfg, name)
+        if len(v) != 3 or not v[1] > v[0]:
+            raise InvalidInputError(
+                f"[{sec}] {key} = {list(v)}: expected [start, stop, step] in m/s with stop > start"
+            )
+    from freightdyn.models.freight import MODELS
+
+    counts = {"ln-hopper": 8, "flat-car": 2}
+    if cfg.vehicle not in counts:
+        raise InvalidInputError(f"[study] vehicle = {cfg.vehicle!r}: expected one of {', '.join(counts)}")
+    for sec, key in (("study", "models"), ("creep", "models")):
+        for m in getattr(cfg, _attr(sec, key)):
+            if m not in MODELS:
+                raise InvalidInputError(f"[{sec}] {key}: {m!r} is not a model; expected one of {', '.join(MODELS)}")
+    for (sec, key), f in FIELDS.items():
+        if f.kind in ("int", "ints"):
+            values = getattr(cfg, _attr(sec, key))
+            for c in values if isinstance(values, tuple) else (values,):
+                top = counts[cfg.vehicle] if sec in ("study", "stability") else 8
+                if not 1 <= c <= top:
+                    vehicle = cfg.vehicle if sec in ("study", "stability") else "ln-hopper"
+                    raise InvalidInputError(f"[{sec}] {key} = {c}: {vehicle} configurations are 1..{top}")
+
+
+def load_config(path: str | Path, *, base: StudyConfig | None = None) -> StudyConfig:
+    """Read and validate a configuration file (TOML); see :func:`parse_config`."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InvalidInputError(f"--config {path}: cannot read: {exc.strerror}") from exc
+    except UnicodeDecodeError as exc:
+        raise InvalidInputError(f"--config {path}: not UTF-8 text: {exc}") from exc
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InvalidInputError(f"--config {path}: not valid TOML: {exc}") from exc
+    return parse_config(data, base)
