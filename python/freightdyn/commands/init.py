@@ -2,7 +2,8 @@
 
 ``freightdyn init --vehicle ln-hopper --config 6 --model 17dof --out car.toml`` writes the model
 description the analyses use (bodies, DOFs, elements, SI units); edit it and read it back with
-``--model-file``. ``freightdyn init --list`` lists the built-in vehicles.
+``--model-file``. ``freightdyn init --list`` lists the built-in vehicles;
+``freightdyn init --study study.toml`` writes the built-in configuration of ``freightdyn study``.
 """
 
 from __future__ import annotations
@@ -40,6 +41,14 @@ def _write_atomic(path: Path, text: str, *, force: bool) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
+    if args.study is not None:
+        from freightdyn.study.config import default_config
+
+        if args.vehicle is not None or args.out is not None:
+            raise InvalidInputError("--study writes the study configuration: give it without --vehicle and --out")
+        _write_atomic(args.study, default_config().to_toml(), force=args.force)
+        print(f"wrote {args.study}: the built-in study configuration (freightdyn study --config {args.study})")
+        return 0
     if args.list:
         for v in built_in_vehicles():
             models = f"models {', '.join(MODELS)}" if v.freight_car else "no model variants"
@@ -73,5 +82,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="freight-car model (default 9dof for freight cars; none for the other vehicles)",
     )
     p.add_argument("--out", type=Path, help="model file to write (TOML)")
-    p.add_argument("--force", action="store_true", help="replace --out if it exists")
+    p.add_argument("--force", action="store_true", help="replace --out (or --study) if it exists")
+    p.add_argument(
+        "--study",
+        type=Path,
+        metavar="FILE",
+        help="write the built-in configuration of `freightdyn study` (TOML, SI units) to FILE instead",
+    )
     p.set_defaults(run=_run)

@@ -34,18 +34,19 @@ def _say(line: str) -> None:
     print(line, file=sys.stderr, flush=True)
 
 
-def _client(args: argparse.Namespace) -> Any:
+def _client(args: argparse.Namespace) -> tuple[Any, Any]:
+    """(client, local cluster or None), or (None, None) to run serially."""
     if not (args.scheduler or args.workers):
-        return None
-    from freightdyn.study.sweep import _require
+        return None, None
+    from freightdyn.study.sweep import distributed_module
 
-    _require()
-    from distributed import Client, LocalCluster
-
+    dist = distributed_module()
     if args.scheduler:
-        return Client(args.scheduler)
-    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, dashboard_address=None, silence_logs=40)
-    return Client(cluster)
+        return dist.Client(args.scheduler), None
+    cluster = dist.LocalCluster(
+        n_workers=args.workers, threads_per_worker=1, dashboard_address=None, silence_logs=40
+    )
+    return dist.Client(cluster), cluster
 
 
 def _run_study(args: argparse.Namespace) -> int:
@@ -61,7 +62,7 @@ def _run_study(args: argparse.Namespace) -> int:
     if args.out.exists() and not args.out.is_dir():
         raise InvalidInputError(f"--out {args.out}: exists and is not a directory")
     config = load_config(args.config) if args.config else default_config()
-    client = _client(args)
+    client, cluster = _client(args)
     try:
         report = run_studies(
             args.out,
@@ -75,10 +76,14 @@ def _run_study(args: argparse.Namespace) -> int:
     finally:
         if client is not None:
             client.close()
+        if cluster is not None:
+            cluster.close()
     failed = [r.study.name for r in report.runs if r.study.run is not None and r.result is None]
     print(f"wrote {report.path} ({len(report.runs)} studies, {report.seconds:.1f} s)")
     if failed:
-        raise InvalidInputError(f"studies failed: {', '.join(failed)} (their sections in {report.path} say why)")
+        raise InvalidInputError(
+            f"studies failed: {', '.join(failed)} (their sections in {report.path} say why)"
+        )
     return 0
 
 
@@ -89,7 +94,9 @@ def _values(spec: str, option: str) -> tuple[str, list[float]]:
     try:
         if ":" in text:
             a, b, s = (float(x) for x in text.split(":"))
-            n = _args.grid_count((f"{option} start", a), (f"{option} stop", b), (f"{option} step", s), "", 1e6)
+            n = _args.grid_count(
+                (f"{option} start", a), (f"{option} stop", b), (f"{option} step", s), "", 1e6
+            )
             return path, [a + s * i for i in range(n)]
         return path, [float(x) for x in text.split(",")]
     except ValueError as exc:
@@ -138,10 +145,11 @@ def _run_sweep(args: argparse.Namespace) -> int:
     )
     table = sweep.read_sweep(args.out)
     v = np.asarray(table.column("critical_speed").to_numpy(zero_copy_only=False), dtype=np.float64)
+    ok = v[np.isfinite(v)]
+    span = f"{ok.min():.3f} to {ok.max():.3f} m/s" if ok.size else "none found (stable in range)"
     print(
-        f"wrote {res.directory}: {res.total} runs ({res.skipped} already there, {res.computed} computed) in "
-        f"{res.seconds:.1f} s; critical speed {np.nanmin(v) if np.isfinite(v).any() else float('nan'):.3f} to "
-        f"{np.nanmax(v) if np.isfinite(v).any() else float('nan'):.3f} m/s"
+        f"wrote {res.directory}: {res.total} runs ({res.skipped} already there, {res.computed} computed) "
+        f"in {res.seconds:.1f} s; critical speeds {span}"
     )
     return 0
 
@@ -161,13 +169,24 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         formatter_class=Formatter,
     )
     p.add_argument("--out", type=Path, help="output directory (created): report.html, data/, config.toml")
-    p.add_argument("--quick", action="store_true", help="reduced version: fewer configurations and sweep points")
-    p.add_argument("--only", action="append", metavar="NAME", help="run only this study (repeatable; see --list)")
-    p.add_argument("--config", type=Path, help="study configuration (TOML; freightdyn init --study FILE writes one)")
-    p.add_argument("--list", action="store_true", help="list the studies and exit")
-    p.add_argument("--scheduler", help="Dask scheduler address for the critical-speed sweeps (default: serial)")
     p.add_argument(
-        "--workers", type=_args.cli_positive_int, default=None, help="local Dask workers (default: none, serial)"
+        "--quick", action="store_true", help="reduced version: fewer configurations and sweep points"
+    )
+    p.add_argument(
+        "--only", action="append", metavar="NAME", help="run only this study (repeatable; see --list)"
+    )
+    p.add_argument(
+        "--config", type=Path, help="study configuration (TOML; freightdyn init --study FILE writes one)"
+    )
+    p.add_argument("--list", action="store_true", help="list the studies and exit")
+    p.add_argument(
+        "--scheduler", help="Dask scheduler address for the critical-speed sweeps (default: serial)"
+    )
+    p.add_argument(
+        "--workers",
+        type=_args.cli_positive_int,
+        default=None,
+        help="local Dask workers (default: none, serial)",
     )
     p.set_defaults(run=_run_study)
 
@@ -188,9 +207,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     q.add_argument("--vehicle", default="ln-hopper", choices=("ln-hopper", "flat-car"), help="built-in car")
     q.add_argument("--config", type=_args.cli_positive_int, default=6, help="configuration")
     q.add_argument("--model", default="9dof", choices=tuple(MODELS), help="model")
-    q.add_argument("--grid", action="append", metavar="PATH=VALUES", help="grid axis: start:stop:step or v1,v2,...")
+    q.add_argument(
+        "--grid", action="append", metavar="PATH=VALUES", help="grid axis: start:stop:step or v1,v2,..."
+    )
     q.add_argument("--sample", type=_args.cli_positive_int, help="number of Latin-hypercube points")
-    q.add_argument("--range", action="append", metavar="PATH=LOW:HIGH", help="sampled range [SI] (repeatable)")
+    q.add_argument(
+        "--range", action="append", metavar="PATH=LOW:HIGH", help="sampled range [SI] (repeatable)"
+    )
     q.add_argument("--seed", type=int, default=0, help="seed of --sample")
     q.add_argument("--v-min", type=_args.cli_positive, default=1.0, help="lower end of the search [m/s]")
     q.add_argument("--v-max", type=_args.cli_positive, default=100.0, help="upper end of the search [m/s]")

@@ -69,7 +69,14 @@ FIELDS: dict[tuple[str, str], Field] = {
         _f("study", "tolerance", "float", "m/s", "bracket width of the critical speed"),
         _f("stability", "configuration", "int", "", "configuration of the root-locus plots (Figure 2-3)", 0),
         _f("stability", "speeds", "floats", "m/s", "start, stop, step of the root-locus speeds"),
-        _f("geometry", "pairs", "pairs", "", "built-in wheel and rail profile of each pair (Figure 2-2)", None),
+        _f(
+            "geometry",
+            "pairs",
+            "pairs",
+            "",
+            "built-in wheel and rail profile of each pair (Figure 2-2)",
+            None,
+        ),
         _f("geometry", "y_max", "float", "m", "largest lateral displacement of the tables"),
         _f("geometry", "y_step", "float", "m", "step of the lateral displacement"),
         _f("torsion", "ratios", "floats", "-", "axle torsional stiffness / nominal (Figure 3-1)"),
@@ -90,7 +97,7 @@ FIELDS: dict[tuple[str, str], Field] = {
         _f("profiles", "conicity", "float", "-", "effective conicity of the profiled P wheels"),
         _f("profiles", "gravitational_stiffness_factor", "float", "-", "P's k_gy over N's"),
         _f("asymmetric_loading", "configuration", "int", "", "loaded configuration", 0),
-        _f("asymmetric_loading", "shifts", "floats", "-", "front axle-load change / mean (rear −)"),
+        _f("asymmetric_loading", "shifts", "floats", "-", "front axle-load change / mean (rear −)", None),
     )
 }
 
@@ -108,7 +115,10 @@ class StudyConfig:
     tolerance: float = 0.01
     stability_configuration: int = 6
     stability_speeds: tuple[float, ...] = (2.0, 40.0, 0.5)
-    geometry_pairs: tuple[tuple[str, str], ...] = (("CONE_1_20", "CROWNED_RAIL"), ("CONE_1_40", "CROWNED_RAIL"))
+    geometry_pairs: tuple[tuple[str, str], ...] = (
+        ("CONE_1_20", "CROWNED_RAIL"),
+        ("CONE_1_40", "CROWNED_RAIL"),
+    )
     geometry_y_max: float = 0.012
     geometry_y_step: float = 0.00025
     torsion_ratios: tuple[float, ...] = (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0)
@@ -158,7 +168,9 @@ class StudyConfig:
             torsion_ratios=thin(self.torsion_ratios, 4),
             torsion_speeds=(t0, t1, max((t1 - t0) / 60.0, self.torsion_speeds[2])),
             torsion_car_ratios=thin(self.torsion_car_ratios, 3),
-            creep_scales=thin(self.creep_scales, 3),
+            creep_scales=tuple(
+                sorted(set(thin(self.creep_scales, 3)) | {x for x in self.creep_scales if x in (0.5, 1.0)})
+            ),
             creep_configurations=thin(self.creep_configurations, 2),
             creep_models=self.creep_models[:1],
             creep_restraint_factors=thin(self.creep_restraint_factors, 2),
@@ -187,9 +199,9 @@ class StudyConfig:
         out: dict[str, dict[str, Any]] = {}
         for (sec, key), _ in FIELDS.items():
             v = getattr(self, _attr(sec, key))
-            out.setdefault(sec, {})[key] = [list(x) if isinstance(x, tuple) else x for x in v] if isinstance(
-                v, tuple
-            ) else v
+            out.setdefault(sec, {})[key] = (
+                [list(x) if isinstance(x, tuple) else x for x in v] if isinstance(v, tuple) else v
+            )
         return out
 
 
@@ -285,13 +297,21 @@ def _check(cfg: StudyConfig) -> None:
             )
     from freightdyn.models.freight import MODELS
 
+    for s in cfg.asymmetric_loading_shifts:
+        if not -1.0 < s < 1.0:
+            raise InvalidInputError(
+                f"[asymmetric_loading] shifts: {s:g}: expected a fraction of the mean axle load in (-1, 1) [-]"
+            )
+
     counts = {"ln-hopper": 8, "flat-car": 2}
     if cfg.vehicle not in counts:
         raise InvalidInputError(f"[study] vehicle = {cfg.vehicle!r}: expected one of {', '.join(counts)}")
     for sec, key in (("study", "models"), ("creep", "models")):
         for m in getattr(cfg, _attr(sec, key)):
             if m not in MODELS:
-                raise InvalidInputError(f"[{sec}] {key}: {m!r} is not a model; expected one of {', '.join(MODELS)}")
+                raise InvalidInputError(
+                    f"[{sec}] {key}: {m!r} is not a model; expected one of {', '.join(MODELS)}"
+                )
     for (sec, key), f in FIELDS.items():
         if f.kind in ("int", "ints"):
             values = getattr(cfg, _attr(sec, key))

@@ -132,8 +132,10 @@ def write_report(
                 '<th class="t">ours</th><th class="t">direction</th><th class="t">note</th></tr>'
             )
             for c in res.comparisons:
-                word, cls = {True: ("agrees", "agree"), False: ("disagrees", "disagree")}.get(
-                    c.agrees, ("no comparable statement", "open")
+                word, cls = (
+                    ("no comparable statement", "open")
+                    if c.agrees is None
+                    else (("agrees", "agree") if c.agrees else ("disagrees", "disagree"))
                 )
                 parts.append(
                     f'<tr><td class="t">{_e(c.figure)}</td><td class="t">{_e(c.report)}</td>'
@@ -159,20 +161,23 @@ def write_report(
         for note in res.notes:
             parts.append(f"<p>{_e(note)}</p>")
         parts.append(f"<p><small>Run time {run.seconds:.1f} s.</small></p></section>")
-    versions_rows = "".join(f'<tr><td class="t">{_e(k)}</td><td class="t">{_e(v)}</td></tr>' for k, v in versions.items())
+    versions_rows = "".join(
+        f'<tr><td class="t">{_e(k)}</td><td class="t">{_e(v)}</td></tr>' for k, v in versions.items()
+    )
     head = (
-        "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">"
+        '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">'
         f"<title>freightdyn study report</title><style>{_CSS}</style></head><body>"
         "<h1>freightdyn: the report's studies (FRA/ORD-81/47)</h1>"
         f"<p>Vehicle <b>{_e(config.vehicle)}</b>, configurations {_e(list(config.configurations))}, "
         f"models {_e(', '.join(config.models))}{' — reduced (--quick)' if quick else ''}. "
-        f"Total run time {seconds:.1f} s on {_e(platform.node())} ({_e(platform.processor() or platform.machine())}). "
+        f"Total run time {seconds:.1f} s on {_e(platform.node())} "
+        f"({_e(platform.processor() or platform.machine())}). "
         f"Command: <code>{_e(command)}</code>.</p>"
         "<p>The vehicle parameters are the package's representative presets (no public table of the "
         "test car's parameters is known): compare directions of effect, not absolute speeds.</p>"
         f"<h2>Contents</h2><ul>{''.join(toc)}</ul>"
-        f"<h2>Versions</h2><table>{versions_rows}<tr><td class=\"t\">python</td>"
-        f"<td class=\"t\">{_e(sys.version.split()[0])}</td></tr></table>"
+        f'<h2>Versions</h2><table>{versions_rows}<tr><td class="t">python</td>'
+        f'<td class="t">{_e(sys.version.split()[0])}</td></tr></table>'
         f"<h2>Inputs used</h2><pre>{_e(config.to_toml())}</pre>"
     )
     path = out / "report.html"

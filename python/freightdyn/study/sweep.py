@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import fnmatch
 import hashlib
+import importlib
 import json
 import math
 import os
@@ -34,13 +35,14 @@ from typing import Any
 
 import numpy as np
 
-from freightdyn.errors import FreightDynError, InvalidInputError
+from freightdyn.errors import FreightDynError, InvalidInputError, InvalidModelError
 from freightdyn.models.description import Model
 
 __all__ = [
     "SweepResult",
     "apply_parameters",
     "critical_speed_point",
+    "distributed_module",
     "grid",
     "read_sweep",
     "run_sweep",
@@ -72,6 +74,8 @@ def _paths(model: Model, key: str) -> list[str]:
     names = model.element_names
     for i in sorted((i for i, ch in enumerate(key) if ch == "."), reverse=True):
         head, tail = key[:i], key[i + 1 :]
+        if not head.strip("*?"):
+            continue  # a bare wildcard would match every element: name the elements
         matched = [n for n in names if fnmatch.fnmatchcase(n, head)]
         if matched and tail:
             return [f"{n}.{tail}" for n in matched]
@@ -82,7 +86,10 @@ def apply_parameters(model: Model, changes: Mapping[str, float]) -> Model:
     """``model`` with each parameter path (globs allowed, see the module doc) set to its value [SI]."""
     for key, value in changes.items():
         for path in _paths(model, key):
-            model = model.with_parameter(path, float(value))
+            try:
+                model = model.with_parameter(path, float(value))
+            except (InvalidModelError, TypeError, ValueError) as exc:
+                raise InvalidInputError(f"parameter {key!r} = {value!r} (as {path!r}): {exc}") from exc
     return model
 
 
@@ -144,7 +151,10 @@ def grid(base: Mapping[str, Any] | None = None, **axes: Sequence[float]) -> list
 def sample(
     n: int, ranges: Mapping[str, tuple[float, float]], *, seed: int = 0, base: Mapping[str, Any] | None = None
 ) -> list[dict[str, Any]]:
-    """``n`` points of a Latin hypercube over ``ranges`` (path → (low, high) [SI]), deterministic in ``seed``."""
+    """``n`` points of a Latin hypercube over ``ranges`` (path → (low, high) [SI]); deterministic in ``seed``.
+
+    Each range is cut into ``n`` equal strata and each stratum holds one point.
+    """
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise InvalidInputError(f"n = {n!r}: expected an integer >= 1")
     rng = np.random.default_rng(seed)
@@ -160,6 +170,12 @@ def sample(
 
 def _key(point: Mapping[str, Any]) -> str:
     return hashlib.sha256(json.dumps(point, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def distributed_module() -> Any:
+    """The ``distributed`` package (untyped: used through ``Any``), or the error naming the extra."""
+    _require()
+    return importlib.import_module("distributed")
 
 
 def _require() -> None:
@@ -190,7 +206,9 @@ def _done(directory: Path, keys: Sequence[str]) -> set[int]:
     return done
 
 
-def _write(directory: Path, index: int, key: str, point: Mapping[str, Any], result: Mapping[str, Any]) -> None:
+def _write(
+    directory: Path, index: int, key: str, point: Mapping[str, Any], result: Mapping[str, Any]
+) -> None:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
@@ -228,8 +246,8 @@ class SweepResult:
 def _cluster(
     scheduler: str | None, workers: int, threads: int, processes: bool, given: Any = None
 ) -> Iterator[Any]:
-    from distributed import Client, LocalCluster
-
+    dist = distributed_module()
+    Client, LocalCluster = dist.Client, dist.LocalCluster  # noqa: N806
     if given is not None:
         yield given
         return
@@ -287,7 +305,11 @@ def run_sweep(
     _require()
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise InvalidInputError(f"workers = {workers!r}: expected an integer >= 1")
-    if isinstance(threads_per_worker, bool) or not isinstance(threads_per_worker, int) or threads_per_worker < 1:
+    if (
+        isinstance(threads_per_worker, bool)
+        or not isinstance(threads_per_worker, int)
+        or threads_per_worker < 1
+    ):
         raise InvalidInputError(f"threads_per_worker = {threads_per_worker!r}: expected an integer >= 1")
     t0 = time.perf_counter()
     out = Path(directory)
@@ -299,7 +321,7 @@ def run_sweep(
     if progress:
         progress(len(done), len(pts))
     if todo:
-        from distributed import as_completed
+        as_completed = distributed_module().as_completed
 
         with _cluster(scheduler, workers, threads_per_worker, processes, client) as c:
             futures = {c.submit(fn, pts[i], key=f"fd-run-{keys[i]}-{i}", pure=False): i for i in todo}
