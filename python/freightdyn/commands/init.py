@@ -45,9 +45,13 @@ def _run(args: argparse.Namespace) -> int:
         from freightdyn.study.config import default_config
 
         if args.vehicle is not None or args.out is not None:
-            raise InvalidInputError("--study writes the study configuration: give it without --vehicle and --out")
+            raise InvalidInputError(
+                "--study writes the study configuration: give it without --vehicle and --out"
+            )
         _write_atomic(args.study, default_config().to_toml(), force=args.force)
-        print(f"wrote {args.study}: the built-in study configuration (freightdyn study --config {args.study})")
+        print(
+            f"wrote {args.study}: the built-in study configuration (freightdyn study --config {args.study})"
+        )
         return 0
     if args.list:
         for v in built_in_vehicles():

@@ -44,7 +44,7 @@ def _client(args: argparse.Namespace) -> tuple[Any, Any]:
     if args.scheduler:
         return dist.Client(args.scheduler), None
     cluster = dist.LocalCluster(
-        n_workers=args.workers, threads_per_worker=1, dashboard_address=None, silence_logs=40
+        n_workers=args.workers, threads_per_worker=1, dashboard_address=None, silence_logs=50
     )
     return dist.Client(cluster), cluster
 

@@ -88,6 +88,13 @@ FIELDS: dict[tuple[str, str], Field] = {
         _f("creep", "configurations", "ints", "", "configurations of the creep-scaling study", 0),
         _f("creep", "models", "strs", "", "models of the creep-scaling study", None),
         _f("creep", "restraint_factors", "floats", "-", "factors on warp and centerplate stiffness"),
+        _f(
+            "creep",
+            "wheelset_restraints",
+            "floats",
+            "N/m",
+            "lateral (and yaw, N·m/rad) springs of a lone wheelset",
+        ),
         _f("body_flexibility", "factors", "floats", "-", "factors on car-body bending and torsion stiffness"),
         _f("body_flexibility", "configurations", "ints", "", "ln-hopper configurations (Figure 3-2)", 0),
         _f("interaxle", "shear", "floats", "N/m", "primary lateral (shear) stiffness per wheelset"),
@@ -130,6 +137,7 @@ class StudyConfig:
     creep_configurations: tuple[int, ...] = (6, 7, 8)
     creep_models: tuple[str, ...] = ("9dof", "17dof")
     creep_restraint_factors: tuple[float, ...] = (1.0, 10.0, 100.0)
+    creep_wheelset_restraints: tuple[float, ...] = (1e5, 1e6, 2e6, 4e6)
     body_flexibility_factors: tuple[float, ...] = (0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0)
     body_flexibility_configurations: tuple[int, ...] = (6, 7)
     interaxle_shear: tuple[float, ...] = (1e5, 3e5, 1e6, 3e6, 1e7, 3e7, 1e8, 1e9)
@@ -174,6 +182,7 @@ class StudyConfig:
             creep_configurations=thin(self.creep_configurations, 2),
             creep_models=self.creep_models[:1],
             creep_restraint_factors=thin(self.creep_restraint_factors, 2),
+            creep_wheelset_restraints=thin(self.creep_wheelset_restraints, 2),
             body_flexibility_factors=thin(self.body_flexibility_factors, 3),
             body_flexibility_configurations=self.body_flexibility_configurations[:1],
             interaxle_shear=thin(self.interaxle_shear, 3),
@@ -300,7 +309,8 @@ def _check(cfg: StudyConfig) -> None:
     for s in cfg.asymmetric_loading_shifts:
         if not -1.0 < s < 1.0:
             raise InvalidInputError(
-                f"[asymmetric_loading] shifts: {s:g}: expected a fraction of the mean axle load in (-1, 1) [-]"
+                f"[asymmetric_loading] shifts: {s:g}: expected a fraction of the mean axle load "
+                "in (-1, 1) [-]"
             )
 
     counts = {"ln-hopper": 8, "flat-car": 2}

@@ -527,12 +527,13 @@ def creep_study(ctx: Context) -> StudyResult:
                     }
                     for s in scales
                 ]
-                v = _speeds(ctx, pts)
+                out = ctx.map(critical_speed_point, pts)
+                v = [float(r["critical_speed"]) for r in out]
                 label = f"cfg {c}, {model}, restraint ×{fr:g}"
                 ax[0, 0].plot(scales, v, "o-", label=label)
                 data[label.replace(" ", "_").replace(",", "")] = column(v)
                 ratio = _interp_ratio(scales, v)
-                rows.append([c, model, fr, *v, ratio])
+                rows.append([c, model, fr, *v, ratio, out[-1]["mode"]])
     ax[0, 0].set_xlabel("creep coefficients / Kalker's [-]")
     ax[0, 0].set_ylabel("critical speed [m/s]")
     ax[0, 0].legend(fontsize=7)
@@ -543,29 +544,58 @@ def creep_study(ctx: Context) -> StudyResult:
     )
     res.tables.append(
         Table(
-            "Critical speed [m/s] vs creep scale; V(1.0)/V(0.5)",
+            "Critical speed [m/s] vs creep scale; V(1.0)/V(0.5); the unstable mode's largest DOFs at 1.0",
             ["configuration", "model", "warp & centerplate stiffness ×"]
             + [f"×{s:g}" for s in scales]
-            + ["V(1.0)/V(0.5) [-]"],
+            + ["V(1.0)/V(0.5) [-]", "unstable mode"],
             rows,
         )
+    )
+    # A lone conical wheelset (wheelset hunting by construction), from soft to stiff restraint.
+    ws = car_params(cfg, 6, "ln-hopper").wheelset
+    wrows = []
+    for k in cfg.creep_wheelset_restraints:
+        ctx.progress(f"creep-scaling: restrained wheelset, {k:g} N/m and N·m/rad")
+        w = rigid_wheelset_of(freight.flexible_wheelset(ws, lateral_stiffness=k, yaw_stiffness=k))
+        vv = []
+        for s in (0.5, 1.0):
+            cs = critical_speed(
+                apply_parameters(w, {"*contact.creep_scale": s}), v_min=cfg.v_min, v_max=1000.0, step=5.0
+            )
+            vv.append(math.nan if cs is None else cs.speed)
+        wrows.append([k, *vv, _ratio(vv[1], vv[0])])
+    res.tables.append(
+        Table(
+            "Restrained conical wheelset (new 1:20 wheels, lateral = yaw spring): V_c at 50 % and 100 % "
+            "of Kalker's (search to 1000 m/s)",
+            ["restraint [N/m], [N·m/rad]", "V_c(0.5) [m/s]", "V_c(1.0) [m/s]", "V(1.0)/V(0.5) [-]"],
+            wrows,
+        )
+    )
+    res.notes.append(
+        "V(1.0)/V(0.5) near 1: the creep forces dominate and the critical speed is set by inertia and "
+        "restraint; the report's 2 (nearly proportional) needs creep forces that are weak in comparison."
     )
     conical = [r for r in rows if r[0] == 6 and r[2] == 1.0]
     stiff = [r for r in rows if r[0] == 6 and r[2] != 1.0]
     if conical:
-        ours = f"configuration 6 (new 1:20 wheels), preset restraint: V(1.0)/V(0.5) = {conical[0][-1]:.2f}"
+        ours = f"configuration 6 (new 1:20 wheels), preset restraint: V(1.0)/V(0.5) = {conical[0][-2]:.2f}"
         if stiff:
-            ours += "; stiffer warp & centerplate: " + ", ".join(f"×{r[2]:g} → {r[-1]:.2f}" for r in stiff)
+            ours += "; stiffer warp & centerplate: " + ", ".join(f"×{r[2]:g} → {r[-2]:.2f}" for r in stiff)
+        ours += "; lone wheelset: " + ", ".join(f"{r[0]:.0e} → {r[3]:.2f}" for r in wrows)
         res.comparisons.append(
             Comparison(
                 "Chapter 3, Creep Coefficients",
                 "conical wheels: raising all coefficients from 50 % to 100 % of Kalker's doubled the "
                 "critical speed (nearly proportional)",
                 ours,
-                bool(conical[0][-1] > 1.0),
-                "the direction agrees; the size depends on how stiffly the truck restrains the "
-                "wheelsets' yaw: proportional scaling is the limit of creep forces weak against the "
-                "restraint (see docs/validation/studies.md)",
+                bool(conical[0][-2] > 1.0),
+                f"the direction agrees, not the size. Configuration 6's unstable mode is {conical[0][-1]} "
+                "(car-body hunting with the low-conicity new wheels), not wheelset hunting. Stiffer warp "
+                "and centerplate restraints raise the ratio; a lone conical wheelset gives 1 or less (its "
+                "critical speed is set by inertia and restraint once the creep forces dominate). No case "
+                "with the presets' restraints doubles; open: the equivalent linear suspension the report "
+                "used (not given). See docs/validation/studies.md",
             )
         )
     return res

@@ -111,7 +111,8 @@ def critical_speed_point(point: Mapping[str, Any]) -> dict[str, Any]:
 
     Returns:
         ``critical_speed`` [m/s] (NaN when stable over the range, ``v_min`` when unstable there
-        already), ``frequency`` [Hz], ``status`` (``"critical"``, ``"stable"``, ``"unstable"``) and
+        already), ``frequency`` [Hz], ``status`` (``"critical"``, ``"stable"``, ``"unstable"``),
+        ``mode`` (the largest DOFs of the unstable mode, amplitude ≥ 0.5 of the largest) and
         ``seconds``, the evaluation's wall-clock time [s].
     """
     from freightdyn.analysis import critical_speed, eigen
@@ -121,6 +122,7 @@ def critical_speed_point(point: Mapping[str, Any]) -> dict[str, Any]:
     changes = {k: v for k, v in p.items() if k not in SEARCH_DEFAULTS}
     model = apply_parameters(_base(str(p["vehicle"]), int(p["config"]), str(p["model"])), changes)
     lo, hi = float(p["v_min"]), float(p["v_max"])
+    mode = ""
     if eigen(model.compile(), [lo]).eigenvalues.real.max() > 0.0:
         speed, freq, status = lo, math.nan, "unstable"
     else:
@@ -131,7 +133,15 @@ def critical_speed_point(point: Mapping[str, Any]) -> dict[str, Any]:
             speed, freq, status = math.nan, math.nan, "stable"
         else:
             speed, freq, status = cs.speed, cs.frequency, "critical"
-    return {"critical_speed": speed, "frequency": freq, "status": status, "seconds": time.perf_counter() - t0}
+            amp = np.abs(cs.mode_shape)
+            mode = " + ".join(cs.dof_names[i] for i in np.argsort(amp)[::-1][:2] if amp[i] >= 0.5)
+    return {
+        "critical_speed": speed,
+        "frequency": freq,
+        "status": status,
+        "mode": mode,
+        "seconds": time.perf_counter() - t0,
+    }
 
 
 def grid(base: Mapping[str, Any] | None = None, **axes: Sequence[float]) -> list[dict[str, Any]]:
@@ -263,7 +273,7 @@ def _cluster(
         threads_per_worker=threads,
         processes=processes,
         dashboard_address=None,
-        silence_logs=40,
+        silence_logs=50,
     )
     client = Client(cluster)
     try:
