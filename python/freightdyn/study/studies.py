@@ -485,11 +485,11 @@ def torsion_study(ctx: Context) -> StudyResult:
             "the torsional flexibility of a six-inch axle has a negligible effect on the critical speed",
             f"full car, 23 vs 19 DOF: {min(changes):+.1f} % to {max(changes):+.1f} %",
             bool(max(abs(x) for x in changes) < 3.0),
-            "the element's torsion terms match a hand derivation (tests/test_study_torsion.py); the "
-            "report's statement is the single wheelset's result, which ours reproduces (+ a few tenths "
-            "of a %). In the car the wheelsets are held square by stiff primary yaw springs, so the "
-            "longitudinal creep forces that steer and damp the trucks pass through the axle: the loss "
-            "grows with Π_t = f11·r₀²·ω/(2·V·k_t) (see docs/validation/studies.md)",
+            "the element's torsion terms match a hand derivation (tests/test_study_torsion.py) and the "
+            "lone wheelset reproduces the report's Figure 3-1 (a few tenths of a % above rigid): the "
+            "report's 'negligible' is that wheelset's result. In the car the loss grows with "
+            "Π_t = f11·r₀²·ω/(2·V·k_t), the creep damping of the wheels' relative rotation over the "
+            "axle stiffness, and vanishes as k_t grows (the k_t columns); see docs/validation/studies.md",
         )
     )
     return res
