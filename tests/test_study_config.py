@@ -28,7 +28,9 @@ def test_init_writes_the_builtin_configuration_and_it_reads_back(tmp_path: Path)
 
 def test_a_partial_file_changes_only_its_keys(tmp_path: Path) -> None:
     path = tmp_path / "s.toml"
-    path.write_text('[study]\nv_max = 60\nconfigurations = [6]\n[creep]\nscales = [0.5, 1.0]\n', encoding="utf-8")
+    path.write_text(
+        "[study]\nv_max = 60\nconfigurations = [6]\n[creep]\nscales = [0.5, 1.0]\n", encoding="utf-8"
+    )
     cfg = load_config(path)
     assert cfg.v_max == 60.0 and cfg.configurations == (6,) and cfg.creep_scales == (0.5, 1.0)
     assert cfg.models == StudyConfig().models
@@ -44,7 +46,10 @@ def test_a_partial_file_changes_only_its_keys(tmp_path: Path) -> None:
         ({"nonsense": {}}, r"unknown section \[nonsense\]"),
         ({"torsion": {"yaw_restraint": 0.0}}, r"yaw_restraint = 0.0: expected a number > 0 \[N·m/rad\]"),
         ({"interaxle": {"shear": [1e6, "x"]}}, r"\[interaxle\] shear\[1\] = 'x': expected a number \[N/m\]"),
-        ({"study": {"configurations": [9]}}, r"\[study\] configurations = 9: ln-hopper configurations are 1..8"),
+        (
+            {"study": {"configurations": [9]}},
+            r"\[study\] configurations = 9: ln-hopper configurations are 1..8",
+        ),
         ({"study": {"configurations": [1.5]}}, r"configurations\[0\] = 1.5: expected an integer"),
         ({"study": {"models": ["7dof"]}}, r"\[study\] models: '7dof' is not a model"),
         ({"study": {"vehicle": "tram"}}, r"\[study\] vehicle = 'tram': expected one of ln-hopper, flat-car"),

@@ -106,3 +106,36 @@ def test_a_killed_sweep_resumes_with_every_run_once(tmp_path: Path) -> None:
     # A third run has nothing left to do.
     again = sweep.run_sweep(driver.points(n, 0.25), out, fn=counted, workers=1, processes=False)
     assert (again.skipped, again.computed) == (n, 0)
+
+
+def test_sweep_command_writes_and_resumes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from freightdyn.cli import main
+
+    out = tmp_path / "creep.parquet"
+    args = ["sweep", "--grid", "*contact.creep_scale=0.5:1.0:0.25", "--step", "2", "--tolerance", "0.05"]
+    args += ["--workers", "1", "--threads-only", "--out", str(out)]
+    assert main(args) == 0
+    first = capsys.readouterr().out
+    assert "3 runs (0 already there, 3 computed)" in first
+    assert main(args) == 0
+    assert "3 runs (3 already there, 0 computed)" in capsys.readouterr().out
+    speeds = sweep.read_sweep(out).column("critical_speed").to_pylist()
+    ref = critical_speed(vehicle("ln-hopper", 6, "9dof"), step=2.0, tolerance=0.05)
+    assert ref is not None and speeds[-1] == pytest.approx(ref.speed, abs=1e-12)
+    assert main(["sweep", "--out", str(out)]) == 1
+    assert "give --grid" in capsys.readouterr().err
+
+
+def test_studies_through_a_dask_client_give_the_serial_numbers(tmp_path: Path) -> None:
+    from freightdyn.study import run_studies
+
+    dist = sweep.distributed_module()
+    serial = run_studies(tmp_path / "a", quick=True, only=["interaxle"])
+    with dist.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
+        with dist.Client(cluster) as client:
+            spread = run_studies(tmp_path / "b", quick=True, only=["interaxle"], client=client)
+    a, b = (r.runs[0].result for r in (serial, spread))
+    assert a is not None and b is not None
+    assert a.tables[0].rows == b.tables[0].rows
