@@ -85,3 +85,40 @@ def test_quick_is_smaller_and_keeps_the_locus_configuration() -> None:
     assert len(quick.creep_scales) < len(full.creep_scales)
     assert {0.5, 1.0} <= set(quick.creep_scales)
     assert len(quick.torsion_ratios) <= 4 and 1.0 in quick.torsion_ratios
+
+
+def test_model_files_from_init_join_the_critical_speed_table(tmp_path: Path) -> None:
+    """A vehicle written by ``freightdyn init`` runs in the study, with the built-in's critical speed."""
+    import csv
+
+    assert (
+        main(
+            [
+                "init",
+                "--vehicle",
+                "ln-hopper",
+                "--config",
+                "8",
+                "--model",
+                "9dof",
+                "--out",
+                str(tmp_path / "car.toml"),
+            ]
+        )
+        == 0
+    )
+    cfg_path = tmp_path / "study.toml"
+    cfg_path.write_text(
+        '[study]\nconfigurations = [8]\nmodels = ["9dof"]\nmodel_files = ["car.toml"]\n', encoding="utf-8"
+    )
+    assert load_config(cfg_path).model_files == (str(tmp_path / "car.toml"),)
+    out = tmp_path / "r"
+    assert main(["study", "--config", str(cfg_path), "--only", "stability", "--out", str(out)]) == 0
+    with (out / "data" / "stability" / "table1.csv").open(encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    built_in = next(r for r in rows if r[0] == "8")
+    from_file = next(r for r in rows if r[0] == "car.toml")
+    assert float(from_file[2]) == float(built_in[2])
+    cfg_path.write_text('[study]\nmodel_files = ["missing.toml"]\n', encoding="utf-8")
+    with pytest.raises(InvalidInputError, match=r"\[study\] model_files: .*missing.toml does not exist"):
+        load_config(cfg_path)

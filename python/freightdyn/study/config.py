@@ -35,8 +35,8 @@ class Field:
     Attributes:
         section: the TOML table the key lives in.
         key: the key.
-        kind: ``"float"``, ``"int"``, ``"str"``, ``"floats"``, ``"ints"``, ``"strs"`` or ``"pairs"``
-            (a list of two-string lists).
+        kind: ``"float"``, ``"int"``, ``"str"``, ``"floats"``, ``"ints"``, ``"strs"``, ``"paths"``
+            (a possibly empty list of file names) or ``"pairs"`` (a list of two-string lists).
         unit: the unit of the value (``"m/s"``, ``"-"`` for a ratio, ``""`` for names).
         minimum: the smallest allowed value (numbers; exclusive when ``strict``).
         strict: whether ``minimum`` itself is refused.
@@ -67,6 +67,15 @@ FIELDS: dict[tuple[str, str], Field] = {
         _f("study", "v_max", "float", "m/s", "upper end of every critical-speed search"),
         _f("study", "step", "float", "m/s", "scan step of the critical-speed search"),
         _f("study", "tolerance", "float", "m/s", "bracket width of the critical speed"),
+        _f(
+            "study",
+            "model_files",
+            "paths",
+            "",
+            "model files (TOML, freightdyn init --vehicle ...) added to the critical-speed table; "
+            "relative to this file",
+            None,
+        ),
         _f("stability", "configuration", "int", "", "configuration of the root-locus plots (Figure 2-3)", 0),
         _f("stability", "speeds", "floats", "m/s", "start, stop, step of the root-locus speeds"),
         _f(
@@ -120,6 +129,7 @@ class StudyConfig:
     v_max: float = 100.0
     step: float = 1.0
     tolerance: float = 0.01
+    model_files: tuple[str, ...] = ()
     stability_configuration: int = 6
     stability_speeds: tuple[float, ...] = (2.0, 40.0, 0.5)
     geometry_pairs: tuple[tuple[str, str], ...] = (
@@ -253,6 +263,10 @@ def _value(f: Field, v: object) -> Any:
         return v
     if f.kind in ("float", "int"):
         return _number(where, f, v, f.kind == "int")
+    if f.kind == "paths":
+        if not isinstance(v, list) or not all(isinstance(x, str) and x for x in v):
+            raise InvalidInputError(f"{where} = {v!r}: expected a list of file names ({f.help})")
+        return tuple(v)
     if not isinstance(v, list) or not v:
         raise InvalidInputError(f"{where} = {v!r}: expected a non-empty list ({f.help})")
     if f.kind == "strs":
@@ -344,4 +358,10 @@ def load_config(path: str | Path, *, base: StudyConfig | None = None) -> StudyCo
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InvalidInputError(f"--config {path}: not valid TOML: {exc}") from exc
-    return parse_config(data, base)
+    cfg = parse_config(data, base)
+    here = Path(path).resolve().parent
+    files = tuple(str(here / f) if not Path(f).is_absolute() else f for f in cfg.model_files)
+    for f in files:
+        if not Path(f).is_file():
+            raise InvalidInputError(f"[study] model_files: {f} does not exist")
+    return replace(cfg, model_files=files)

@@ -8,6 +8,7 @@ disagreements with the report are in ``docs/validation/studies.md``.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -214,9 +215,14 @@ def stability_study(ctx: Context) -> StudyResult:
         table.append(
             [p["config"], p["model"], r["critical_speed"], r["critical_speed"] / MPH, r["frequency"]]
         )
+    for f in cfg.model_files:
+        ctx.progress(f"stability: model file {f}")
+        m = Model.load(f)
+        v, fr = critical(m, cfg)
+        table.append([Path(f).name, f"{m.name} ({len(m.dof_names)} DOF)", v, v / MPH, fr])
     res.tables.append(
         Table(
-            "Critical speeds per configuration and model",
+            "Critical speeds per configuration and model (and each model file of [study] model_files)",
             ["configuration", "model", "V_c [m/s]", "V_c [mph]", "frequency [Hz]"],
             table,
         )
@@ -224,7 +230,7 @@ def stability_study(ctx: Context) -> StudyResult:
     fig, ax = _axes()
     data: dict[str, Any] = {"configuration": np.array(cfg.configurations)}
     for model in cfg.models:
-        v = [r[2] for r in table if r[1] == model]
+        v = [r[2] for r in table if r[1] == model and isinstance(r[0], int)]
         ax[0, 0].plot(cfg.configurations, np.array(v) / MPH, "o-", label=model)
         data[f"critical_speed_{model}_m_s"] = column(v)
     ax[0, 0].set_xlabel("configuration (Table 4-1)")
@@ -235,7 +241,7 @@ def stability_study(ctx: Context) -> StudyResult:
     res.figures.append(
         FigureResult("critical_speeds", "Linear critical speed per configuration", png(fig), data)
     )
-    v6 = [r[2] for r in table if r[0] == c0 and math.isfinite(r[2])] or [math.nan]
+    v6 = [r[2] for r in table if r[0] == c0 and r[1] in cfg.models and math.isfinite(r[2])] or [math.nan]
     res.comparisons.append(
         Comparison(
             "Figure 2-3",
