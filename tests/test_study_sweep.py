@@ -139,3 +139,12 @@ def test_studies_through_a_dask_client_give_the_serial_numbers(tmp_path: Path) -
     a, b = (r.runs[0].result for r in (serial, spread))
     assert a is not None and b is not None
     assert a.tables[0].rows == b.tables[0].rows
+
+
+def test_a_bad_point_fails_before_the_cluster_starts(tmp_path: Path) -> None:
+    out = tmp_path / "never"
+    with pytest.raises(InvalidInputError, match=r"'\*contact.creep_scale' = -1.0 .*creep_scale = -1"):
+        sweep.run_sweep([{"*contact.creep_scale": -1.0}], out, workers=1, processes=False)
+    assert not out.exists()
+    with pytest.raises(InvalidInputError, match="workers = 0"):
+        sweep.run_sweep([{}], out, workers=0)

@@ -41,6 +41,7 @@ from freightdyn.models.description import Model
 __all__ = [
     "SweepResult",
     "apply_parameters",
+    "check_point",
     "critical_speed_point",
     "distributed_module",
     "grid",
@@ -142,6 +143,17 @@ def critical_speed_point(point: Mapping[str, Any]) -> dict[str, Any]:
         "mode": mode,
         "seconds": time.perf_counter() - t0,
     }
+
+
+def check_point(point: Mapping[str, Any]) -> None:
+    """Build the car of a :func:`critical_speed_point` point and apply its parameters (no analysis).
+
+    Raises:
+        InvalidInputError: an unknown vehicle, configuration, model or parameter path, or a bad value.
+    """
+    p = {**SEARCH_DEFAULTS, **point}
+    changes = {k: v for k, v in p.items() if k not in SEARCH_DEFAULTS}
+    apply_parameters(_base(str(p["vehicle"]), int(p["config"]), str(p["model"])), changes)
 
 
 def grid(base: Mapping[str, Any] | None = None, **axes: Sequence[float]) -> list[dict[str, Any]]:
@@ -323,8 +335,12 @@ def run_sweep(
         raise InvalidInputError(f"threads_per_worker = {threads_per_worker!r}: expected an integer >= 1")
     t0 = time.perf_counter()
     out = Path(directory)
-    out.mkdir(parents=True, exist_ok=True)
     pts = [dict(p) for p in points]
+    if fn is critical_speed_point and pts:
+        check_point(pts[0])  # a bad path or value fails here, before any cluster starts
+    out.mkdir(parents=True, exist_ok=True)
+    for stale in out.glob(".run-*.partial"):  # left by a process killed while writing
+        stale.unlink(missing_ok=True)
     keys = [_key(p) for p in pts]
     done = _done(out, keys)
     todo = [i for i in range(len(pts)) if i not in done]
