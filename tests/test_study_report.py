@@ -66,7 +66,7 @@ def test_the_critical_speed_table_is_the_analysis_result(report: Path) -> None:
     with (report / "data" / "stability" / "table1.csv").open(encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
     row = next(r for r in rows if r["configuration"] == "6" and r["model"] == "9dof")
-    ref = critical_speed(vehicle("ln-hopper", 6, "9dof"), v_max=100.0, step=2.0, tolerance=0.05)
+    ref = critical_speed(vehicle("ln-hopper", 6, "9dof"), v_max=100.0, step=1.0, tolerance=0.05)
     assert ref is not None
     assert float(row["V_c [m/s]"]) == pytest.approx(ref.speed, abs=1e-9)
 

@@ -178,7 +178,6 @@ class StudyConfig:
                     | ({self.stability_configuration} & set(self.configurations))
                 )
             ),
-            step=max(self.step, 2.0),
             tolerance=max(self.tolerance, 0.05),
             stability_speeds=(start, stop, max((stop - start) / 30.0, self.stability_speeds[2])),
             geometry_pairs=self.geometry_pairs[:1],

@@ -161,6 +161,23 @@ def write_report(
         for note in res.notes:
             parts.append(f"<p>{_e(note)}</p>")
         parts.append(f"<p><small>Run time {run.seconds:.1f} s.</small></p></section>")
+    summary = []
+    for run in runs:
+        for c in run.result.comparisons if run.result is not None else []:
+            word = "—" if c.agrees is None else ("agrees" if c.agrees else "disagrees")
+            summary.append(
+                f'<tr><td class="t"><a href="#{_e(run.study.name)}">{_e(run.study.name)}</a></td>'
+                f'<td class="t">{_e(c.figure)}</td><td class="t">{_e(c.ours)}</td>'
+                f'<td class="t">{word}</td></tr>'
+            )
+    summary_html = (
+        '<h2>The report beside our numbers</h2><table class="summary"><tr><th class="t">study</th>'
+        '<th class="t">figure</th><th class="t">ours</th><th class="t">direction</th></tr>'
+        + "".join(summary)
+        + "</table>"
+        if summary
+        else ""
+    )
     versions_rows = "".join(
         f'<tr><td class="t">{_e(k)}</td><td class="t">{_e(v)}</td></tr>' for k, v in versions.items()
     )
@@ -175,7 +192,7 @@ def write_report(
         f"Command: <code>{_e(command)}</code>.</p>"
         "<p>The vehicle parameters are the package's representative presets (no public table of the "
         "test car's parameters is known): compare directions of effect, not absolute speeds.</p>"
-        f"<h2>Contents</h2><ul>{''.join(toc)}</ul>"
+        f"<h2>Contents</h2><ul>{''.join(toc)}</ul>{summary_html}"
         f'<h2>Versions</h2><table>{versions_rows}<tr><td class="t">python</td>'
         f'<td class="t">{_e(sys.version.split()[0])}</td></tr></table>'
         f"<h2>Inputs used</h2><pre>{_e(config.to_toml())}</pre>"
