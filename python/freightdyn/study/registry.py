@@ -23,6 +23,7 @@ import numpy.typing as npt
 
 from freightdyn.errors import InvalidInputError
 from freightdyn.study.config import StudyConfig
+from freightdyn.units import MPH
 
 __all__ = [
     "STUDIES",
@@ -179,7 +180,7 @@ def fmt_speed(v: float | None) -> str:
     """A critical speed [m/s] as text with mph: ``26.64 m/s (59.6 mph)``; ``stable`` for None/NaN."""
     if v is None or not math.isfinite(v):
         return "stable in range"
-    return f"{v:.2f} m/s ({v / 0.44704:.1f} mph)"
+    return f"{v:.2f} m/s ({v / MPH:.1f} mph)"
 
 
 def column(values: Iterable[float | None]) -> npt.NDArray[np.float64]:

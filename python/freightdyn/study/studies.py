@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from freightdyn import geometry, profiles
+from freightdyn import geometry, profiles, units
 from freightdyn._plotting import pyplot
 from freightdyn.analysis import critical_speed, eigen
 from freightdyn.errors import FreightDynError
@@ -36,7 +36,7 @@ from freightdyn.study.sweep import apply_parameters, critical_speed_point
 
 __all__ = ["car_params", "critical", "rigid_wheelset_of", "torsion_number"]
 
-MPH = 0.44704  # [m/s per mph]
+MPH = units.MPH  # [m/s per mph]
 
 
 def car_params(cfg: StudyConfig, config: int, vehicle: str | None = None) -> freight.FreightCarParams:
@@ -188,7 +188,7 @@ def stability_study(ctx: Context) -> StudyResult:
     start, stop, step = cfg.stability_speeds
     speeds = np.arange(start, stop + 0.5 * step, step)
     c0 = cfg.stability_configuration
-    for model in cfg.models[:2] if len(cfg.models) > 2 else cfg.models:
+    for model in dict.fromkeys((cfg.models[0], cfg.models[-1])):  # the simplest and the fullest
         ctx.progress(f"stability: root loci, configuration {c0}, {model}")
         m = freight.build(car_params(cfg, c0), model)
         modes = eigen(m.compile(), speeds)
@@ -358,8 +358,12 @@ def torsion_number(ws: freight.WheelsetParams, frequency: float, speed: float) -
     return f11 * r0 * r0 * 2.0 * math.pi * frequency / (2.0 * speed * ws.axle_torsional_stiffness)
 
 
-def _onsets(model: Model, speeds: np.ndarray) -> tuple[float, float]:
-    """Lowest speeds [m/s] at which a torsion-dominated / a rigid-body oscillatory root is unstable."""
+def _onsets(model: Model, speeds: np.ndarray, r0: float) -> tuple[float, float]:
+    """Lowest speeds [m/s] at which a torsion-dominated / a rigid-body oscillatory root is unstable.
+
+    A root is torsion-dominated when the wheels' relative rotation times the rolling radius ``r0``
+    [m] exceeds both the lateral and the yaw amplitude of its eigenvector.
+    """
     modes = eigen(model.compile(), speeds)
     names = modes.dof_names
     kt = names.index("wheelset.axle_torsion")
@@ -371,7 +375,6 @@ def _onsets(model: Model, speeds: np.ndarray) -> tuple[float, float]:
             if lam.real <= 0.0 or lam.imag <= 1e-9:
                 continue
             v = modes.eigenvectors[i, :n, j]
-            r0 = 0.42
             torsion = abs(v[kt]) * r0 > max(
                 abs(v[names.index("wheelset.lateral")]), abs(v[names.index("wheelset.yaw")])
             )
@@ -400,7 +403,7 @@ def torsion_study(ctx: Context) -> StudyResult:
     for r in cfg.torsion_ratios:
         ctx.progress(f"axle-torsion: wheelset, stiffness ratio {r:g}")
         m = base.with_parameter("wheelset.axle.stiffness", r * k_nom)
-        a, b = _onsets(m, speeds)
+        a, b = _onsets(m, speeds, ws0.rolling_radius)
         tors_on.append(a)
         rigid_on.append(b)
         crit_v.append(critical(m, cfg, v_max=s1)[0])
