@@ -218,8 +218,8 @@ def stability_study(ctx: Context) -> StudyResult:
     for f in cfg.model_files:
         ctx.progress(f"stability: model file {f}")
         m = Model.load(f)
-        v, fr = critical(m, cfg)
-        table.append([Path(f).name, f"{m.name} ({len(m.dof_names)} DOF)", v, v / MPH, fr])
+        vf, fr = critical(m, cfg)
+        table.append([Path(f).name, f"{m.name} ({len(m.dof_names)} DOF)", vf, vf / MPH, fr])
     res.tables.append(
         Table(
             "Critical speeds per configuration and model (and each model file of [study] model_files)",
