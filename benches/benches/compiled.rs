@@ -1,7 +1,8 @@
 //! A compiled model reused across calls against recompiling it for each call (the way every
 //! Python call worked before the compiled-model handle: the description sent as JSON, parsed and
 //! compiled again). Two calls of different cost: a critical-speed search (1–60 m/s, step 1 m/s,
-//! to 0.01 m/s) and the rightmost eigenvalue at one speed, on the 23-DOF L&N hopper.
+//! to 0.01 m/s) and the rightmost eigenvalue at one speed, on the 23-DOF L&N hopper; and the
+//! linearisation alone (every element's gains or describing functions, once per sweep).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use freightdyn_core::analysis::linear::Linearization;
@@ -25,6 +26,9 @@ fn bench_compiled(c: &mut Criterion) {
                 .and_then(|m| m.compile())
                 .and_then(|m| m.critical_speed(&lin, 1.0, 60.0, 1.0, 0.01))
         })
+    });
+    g.bench_function("23dof_linearise", |b| {
+        b.iter(|| compiled.linearise(black_box(&lin)))
     });
     g.bench_function("23dof_rightmost_reused", |b| {
         b.iter(|| compiled.rightmost_eigenvalue(black_box(20.0), &lin))

@@ -72,19 +72,30 @@ fn within(y: &[f64], lo: f64, hi: f64, name: &'static str, value: f64) -> Result
     Ok(())
 }
 
-/// Sinusoidal-input describing function N(A) of the table f(y) \[f-unit/m\].
+/// Sinusoidal-input describing function N(A) of the table f(y) \[f-unit/m\]: the midpoint rule
+/// over one cycle with 2048 points, N = (1/(πA))·∮ f(A sin θ) sin θ dθ. The nodes come in pairs θ,
+/// π − θ with the same displacement, so the sum runs over the half cycle where A sin θ increases,
+/// walking the table once instead of searching it at every node.
 pub fn sinusoidal_df(y: &[f64], f: &[f64], amplitude: f64) -> Result<f64> {
     check_table(y, f)?;
     crate::error::positive("amplitude", amplitude)?;
     within(y, -amplitude, amplitude, "amplitude", amplitude)?;
-    let m = 2048;
+    const M: usize = 2048;
+    let n = y.len();
+    let (lo, hi) = (y[0], y[n - 1]);
+    let mut k = 1;
     let mut sum = 0.0;
-    for k in 0..m {
-        let th = 2.0 * std::f64::consts::PI * (k as f64 + 0.5) / m as f64;
-        let x = (amplitude * th.sin()).clamp(y[0], y[y.len() - 1]);
-        sum += interp(y, f, x) * th.sin();
+    for j in 0..M / 2 {
+        // sin θ at the half cycle's midpoints θ = −π/2 + 2π(j + ½)/M, increasing with j.
+        let s = -(2.0 * std::f64::consts::PI * (j as f64 + 0.5) / M as f64).cos();
+        let x = (amplitude * s).clamp(lo, hi);
+        while k < n - 1 && y[k] <= x {
+            k += 1;
+        }
+        let t = (x - y[k - 1]) / (y[k] - y[k - 1]);
+        sum += (f[k - 1] + t * (f[k] - f[k - 1])) * s;
     }
-    Ok(sum * 2.0 * std::f64::consts::PI / m as f64 / (std::f64::consts::PI * amplitude))
+    Ok(2.0 * sum * 2.0 / M as f64 / amplitude)
 }
 
 /// Gaussian-input describing function N(σ) = E\[y f(y)\]/σ² of the table f(y) \[f-unit/m\]; the
@@ -97,8 +108,15 @@ pub fn gaussian_df(y: &[f64], f: &[f64], sigma: f64) -> Result<f64> {
     let m = 4000; // Simpson, even
     let h = 2.0 * lim / m as f64;
     let (mut num, mut den) = (0.0, 0.0);
+    let n = y.len();
+    let mut i = 1;
     for k in 0..=m {
         let x = -lim + h * k as f64;
+        // x increases with k: walk the table instead of searching it.
+        let xc = x.clamp(y[0], y[n - 1]);
+        while i < n - 1 && y[i] <= xc {
+            i += 1;
+        }
         let w = if k == 0 || k == m {
             1.0
         } else if k % 2 == 1 {
@@ -107,7 +125,8 @@ pub fn gaussian_df(y: &[f64], f: &[f64], sigma: f64) -> Result<f64> {
             2.0
         };
         let p = (-0.5 * (x / sigma).powi(2)).exp();
-        num += w * x * interp(y, f, x.clamp(y[0], y[y.len() - 1])) * p;
+        let fx = f[i - 1] + (xc - y[i - 1]) / (y[i] - y[i - 1]) * (f[i] - f[i - 1]);
+        num += w * x * fx * p;
         den += w * x * x * p;
     }
     // normalising by the truncated E[y²] keeps N exact for linear f
@@ -301,6 +320,36 @@ mod tests {
             let m = en15302_conicity(&ym, &fm, a, e0, r0).unwrap();
             assert!((p - m).abs() < 1e-9 * p, "{p} {m}");
             assert!((p - exact).abs() < 1e-6 * exact, "{p} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn half_cycle_walk_equals_the_full_cycle_sum() {
+        // The plain midpoint rule over the whole cycle with a searched interpolation, on an
+        // unequally spaced, asymmetric, nonlinear table, against the half-cycle walk.
+        let y: Vec<f64> = (0..41)
+            .map(|i| {
+                let u = -1.0 + i as f64 / 20.0;
+                0.012 * u * (1.0 + 0.3 * u * u)
+            })
+            .collect();
+        let f: Vec<f64> = y
+            .iter()
+            .map(|&v| 0.1 * v + 40.0 * v * v.abs() + 3.0 * v * v)
+            .collect();
+        for a in [1e-4, 2e-3, 7.5e-3, 0.0155] {
+            let m = 2048;
+            let mut sum = 0.0;
+            for k in 0..m {
+                let th = 2.0 * std::f64::consts::PI * (k as f64 + 0.5) / m as f64;
+                sum += interp(&y, &f, (a * th.sin()).clamp(y[0], y[40])) * th.sin();
+            }
+            let full = sum * 2.0 / m as f64 / a;
+            let walk = sinusoidal_df(&y, &f, a).unwrap();
+            assert!(
+                (walk - full).abs() <= 1e-12 * full.abs(),
+                "{a}: {walk} {full}"
+            );
         }
     }
 
