@@ -12,7 +12,7 @@ use numpy::{
 };
 use pyo3::prelude::*;
 
-fn parse_lin(lin_json: &str) -> Result<Linearization, CoreError> {
+pub(crate) fn parse_lin(lin_json: &str) -> Result<Linearization, CoreError> {
     // The text comes from `Linearization.to_json`; a syntax error means a non-finite number
     // (Python writes NaN), which is reported as such rather than as a JSON position.
     serde_json::from_str(lin_json).map_err(|e| {
@@ -43,6 +43,11 @@ fn model_plausibility(py: Python<'_>, model_json: &str) -> PyResult<Vec<String>>
 }
 
 impl PyCompiledModel {
+    /// The compiled model, for the other binding modules.
+    pub(crate) fn compiled(&self) -> &CompiledModel {
+        &self.compiled
+    }
+
     fn build(model: Model) -> Result<PyCompiledModel, CoreError> {
         let compiled = model.compile()?;
         Ok(PyCompiledModel { model, compiled })

@@ -39,7 +39,7 @@
 //!
 //! The state is x = \[q, q̇\] and ẋ = A x with A = \[\[0, I\], \[−M⁻¹K, −M⁻¹C\]\].
 
-use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams};
+use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailLaw, WheelRailParams};
 use crate::error::{CoreError, Result};
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
 use nalgebra::DMatrix;
@@ -179,6 +179,37 @@ impl Linearization {
         }
         Ok(())
     }
+}
+
+/// The linear parameters of wheel/rail element `name` as `lin` linearises it: the describing
+/// functions (or the numbers) at its operating point, then any overrides.
+///
+/// # Errors
+/// `InvalidModel` for a bad operating point or an amplitude beyond the geometry table.
+pub fn wheel_rail_linear_params(
+    name: &str,
+    element: &WheelRailLaw,
+    lin: &Linearization,
+) -> Result<WheelRailParams> {
+    let op = lin.elements.get(name).copied().unwrap_or_default();
+    let amp = op.amplitude.unwrap_or(lin.amplitude);
+    let freq = op.frequency.unwrap_or(lin.frequency);
+    if !element.is_linear() {
+        check_operating(name, amp, freq)?;
+    }
+    let p = element.gains(lin.excitation, amp).map_err(|e| {
+        CoreError::InvalidModel(format!(
+            "linearisation of {name}: geometry at amplitude {amp} m: {e}"
+        ))
+    })?;
+    let set = |own: f64, quantity: &str| lin.override_of(name, quantity).unwrap_or(own);
+    Ok(WheelRailParams {
+        conicity: set(p.conicity, "conicity"),
+        gravitational_stiffness: set(p.gravitational_stiffness, "gravitational_stiffness"),
+        contact_angle_slope: set(p.contact_angle_slope, "contact_angle_slope"),
+        roll_slope: set(p.roll_slope, "roll_slope"),
+        ..p
+    })
 }
 
 /// Add `g · a ⊗ b` to the dense n×n matrix `m`.
@@ -339,26 +370,7 @@ impl CompiledModel {
                     element,
                     ..
                 } => {
-                    if !element.is_linear() {
-                        check_operating(name, amp, freq)?;
-                    }
-                    let p = element.gains(lin.excitation, amp).map_err(|e| {
-                        CoreError::InvalidModel(format!(
-                            "linearisation of {name}: geometry at amplitude {amp} m: {e}"
-                        ))
-                    })?;
-                    let set =
-                        |own: f64, quantity: &str| lin.override_of(name, quantity).unwrap_or(own);
-                    let p = WheelRailParams {
-                        conicity: set(p.conicity, "conicity"),
-                        gravitational_stiffness: set(
-                            p.gravitational_stiffness,
-                            "gravitational_stiffness",
-                        ),
-                        contact_angle_slope: set(p.contact_angle_slope, "contact_angle_slope"),
-                        roll_slope: set(p.roll_slope, "roll_slope"),
-                        ..p
-                    };
+                    let p = wheel_rail_linear_params(name, element, lin)?;
                     // K does not depend on V and C is C₁/V: the gains at V = 1 give C₁.
                     let (kw, cw) = wheel_rail_gains(&p, 1.0);
                     let mut rows = vec![lateral, yaw];

@@ -5,10 +5,12 @@
 
 pub mod creep;
 pub mod geometry;
+pub mod inputs;
 pub mod law;
 
 pub use creep::{vermeulen_johnson, ResolvedCreepLaw};
 pub use geometry::{geometry_gains, GeometryGains, WheelContact};
+pub use inputs::{InputGains, LATERAL_INPUTS};
 pub use law::{ContactDetail, TrackInputs, WheelRailLaw, WheelsetForces, WheelsetState};
 
 use crate::model::CreepCoefficients;

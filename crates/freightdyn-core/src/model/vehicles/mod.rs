@@ -14,6 +14,7 @@ pub mod classic;
 pub mod freight;
 pub mod params;
 pub mod presets;
+pub mod vertical;
 
 mod build;
 
@@ -24,6 +25,9 @@ pub use classic::{
 pub use freight::{build_car, flexible_wheelset, MODELS};
 pub use params::{CarBodyParams, FreightCarParams, TruckParams, WheelsetParams};
 pub use presets::{flat_car, ln_hopper, report_cases, LinearisationCase, ReportCaseOptions};
+pub use vertical::{
+    vertical_car, vertical_vehicle, VerticalCar, VerticalParams, VERTICAL_VEHICLES,
+};
 
 use crate::error::{CoreError, Result};
 use crate::model::Model;

@@ -1,0 +1,371 @@
+//! Tests of the forced response against closed forms, independent dense solves, the
+//! wheelbase-filtering theory and the covariance computation.
+
+use super::*;
+use crate::model::vehicles::vertical::vertical_vehicle;
+use crate::model::Model;
+use std::f64::consts::PI;
+
+/// A mass on a track spring and damper (the quarter car): one DOF z, contact at x = 0.
+const QUARTER: &str = r#"
+name = "quarter car"
+[[bodies]]
+name = "m"
+dofs = [{ kind = "vertical", inertia = 2000.0 }]
+[[elements]]
+type = "spring"
+name = "k"
+deflection = { "m.vertical" = 1.0 }
+stiffness = 8.0e5
+[[elements]]
+type = "damper"
+name = "c"
+deflection = { "m.vertical" = 1.0 }
+damping = 6.0e3
+"#;
+
+fn contacts(names: &[&str]) -> Vec<ProfileContact> {
+    names
+        .iter()
+        .map(|e| ProfileContact {
+            element: e.to_string(),
+            position: 0.0,
+        })
+        .collect()
+}
+
+#[test]
+fn quarter_car_matches_its_closed_form() {
+    // Base excitation through k and c: Z/Z_r = (k + iωc)/(k − ω²m + iωc); the spring force is
+    // k·(Z − Z_r) and the acceleration −ω²Z.
+    let model = Model::from_toml(QUARTER).unwrap().compile().unwrap();
+    let outs = vec![
+        Output::Dof {
+            name: "m.vertical".into(),
+        },
+        Output::Acceleration {
+            body: "m".into(),
+            direction: Direction::Vertical,
+            x: 0.0,
+            y: 0.0,
+            height: 0.0,
+        },
+        Output::Force {
+            element: "k".into(),
+        },
+    ];
+    let sys = ForcedSystem::new(
+        &model,
+        &Linearization::default(),
+        20.0,
+        &[TrackInput::Profile],
+        &contacts(&["k", "c"]),
+        &outs,
+    )
+    .unwrap();
+    let omega: Vec<f64> = (0..200).map(|i| 0.1 + 0.5 * i as f64).collect();
+    let t = sys.transfer(&omega).unwrap();
+    let (m, k, c) = (2000.0, 8.0e5, 6.0e3);
+    for (f, &w) in omega.iter().enumerate() {
+        let z = C64::new(k, w * c) / C64::new(k - w * w * m, w * c);
+        let want = [z, -z * w * w, (z - 1.0) * k];
+        for o in 0..3 {
+            let got = t.values[f * 3 + o];
+            assert!(
+                (got - want[o]).norm() < 1e-10 * want[o].norm().max(1e-3),
+                "omega {w} output {o}: {got} vs {}",
+                want[o]
+            );
+        }
+    }
+}
+
+fn restrained() -> CompiledModel {
+    let mut m = Model::from_toml(crate::model::tests::WHEELSET).unwrap();
+    m.elements.push(crate::model::Element::Spring {
+        name: "kpsi".into(),
+        deflection: [("ws.yaw".to_string(), 1.0)].into_iter().collect(),
+        stiffness: 2.0e6,
+    });
+    m.compile().unwrap()
+}
+
+#[test]
+fn lateral_response_equals_a_dense_solve_and_the_force_balance() {
+    // H from the complex LU against nalgebra's solve of (K − ω²M + iωC) X = B with B the y
+    // column of the element's stiffness (alignment enters as y − y_a); the wheel/rail lateral
+    // force against the wheelset's balance m·ÿ = Q_y − k_y·y.
+    let model = restrained();
+    let lin = Linearization::default();
+    let v = 30.0;
+    let outs = vec![
+        Output::Dof {
+            name: "ws.lateral".into(),
+        },
+        Output::Dof {
+            name: "ws.yaw".into(),
+        },
+        Output::Force {
+            element: "contact".into(),
+        },
+    ];
+    let sys = ForcedSystem::new(&model, &lin, v, &[TrackInput::Alignment], &[], &outs).unwrap();
+    let mats = model.linear_matrices(v, &lin).unwrap();
+    let omega: Vec<f64> = (1..60).map(|i| 0.7 * i as f64).collect();
+    let t = sys.transfer(&omega).unwrap();
+    let p = match &model.elements[1] {
+        Resolved::WheelRail { element, .. } => element.params,
+        _ => unreachable!(),
+    };
+    let (kw, _) = crate::elements::wheel_rail::wheel_rail_gains(&p, v);
+    for (f, &w) in omega.iter().enumerate() {
+        let d = nalgebra::DMatrix::from_fn(2, 2, |i, j| {
+            nalgebra::Complex::new(
+                mats.stiffness[i * 2 + j] - w * w * mats.mass[i * 2 + j],
+                w * mats.damping[i * 2 + j],
+            )
+        });
+        let b = nalgebra::DVector::from_vec(vec![
+            nalgebra::Complex::new(kw[0][0], 0.0),
+            nalgebra::Complex::new(kw[1][0], 0.0),
+        ]);
+        let x = d.lu().solve(&b).unwrap();
+        for i in 0..2 {
+            let got = t.values[f * 3 + i];
+            assert!((got.re - x[i].re).abs() + (got.im - x[i].im).abs() < 1e-10 * x[i].norm());
+        }
+        let y = t.values[f * 3];
+        let qy = y * (1.0e6 - 1250.0 * w * w);
+        assert!((t.values[f * 3 + 2] - qy).norm() < 1e-8 * qy.norm().max(1.0));
+    }
+}
+
+#[test]
+fn vertical_car_drops_out_at_the_wheelbase_and_truck_spacing_frequencies() {
+    // The symmetric car's bounce at its centre is the trucks' mean, ∝ cos(ωL/V)·cos(ωb/V) for
+    // an input e^{iωt} reaching axles at the truck centres ±L ± b: zeros at f = (n − ½)·V/(2L)
+    // (truck-centre spacing 2L) and f = (n − ½)·V/(2b) (wheelbase 2b); the pitch ∝
+    // sin(ωL/V)·cos(ωb/V): zeros at f = n·V/(2L) too.
+    let car = vertical_vehicle("ln-hopper-vertical", 6).unwrap();
+    let model = car.model.compile().unwrap();
+    let outs = vec![
+        Output::Dof {
+            name: "body.vertical".into(),
+        },
+        Output::Dof {
+            name: "body.pitch".into(),
+        },
+        Output::Dof {
+            name: "front_truck.vertical".into(),
+        },
+    ];
+    let v = 17.88;
+    let sys = ForcedSystem::new(
+        &model,
+        &Linearization::default(),
+        v,
+        &[TrackInput::Profile],
+        &car.profile_contacts,
+        &outs,
+    )
+    .unwrap();
+    let p = crate::model::vehicles::car_params("ln-hopper", 6).unwrap();
+    let (l, b) = (p.body.truck_half_spacing, p.truck.half_wheelbase);
+    let at = |f: f64| sys.transfer(&[2.0 * PI * f]).unwrap().values;
+    let near = |f: f64, o: usize| {
+        let h = at(f)[o].norm();
+        let around = at(f * 1.05)[o].norm().max(at(f * 0.95)[o].norm());
+        h / around
+    };
+    for n in 1..=3 {
+        let fl = (n as f64 - 0.5) * v / (2.0 * l);
+        let fb = (n as f64 - 0.5) * v / (2.0 * b);
+        let fp = n as f64 * v / (2.0 * l);
+        assert!(near(fl, 0) < 1e-9, "bounce at {fl} Hz: {}", near(fl, 0));
+        assert!(near(fb, 0) < 1e-9, "bounce at {fb} Hz");
+        assert!(near(fb, 1) < 1e-9, "pitch at {fb} Hz");
+        assert!(near(fp, 1) < 1e-9, "pitch at {fp} Hz: {}", near(fp, 1));
+        assert!(near(fb, 2) < 1e-9, "truck at {fb} Hz");
+    }
+}
+
+/// The Lyapunov solution by Kronecker products (I⊗A + A⊗I) vec P = −vec Q, an independent
+/// path for small n.
+fn kronecker(a: &nalgebra::DMatrix<f64>, q: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
+    let n = a.nrows();
+    let mut big = nalgebra::DMatrix::<f64>::zeros(n * n, n * n);
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                // vec is column-major: P(i, j) at j*n + i.
+                big[(j * n + i, j * n + k)] += a[(i, k)];
+                big[(j * n + i, k * n + i)] += a[(j, k)];
+            }
+        }
+    }
+    let rhs = nalgebra::DVector::from_iterator(n * n, q.iter().map(|x| -x));
+    let x = big.lu().solve(&rhs).unwrap();
+    nalgebra::DMatrix::from_column_slice(n, n, x.as_slice())
+}
+
+#[test]
+fn lyapunov_solves_the_equation_and_matches_kronecker() {
+    let n = 7;
+    let mut a =
+        nalgebra::DMatrix::<f64>::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.45);
+    for i in 0..n {
+        a[(i, i)] -= 2.5;
+    }
+    let g = nalgebra::DMatrix::<f64>::from_fn(n, 2, |i, j| (i + 2 * j) as f64 * 0.3 - 0.5);
+    let q = &g * g.transpose();
+    let p = lyapunov(&a, &q).unwrap();
+    let r = &a * &p + &p * a.transpose() + &q;
+    assert!(r.amax() < 1e-12 * q.amax(), "residual {}", r.amax());
+    let pk = kronecker(&a, &q);
+    assert!((&p - &pk).amax() < 1e-12 * pk.amax());
+    let mut unstable = a.clone();
+    unstable[(0, 0)] = 10.0;
+    assert!(lyapunov(&unstable, &q).is_err());
+}
+
+/// A first-order spectrum of variance σ² and corner α: S = (2ασ²/π)/(Ω² + α²).
+fn first_order(sigma: f64, alpha: f64) -> ShapingFilter {
+    ShapingFilter {
+        a: vec![-alpha],
+        b: vec![1.0],
+        c: vec![sigma * (2.0 * alpha).sqrt()],
+    }
+}
+
+/// ∫ S_y dω over a grid fine enough for the resonances: 0 and a geometric grid to 10⁴ rad/s.
+fn psd_variance(sys: &ForcedSystem, filter: &ShapingFilter) -> Vec<f64> {
+    let v = sys.speed();
+    let mut omega = vec![0.0];
+    let count = 40_000;
+    for i in 0..count {
+        omega.push(1e-4 * (1e8f64).powf(i as f64 / (count - 1) as f64));
+    }
+    let t = sys.transfer(&omega).unwrap();
+    let big: Vec<f64> = omega.iter().map(|w| (w / v).max(1e-12)).collect();
+    let s = filter.psd(&big).unwrap();
+    let input: Vec<C64> = s.iter().map(|x| C64::new(x / v, 0.0)).collect();
+    let psd = output_psd(&t, &input).unwrap();
+    let no = t.outputs.len();
+    (0..no)
+        .map(|o| {
+            let y: Vec<f64> = (0..omega.len()).map(|f| psd[f * no + o]).collect();
+            trapezoid(&omega, &y)
+        })
+        .collect()
+}
+
+#[test]
+fn psd_integral_equals_the_lyapunov_variance() {
+    // The quarter car on a first-order profile spectrum, and the restrained wheelset on a
+    // first-order alignment spectrum: ∫ S_y dω against the covariance of the augmented state
+    // within 1 % (the acceptance), measured here to 0.1 %.
+    let filter = first_order(3e-3, 0.15);
+    // The filter's own variance: ∫ S dΩ = σ².
+    let model = Model::from_toml(QUARTER).unwrap().compile().unwrap();
+    let outs = vec![
+        Output::Dof {
+            name: "m.vertical".into(),
+        },
+        Output::Force {
+            element: "k".into(),
+        },
+        Output::Acceleration {
+            body: "m".into(),
+            direction: Direction::Vertical,
+            x: 0.0,
+            y: 0.0,
+            height: 0.0,
+        },
+    ];
+    let sys = ForcedSystem::new(
+        &model,
+        &Linearization::default(),
+        25.0,
+        &[TrackInput::Profile],
+        &contacts(&["k", "c"]),
+        &outs,
+    )
+    .unwrap();
+    let lyap = sys.covariance_variances(&filter).unwrap();
+    let num = psd_variance(&sys, &filter);
+    assert!(
+        lyap[2].is_infinite(),
+        "the damper passes white noise to the acceleration"
+    );
+    for o in 0..2 {
+        let rel = (num[o] - lyap[o]).abs() / lyap[o];
+        assert!(
+            rel < 1e-3,
+            "output {o}: PSD {} vs Lyapunov {}: {rel}",
+            num[o],
+            lyap[o]
+        );
+    }
+    let model = restrained();
+    let outs = vec![
+        Output::Dof {
+            name: "ws.lateral".into(),
+        },
+        Output::Dof {
+            name: "ws.yaw".into(),
+        },
+        Output::Force {
+            element: "contact".into(),
+        },
+    ];
+    let sys = ForcedSystem::new(
+        &model,
+        &Linearization::default(),
+        20.0,
+        &[TrackInput::Alignment],
+        &[],
+        &outs,
+    )
+    .unwrap();
+    let lyap = sys.covariance_variances(&filter).unwrap();
+    let num = psd_variance(&sys, &filter);
+    for o in 0..3 {
+        let rel = (num[o] - lyap[o]).abs() / lyap[o];
+        assert!(
+            rel < 1e-3,
+            "output {o}: PSD {} vs Lyapunov {}: {rel}",
+            num[o],
+            lyap[o]
+        );
+    }
+}
+
+#[test]
+fn bad_requests_are_clear_errors() {
+    let model = restrained();
+    let lin = Linearization::default();
+    let e = |outs: Vec<Output>, inputs: &[TrackInput]| {
+        ForcedSystem::new(&model, &lin, 20.0, inputs, &[], &outs)
+            .unwrap_err()
+            .to_string()
+    };
+    assert!(e(
+        vec![Output::Dof {
+            name: "nope".into()
+        }],
+        &[TrackInput::Alignment]
+    )
+    .contains("nope"));
+    assert!(e(vec![], &[TrackInput::Profile]).contains("profile"));
+    assert!(e(vec![], &[]).contains("no track input"));
+    assert!(e(
+        vec![Output::LOverV {
+            element: "contact".into()
+        }],
+        &[TrackInput::Alignment]
+    )
+    .contains("axle_load"));
+    let sys = ForcedSystem::new(&model, &lin, 20.0, &[TrackInput::Alignment], &[], &[]).unwrap();
+    assert!(sys.transfer(&[-1.0]).is_err());
+    assert!(ForcedSystem::new(&model, &lin, 0.0, &[TrackInput::Alignment], &[], &[]).is_err());
+}
