@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 __all__ = [
     "LINEARIZATION_DEFAULT_AMPLITUDE",
     "LINEARIZATION_DEFAULT_FREQUENCY",
+    "VERTICAL_VEHICLES",
     "CompiledModel",
     "CreepTable",
     "TrackSpectrum",
@@ -43,6 +44,11 @@ __all__ = [
     "profile_parse",
     "profile_read",
     "profile_smooth",
+    "response_covariance",
+    "response_output_psd",
+    "response_transfer",
+    "shaping_filter_psd",
+    "solve_lyapunov",
     "spring_slider_complex_stiffness",
     "track_modes",
     "track_synthesize",
@@ -57,6 +63,7 @@ __all__ = [
     "vehicle_models",
     "vehicle_report_cases",
     "vehicle_wheelset_from_geometry",
+    "vertical_vehicle",
     "viscous_band_harmonic_damping",
     "wheel_rail_forces",
     "wheel_rail_geometry_gains",
@@ -396,3 +403,31 @@ def track_synthesize(
     correlation: list[float] | None = None,
 ) -> dict[str, Any]: ...
 def model_plausibility(model_json: str) -> list[str]: ...
+
+# Forced response (issue 16).
+VERTICAL_VEHICLES: list[str]
+
+def response_transfer(
+    model: CompiledModel,
+    linearization_json: str,
+    speed: float,
+    input_names: list[str],
+    profile_json: str,
+    outputs_json: str,
+    omega: NDArray[np.float64],
+) -> tuple[NDArray[np.complex128], list[str], list[str], list[str], list[list[float]]]: ...
+def response_output_psd(
+    transfer: NDArray[np.complex128], input_psd: NDArray[np.complex128]
+) -> NDArray[np.float64]: ...
+def response_covariance(
+    model: CompiledModel,
+    linearization_json: str,
+    speed: float,
+    input_name: str,
+    profile_json: str,
+    outputs_json: str,
+    filter_json: str,
+) -> list[float]: ...
+def shaping_filter_psd(filter_json: str, big_omega: NDArray[np.float64]) -> NDArray[np.float64]: ...
+def solve_lyapunov(a: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np.float64]: ...
+def vertical_vehicle(name: str, config: int) -> tuple[str, list[tuple[str, float]]]: ...

@@ -369,3 +369,132 @@ fn bad_requests_are_clear_errors() {
     assert!(sys.transfer(&[-1.0]).is_err());
     assert!(ForcedSystem::new(&model, &lin, 0.0, &[TrackInput::Alignment], &[], &[]).is_err());
 }
+
+#[test]
+fn transfer_equals_the_fft_ratio_of_a_simulated_multisine_response() {
+    // The 9-DOF hopper (configuration 6, its linearised matrices) at 40 mph driven by an
+    // alignment multisine reaching each wheelset with its delay, integrated in time by RK4 (an
+    // independent path: no complex solve), then the DFT ratio output/input at each harmonic over
+    // the last period against H. Noise-free, so the coherence is 1 at every harmonic; the
+    // acceptance is 2 % in magnitude and 2° in phase.
+    let model = crate::model::vehicles::vehicle("ln-hopper", 6, "9dof")
+        .unwrap()
+        .compile()
+        .unwrap();
+    let lin = Linearization::default();
+    let v = 40.0 * 0.44704;
+    let outs: Vec<Output> = ["front_truck.lateral", "front_truck.warp", "body.lateral", "body.roll"]
+        .iter()
+        .map(|d| Output::Dof {
+            name: d.to_string(),
+        })
+        .collect();
+    let sys = ForcedSystem::new(&model, &lin, v, &[TrackInput::Alignment], &[], &outs).unwrap();
+    let n = sys.n;
+    let a = model.linearise(&lin).unwrap().state_matrix(v).unwrap();
+    let s = 2 * n;
+    let minv = nalgebra::DMatrix::from_row_slice(n, n, &sys.mass)
+        .try_inverse()
+        .unwrap();
+    let pts: Vec<(f64, nalgebra::DVector<f64>, nalgebra::DVector<f64>)> = sys.points[0]
+        .iter()
+        .map(|p| {
+            (
+                p.delay,
+                &minv * nalgebra::DVector::from_column_slice(&p.gain),
+                &minv * nalgebra::DVector::from_column_slice(&p.rate),
+            )
+        })
+        .collect();
+    // Multisine: harmonics k = 2..=120 of f0 = 0.05 Hz (0.1-6 Hz), Schroeder phases.
+    let period = 20.0;
+    let w0 = 2.0 * PI / period;
+    let ks: Vec<usize> = (2..=120).step_by(2).collect();
+    let nk = ks.len() as f64;
+    let phase = |i: usize| -PI * (i * (i + 1)) as f64 / nk;
+    let u = |t: f64| -> (f64, f64) {
+        ks.iter().enumerate().fold((0.0, 0.0), |(x, xd), (i, &k)| {
+            let arg = k as f64 * w0 * t + phase(i);
+            (x + 1e-3 * arg.cos(), xd - 1e-3 * k as f64 * w0 * arg.sin())
+        })
+    };
+    let rhs = |t: f64, x: &[f64], out: &mut [f64]| {
+        for i in 0..s {
+            out[i] = (0..s).map(|j| a[i * s + j] * x[j]).sum();
+        }
+        for (tau, g, r) in &pts {
+            let (uu, ud) = u(t - tau);
+            for i in 0..n {
+                out[n + i] += g[i] * uu + r[i] * ud;
+            }
+        }
+    };
+    let dt = 2.0e-4;
+    let per = (period / dt).round() as usize;
+    let periods = 6;
+    let mut x = vec![0.0; s];
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
+        (vec![0.0; s], vec![0.0; s], vec![0.0; s], vec![0.0; s], vec![0.0; s]);
+    let idx: Vec<usize> = outs
+        .iter()
+        .map(|o| match o {
+            Output::Dof { name } => model.dof_names.iter().position(|d| d == name).unwrap(),
+            _ => unreachable!(),
+        })
+        .collect();
+    let mut last: Vec<Vec<f64>> = vec![Vec::with_capacity(per); idx.len()];
+    let mut input = Vec::with_capacity(per);
+    for step in 0..periods * per {
+        let t = step as f64 * dt;
+        if step >= (periods - 1) * per {
+            for (o, &i) in idx.iter().enumerate() {
+                last[o].push(x[i]);
+            }
+            input.push(u(t).0);
+        }
+        rhs(t, &x, &mut k1);
+        for i in 0..s {
+            tmp[i] = x[i] + 0.5 * dt * k1[i];
+        }
+        rhs(t + 0.5 * dt, &tmp, &mut k2);
+        for i in 0..s {
+            tmp[i] = x[i] + 0.5 * dt * k2[i];
+        }
+        rhs(t + 0.5 * dt, &tmp, &mut k3);
+        for i in 0..s {
+            tmp[i] = x[i] + dt * k3[i];
+        }
+        rhs(t + dt, &tmp, &mut k4);
+        for i in 0..s {
+            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    let dft = |y: &[f64], k: usize| -> C64 {
+        y.iter().enumerate().fold(C64::new(0.0, 0.0), |acc, (j, &v)| {
+            let arg = -2.0 * PI * (k * j) as f64 / per as f64;
+            acc + C64::new(arg.cos(), arg.sin()) * v
+        })
+    };
+    let omega: Vec<f64> = ks.iter().map(|&k| k as f64 * w0).collect();
+    let t = sys.transfer(&omega).unwrap();
+    let (mut worst_mag, mut worst_phase) = (0.0f64, 0.0f64);
+    for (f, &k) in ks.iter().enumerate() {
+        let uk = dft(&input, k);
+        for o in 0..idx.len() {
+            let h = t.values[f * idx.len() + o];
+            let peak = (0..ks.len())
+                .map(|g| t.values[g * idx.len() + o].norm())
+                .fold(0.0, f64::max);
+            if h.norm() < 1e-3 * peak {
+                continue; // a dropout: the ratio of two vanishing numbers
+            }
+            let ratio = dft(&last[o], k) / uk;
+            worst_mag = worst_mag.max((ratio.norm() / h.norm() - 1.0).abs());
+            let dphi = (ratio / h).arg().to_degrees().abs();
+            worst_phase = worst_phase.max(dphi);
+        }
+    }
+    eprintln!("multisine: worst magnitude error {worst_mag:.2e}, worst phase error {worst_phase:.2e} deg");
+    assert!(worst_mag < 0.02, "magnitude error {worst_mag}");
+    assert!(worst_phase < 2.0, "phase error {worst_phase} deg");
+}
