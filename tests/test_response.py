@@ -68,8 +68,10 @@ def test_psd_integral_equals_lyapunov_variance() -> None:
     f = np.geomspace(1e-5, 2e3, 40_000)
     fr = resp.frequency_response(model, v, f, inputs=["alignment"], outputs=outs)
     psd = resp.response_psd(fr, filt)
-    assert np.all(np.isfinite(lyap))
-    np.testing.assert_allclose(psd.rms**2, lyap**2, rtol=1e-3)
+    # With a roll slope the alignment rate enters the lateral creepage, so white noise reaches
+    # the contact force directly: its variance is infinite (and its PSD flat at high frequency).
+    assert np.isinf(lyap[2])
+    np.testing.assert_allclose(psd.rms[:2] ** 2, lyap[:2] ** 2, rtol=1e-3)
     # The filter's own variance is σ².
     omega = np.geomspace(1e-6, 1e5, 100_000)
     assert np.trapezoid(filt.psd(omega), omega) == pytest.approx(4e-6, rel=1e-3)
@@ -183,3 +185,20 @@ def test_cli_vertical_ride_and_errors(capsys: pytest.CaptureFixture[str]) -> Non
     assert main(["response", "--vehicle", "ln-hopper", "--speed", "20", "--outputs", "body.nope"]) == 1
     err = capsys.readouterr().err
     assert "body.nope" in err and "Traceback" not in err
+
+
+def test_lateral_car_body_dropouts_near_the_chord_frequencies() -> None:
+    # The lateral car is not fore-aft symmetric (creep forces follow the direction of travel), so
+    # the body's lateral minima are near, not at, (n − ½)V/L (L the truck-centre spacing): within
+    # 0.1 % for n = 2..5 (measured ≤ 1.7e-4); n = 1 sits on the kinematic mode and is shifted 5 %.
+    p = presets.ln_hopper(6)
+    model = freight.build(p, "9dof").compile()
+    v = 40 * 0.44704
+    spacing = 2 * p.body.truck_half_spacing
+    for n in range(2, 6):
+        f0 = (n - 0.5) * v / spacing
+        f = np.linspace(0.95 * f0, 1.05 * f0, 2001)
+        h = np.abs(resp.frequency_response(model, v, f, outputs=["body.lateral"]).get("body.lateral"))
+        fm = f[int(np.argmin(h))]
+        assert abs(fm - f0) < 1e-3 * f0, (n, fm, f0)
+        assert h.min() < 1e-2 * h.max()

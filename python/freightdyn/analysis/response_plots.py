@@ -49,7 +49,7 @@ def plot_psd_panels(
     dropouts : Sequence[tuple[str, Sequence[float]]]
         (label, frequencies [Hz]) families drawn as vertical dashed lines.
     kinematic_from : str | None
-        Output whose PSD peak below 2 Hz is marked as the kinematic mode.
+        Output whose largest local PSD peak below 2 Hz is marked as the kinematic mode.
     title : str
         Figure title.
 
@@ -65,9 +65,12 @@ def plot_psd_panels(
     peak = None
     if kinematic_from is not None:
         s = psd.get(kinematic_from)
-        low = f <= 2.0
-        if np.any(low):
-            peak = float(f[low][int(np.argmax(s[low]))])
+        # The largest interior local maximum below 2 Hz (the input spectrum itself rises
+        # towards low frequencies, so the global maximum is often the grid's first point).
+        inner = np.arange(1, s.size - 1)
+        local = inner[(s[inner] > s[inner - 1]) & (s[inner] >= s[inner + 1]) & (f[inner] <= 2.0)]
+        if local.size:
+            peak = float(f[local[int(np.argmax(s[local]))]])
     styles = ["C3--", "C2:", "C4-.", "C1--"]
     for ax, name in zip(axes.ravel(), names, strict=False):
         s = psd.get(name)

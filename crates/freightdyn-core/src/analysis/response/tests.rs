@@ -383,12 +383,17 @@ fn transfer_equals_the_fft_ratio_of_a_simulated_multisine_response() {
         .unwrap();
     let lin = Linearization::default();
     let v = 40.0 * 0.44704;
-    let outs: Vec<Output> = ["front_truck.lateral", "front_truck.warp", "body.lateral", "body.roll"]
-        .iter()
-        .map(|d| Output::Dof {
-            name: d.to_string(),
-        })
-        .collect();
+    let outs: Vec<Output> = [
+        "front_truck.lateral",
+        "front_truck.warp",
+        "body.lateral",
+        "body.roll",
+    ]
+    .iter()
+    .map(|d| Output::Dof {
+        name: d.to_string(),
+    })
+    .collect();
     let sys = ForcedSystem::new(&model, &lin, v, &[TrackInput::Alignment], &[], &outs).unwrap();
     let n = sys.n;
     let a = model.linearise(&lin).unwrap().state_matrix(v).unwrap();
@@ -433,8 +438,13 @@ fn transfer_equals_the_fft_ratio_of_a_simulated_multisine_response() {
     let per = (period / dt).round() as usize;
     let periods = 6;
     let mut x = vec![0.0; s];
-    let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
-        (vec![0.0; s], vec![0.0; s], vec![0.0; s], vec![0.0; s], vec![0.0; s]);
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
+        vec![0.0; s],
+        vec![0.0; s],
+        vec![0.0; s],
+        vec![0.0; s],
+        vec![0.0; s],
+    );
     let idx: Vec<usize> = outs
         .iter()
         .map(|o| match o {
@@ -470,10 +480,12 @@ fn transfer_equals_the_fft_ratio_of_a_simulated_multisine_response() {
         }
     }
     let dft = |y: &[f64], k: usize| -> C64 {
-        y.iter().enumerate().fold(C64::new(0.0, 0.0), |acc, (j, &v)| {
-            let arg = -2.0 * PI * (k * j) as f64 / per as f64;
-            acc + C64::new(arg.cos(), arg.sin()) * v
-        })
+        y.iter()
+            .enumerate()
+            .fold(C64::new(0.0, 0.0), |acc, (j, &v)| {
+                let arg = -2.0 * PI * (k * j) as f64 / per as f64;
+                acc + C64::new(arg.cos(), arg.sin()) * v
+            })
     };
     let omega: Vec<f64> = ks.iter().map(|&k| k as f64 * w0).collect();
     let t = sys.transfer(&omega).unwrap();
@@ -494,7 +506,9 @@ fn transfer_equals_the_fft_ratio_of_a_simulated_multisine_response() {
             worst_phase = worst_phase.max(dphi);
         }
     }
-    eprintln!("multisine: worst magnitude error {worst_mag:.2e}, worst phase error {worst_phase:.2e} deg");
+    eprintln!(
+        "multisine: worst magnitude error {worst_mag:.2e}, worst phase error {worst_phase:.2e} deg"
+    );
     assert!(worst_mag < 0.02, "magnitude error {worst_mag}");
     assert!(worst_phase < 2.0, "phase error {worst_phase} deg");
 }
