@@ -487,7 +487,7 @@ impl ForcedSystem {
                                 .map(|(i, w)| (i, &w.1))
                                 .ok_or_else(|| bad_arg("internal: wheel/rail lookup".into()))?;
                             let scale = if lv {
-                                if !(w.axle_load > 0.0) {
+                                if w.axle_load.is_nan() || w.axle_load <= 0.0 {
                                     return Err(bad_arg(format!(
                                         "output: L/V of {element:?} needs its contact.axle_load"
                                     )));
@@ -590,8 +590,8 @@ impl ForcedSystem {
                 });
             }
             let w2 = w * w;
-            for i in 0..n * n {
-                lu[i] = C64::new(self.stiffness[i] - w2 * self.mass[i], w * self.damping[i]);
+            for (i, z) in lu.iter_mut().enumerate() {
+                *z = C64::new(self.stiffness[i] - w2 * self.mass[i], w * self.damping[i]);
             }
             if !factor(&mut lu, &mut piv, n) {
                 return Err(CoreError::InvalidModel(format!(
@@ -604,8 +604,8 @@ impl ForcedSystem {
                 for (p, pt) in pts.iter().enumerate() {
                     let e = C64::new((w * pt.delay).cos(), -(w * pt.delay).sin());
                     phases[j][p] = e;
-                    for i in 0..n {
-                        b[i] += C64::new(pt.gain[i], w * pt.rate[i]) * e;
+                    for ((bi, g), r) in b.iter_mut().zip(&pt.gain).zip(&pt.rate) {
+                        *bi += C64::new(*g, w * r) * e;
                     }
                 }
                 solve(&lu, &piv, n, b);
@@ -897,8 +897,8 @@ fn factor(a: &mut [C64], piv: &mut [usize], n: usize) -> bool {
 }
 
 fn solve(lu: &[C64], piv: &[usize], n: usize, x: &mut [C64]) {
-    for k in 0..n {
-        x.swap(k, piv[k]);
+    for (k, &p) in piv.iter().enumerate().take(n) {
+        x.swap(k, p);
     }
     for i in 0..n {
         let mut s = x[i];
@@ -941,7 +941,7 @@ pub fn lyapunov(
     let f = -(u.adjoint() * q.map(|x| Complex::new(x, 0.0)) * &u);
     let mut y = nalgebra::DMatrix::<Complex<f64>>::zeros(n, n);
     let scale = t.iter().fold(0.0f64, |s, x| s.max(x.norm()));
-    if (0..n).any(|i| !(t[(i, i)].re < 0.0)) {
+    if (0..n).any(|i| t[(i, i)].re.is_nan() || t[(i, i)].re >= 0.0) {
         return Err(CoreError::InvalidModel(
             "lyapunov: A is not stable (an eigenvalue with Re >= 0): no stationary covariance"
                 .into(),

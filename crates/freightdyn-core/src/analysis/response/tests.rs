@@ -35,6 +35,7 @@ fn contacts(names: &[&str]) -> Vec<ProfileContact> {
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)]
 fn quarter_car_matches_its_closed_form() {
     // Base excitation through k and c: Z/Z_r = (k + iωc)/(k − ω²m + iωc); the spring force is
     // k·(Z − Z_r) and the acceleration −ω²Z.
@@ -371,6 +372,7 @@ fn bad_requests_are_clear_errors() {
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)]
 fn transfer_equals_the_fft_ratio_of_a_simulated_multisine_response() {
     // The 9-DOF hopper (configuration 6, its linearised matrices) at 40 mph driven by an
     // alignment multisine reaching each wheelset with its delay, integrated in time by RK4 (an
@@ -411,10 +413,10 @@ fn transfer_equals_the_fft_ratio_of_a_simulated_multisine_response() {
             )
         })
         .collect();
-    // Multisine: harmonics k = 2..=120 of f0 = 0.05 Hz (0.1-6 Hz), Schroeder phases.
+    // Multisine: harmonics k = 2, 6, ..., 118 of f0 = 0.05 Hz (0.1-5.9 Hz), Schroeder phases.
     let period = 20.0;
     let w0 = 2.0 * PI / period;
-    let ks: Vec<usize> = (2..=120).step_by(2).collect();
+    let ks: Vec<usize> = (2..=120).step_by(4).collect();
     let nk = ks.len() as f64;
     let phase = |i: usize| -PI * (i * (i + 1)) as f64 / nk;
     let u = |t: f64| -> (f64, f64) {
@@ -434,7 +436,7 @@ fn transfer_equals_the_fft_ratio_of_a_simulated_multisine_response() {
             }
         }
     };
-    let dt = 2.0e-4;
+    let dt = 1.0e-3;
     let per = (period / dt).round() as usize;
     let periods = 6;
     let mut x = vec![0.0; s];

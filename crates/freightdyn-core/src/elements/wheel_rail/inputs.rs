@@ -130,6 +130,7 @@ mod tests {
         j
     }
 
+    #[allow(clippy::needless_range_loop)]
     fn check(l: &WheelRailLaw, p: &WheelRailParams, tol: f64) {
         let g = l.input_gains(p, V).unwrap();
         let j = fd(l);
@@ -177,6 +178,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::float_cmp)] // exact zeros are the claim
     fn conical_wheelset_alignment_is_the_relative_displacement() {
         // A cone (λ, r₀, l) with no spin, roll or gravitational terms: the forces depend on
         // y − y_a only, so an alignment y_a acts as the displacement −y: Q_y = 0·y_a,
