@@ -373,6 +373,10 @@ fn bad_requests_are_clear_errors() {
 
 #[test]
 #[allow(clippy::needless_range_loop)]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "120 000 RK4 steps: run with cargo test --release"
+)]
 fn transfer_equals_the_fft_ratio_of_a_simulated_multisine_response() {
     // The 9-DOF hopper (configuration 6, its linearised matrices) at 40 mph driven by an
     // alignment multisine reaching each wheelset with its delay, integrated in time by RK4 (an
