@@ -16,5 +16,6 @@ MODULES: list[str] = [
     "init",
     "analyze",
     "track",
+    "response",
     "study",
 ]
