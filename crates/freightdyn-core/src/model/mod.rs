@@ -331,6 +331,30 @@ pub enum CreepLaw {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         grid: Option<usize>,
     },
+    /// FASTSIM ([`freightdyn_contact::creep::fastsim::fastsim_totals`], strips, elliptic
+    /// bound, three flexibilities) solved at every evaluation on each wheel's own ellipse;
+    /// allocation-free. Needs the contact ellipse.
+    Fastsim {
+        /// Elements per strip and number of strips (1–4096; default 10).
+        #[serde(default = "ten")]
+        grid: usize,
+    },
+    /// Kalker's exact theory ([`freightdyn_contact::creep::exact::exact`], Hertzian pressure
+    /// at the element centres) solved at every evaluation: about 0.2 ms per wheel on 11 × 11,
+    /// and it allocates its work arrays per call. Needs the contact ellipse.
+    Exact {
+        /// Elements per direction (5–512; default 11).
+        #[serde(default = "eleven")]
+        grid: usize,
+    },
+}
+
+fn ten() -> usize {
+    10
+}
+
+fn eleven() -> usize {
+    11
 }
 
 /// The theory that fills a creep table.

@@ -1,10 +1,12 @@
 //! The creep-force laws of the wheel/rail element, resolved: Kalker's linear theory,
 //! Vermeulen–Johnson saturation (in the form of the Cooperrider bogie, no spin),
-//! Shen–Hedrick–Elkins, Polach, and creep tables of FASTSIM or the exact theory (built once per
-//! specification and shared).
+//! Shen–Hedrick–Elkins, Polach, creep tables of FASTSIM or the exact theory (built once per
+//! specification and shared), and FASTSIM or the exact theory solved at every evaluation.
 
 use crate::error::Result;
 use crate::model::{CreepLaw, CreepTableTheory};
+use freightdyn_contact::creep::exact::{exact, ExactInput, NormalPressure};
+use freightdyn_contact::creep::fastsim::{fastsim_totals, FastsimInput};
 use freightdyn_contact::creep::table::{CreepTable, TableSpec, TableTheory};
 use freightdyn_contact::creep::{
     linear_forces, polach, shen_hedrick_elkins, CreepCoefficients, CreepForces, CreepMaterial,
@@ -25,6 +27,10 @@ pub enum ResolvedCreepLaw {
     Polach(PolachParams),
     /// A creep table.
     Table(Arc<CreepTable>),
+    /// FASTSIM at every evaluation on an n × n grid (strips).
+    Fastsim(usize),
+    /// The exact theory at every evaluation on an n × n grid.
+    Exact(usize),
 }
 
 impl ResolvedCreepLaw {
@@ -67,6 +73,14 @@ impl ResolvedCreepLaw {
                 }
                 ResolvedCreepLaw::Table(shared_table(&spec)?)
             }
+            CreepLaw::Fastsim { grid } => {
+                check_grid(*grid, 1, freightdyn_contact::creep::fastsim::MAX_GRID)?;
+                ResolvedCreepLaw::Fastsim(*grid)
+            }
+            CreepLaw::Exact { grid } => {
+                check_grid(*grid, 5, 512)?;
+                ResolvedCreepLaw::Exact(*grid)
+            }
         })
     }
 
@@ -74,7 +88,10 @@ impl ResolvedCreepLaw {
     pub fn needs_ellipse(&self) -> bool {
         matches!(
             self,
-            ResolvedCreepLaw::Polach(_) | ResolvedCreepLaw::Table(_)
+            ResolvedCreepLaw::Polach(_)
+                | ResolvedCreepLaw::Table(_)
+                | ResolvedCreepLaw::Fastsim(_)
+                | ResolvedCreepLaw::Exact(_)
         )
     }
 
@@ -102,7 +119,40 @@ impl ResolvedCreepLaw {
             ResolvedCreepLaw::Table(t) => {
                 t.forces(ab[0], ab[1], n, mu, material.shear_modulus, c)?
             }
+            ResolvedCreepLaw::Fastsim(grid) => {
+                let mut inp = FastsimInput::new(ab[0], ab[1], n, mu, *material, *c);
+                inp.nx = *grid;
+                inp.ny = *grid;
+                let t = fastsim_totals(&inp)?;
+                CreepForces {
+                    fx: t.fx,
+                    fy: t.fy,
+                    mz: t.mz,
+                }
+            }
+            ResolvedCreepLaw::Exact(grid) => {
+                let mut inp = ExactInput::new(ab[0], ab[1], n, mu, *material, *c);
+                inp.nx = *grid;
+                inp.ny = *grid;
+                inp.pressure = NormalPressure::Hertz;
+                let r = exact(&inp)?.totals;
+                CreepForces {
+                    fx: r.fx,
+                    fy: r.fy,
+                    mz: r.mz,
+                }
+            }
         })
+    }
+}
+
+fn check_grid(grid: usize, lo: usize, hi: usize) -> Result<()> {
+    if (lo..=hi).contains(&grid) {
+        Ok(())
+    } else {
+        Err(crate::error::CoreError::InvalidModel(format!(
+            "grid = {grid}: must lie in {lo}..={hi} elements per direction"
+        )))
     }
 }
 

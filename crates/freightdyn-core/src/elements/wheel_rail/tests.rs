@@ -443,3 +443,81 @@ fn creep_table_law_equals_the_solver_to_the_interpolation_error() {
     eprintln!("creep table vs FASTSIM: largest |dF|/(mu N) = {worst:e}");
     assert!(worst.is_finite());
 }
+
+#[test]
+fn fastsim_and_exact_laws_solve_each_wheel_at_its_ellipse() {
+    // The per-evaluation laws: each wheel's forces are the solver's at the element's creepages,
+    // ellipse and load (the wiring), saturate at μN at large creepage, and tend to Kalker's
+    // linear forces at small creepage (the independent reference: Table E.3 at the ellipse).
+    let fast = law(
+        params(),
+        None,
+        Some(saturating(CreepLaw::Fastsim { grid: 16 })),
+    );
+    let ex = law(params(), None, Some(saturating(CreepLaw::Exact { grid: 11 })));
+    let mut out = WheelsetForces::default();
+    let x = [2e-3, 1e-3, 0.0, 0.01, -0.02, 0.0];
+    fast.forces(
+        &WheelsetState::from_array(x),
+        V,
+        &TrackInputs::default(),
+        &mut out,
+    )
+    .unwrap();
+    for d in [out.right, out.left] {
+        let mut inp = FastsimInput::new(
+            d.semi_axes[0],
+            d.semi_axes[1],
+            d.normal_force,
+            0.3,
+            fast.material,
+            d.creepage,
+        );
+        inp.nx = 16;
+        inp.ny = 16;
+        let t = fastsim_totals(&inp).unwrap();
+        assert_eq!([t.fx, t.fy, t.mz], [d.forces.fx, d.forces.fy, d.forces.mz]);
+    }
+    // Large lateral creepage (a yaw of 0.05 rad): |F| = μN to rounding.
+    fast.forces(
+        &WheelsetState::from_array([0.0, 0.05, 0.0, 0.0, 0.0, 0.0]),
+        V,
+        &TrackInputs::default(),
+        &mut out,
+    )
+    .unwrap();
+    for d in [out.right, out.left] {
+        let f = d.forces.fx.hypot(d.forces.fy);
+        assert!((f - 0.3 * d.normal_force).abs() <= 1e-9 * d.normal_force, "{f}");
+    }
+    // Small creepage: within 3 % of Kalker's linear Fy (FASTSIM's three flexibilities give the
+    // linear limit for ξ and η up to the O(1/n²) discretisation error).
+    let small = [0.0, 1e-6, 0.0, 0.0, 0.0, 0.0];
+    for l in [&fast, &ex] {
+        l.forces(
+            &WheelsetState::from_array(small),
+            V,
+            &TrackInputs::default(),
+            &mut out,
+        )
+        .unwrap();
+        let d = out.right;
+        let k = freightdyn_contact::creep::kalker_coefficients(
+            d.semi_axes[0] / d.semi_axes[1],
+            l.material.poisson_ratio,
+        )
+        .unwrap();
+        let s = d.semi_axes[0] * d.semi_axes[1];
+        let f22 = l.material.shear_modulus * s * k.c22;
+        let linear = -f22 * d.creepage.lateral;
+        assert!(
+            (d.forces.fy - linear).abs() <= 0.03 * linear.abs(),
+            "{} vs {linear}",
+            d.forces.fy
+        );
+    }
+    // Grids outside the solvers' ranges are refused when the element is built.
+    for c in [CreepLaw::Fastsim { grid: 0 }, CreepLaw::Exact { grid: 3 }] {
+        assert!(WheelRailLaw::new(params(), None, Some(&saturating(c)), 1.0, "x").is_err());
+    }
+}
