@@ -12,6 +12,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+// Version of the C ABI: raised whenever a function, a struct layout or a constant changes
+// incompatibly. Compare [`fd_abi_version`] at run time with the header's value.
+#define FD_ABI_VERSION 2
+
 // Success.
 #define FD_OK 0
 
@@ -39,6 +43,36 @@
 // An internal error (a caught panic): a bug in freightdyn, please report it.
 #define FD_ERR_INTERNAL 99
 
+// Stuck: zero relative velocity, the element carries the holding force.
+#define FD_STICK 0
+
+// Sliding with positive relative velocity (friction force −F).
+#define FD_SLIP_POSITIVE 1
+
+// Sliding with negative relative velocity (friction force +F).
+#define FD_SLIP_NEGATIVE -1
+
+// Creep law: Kalker's linear theory with the coefficients of each wheel's Hertz ellipse (no
+// saturation).
+#define FD_CREEP_LINEAR 0
+
+// Creep law: Kalker's linear forces (with spin) saturated at μN by the Shen–Hedrick–Elkins cubic.
+#define FD_CREEP_SHEN_HEDRICK_ELKINS 1
+
+// Creep law: FASTSIM solved at every call on each wheel's ellipse (`creep_grid` × `creep_grid`
+// strips; allocation-free).
+#define FD_CREEP_FASTSIM 2
+
+// Creep law: Kalker's exact theory solved at every call (`creep_grid` × `creep_grid`, ≥ 5;
+// about 0.2 ms per wheel on 11 × 11).
+#define FD_CREEP_EXACT 3
+
+// Creep law: a creep table precomputed with FASTSIM when the element is created.
+#define FD_CREEP_TABLE_FASTSIM 4
+
+// Creep law: a creep table precomputed with the exact theory when the element is created.
+#define FD_CREEP_TABLE_EXACT 5
+
 // Opaque, read-only creep table (see [`fd_creep_table_new`]).
 typedef struct FdCreepTable FdCreepTable;
 
@@ -53,6 +87,16 @@ typedef struct FdGeometryTable FdGeometryTable;
 // [`fd_model_free`]). One handle may be used by one thread at a time; separate handles are
 // independent.
 typedef struct FdModel FdModel;
+
+// A slider (opaque; [`fd_slider_new`], [`fd_slider_free`]).
+typedef struct FdSlider FdSlider;
+
+// A spring–slider (opaque; [`fd_spring_slider_new`], [`fd_spring_slider_free`]).
+typedef struct FdSpringSlider FdSpringSlider;
+
+// A wheel/rail force element (opaque; create with [`fd_wheel_rail_new`] or
+// [`fd_wheel_rail_new_files`], free with [`fd_wheel_rail_free`]).
+typedef struct FdWheelRail FdWheelRail;
 
 // One Hertzian contact patch and its creepages.
 typedef struct {
@@ -161,6 +205,20 @@ typedef struct {
   // Normal-problem iterations used.
   uint32_t normal_iterations;
 } FdExactInfo;
+
+// Break-out force F(t, N) = (F₀ + μ·max(N, 0))·(1 + a·sin(ω_d·t + φ_d)) \[N\].
+typedef struct {
+  // Constant part F₀ \[N\], ≥ 0.
+  double force;
+  // Load coefficient μ \[-\], ≥ 0 (0 for a constant force).
+  double load_coefficient;
+  // Relative dither amplitude a \[-\], 0 ≤ a < 1 (0 for none).
+  double dither_amplitude;
+  // Dither angular frequency ω_d \[rad/s\], ≥ 0.
+  double dither_angular_frequency;
+  // Dither phase φ_d \[rad\].
+  double dither_phase;
+} FdBreakOut;
 
 // One profile as point arrays.
 typedef struct {
@@ -287,6 +345,143 @@ typedef struct {
   double frequency;
 } FdLinearization;
 
+// Contact data and options of the force element. Fill it with
+// [`fd_wheel_rail_options_default`] and change what differs.
+typedef struct {
+  // One of the `FD_CREEP_*` laws (default [`FD_CREEP_FASTSIM`]).
+  int creep_law;
+  // Elements per direction of the FASTSIM / exact solves, also of each table entry; 0 for
+  // the default (FASTSIM 10, exact 11, tables: the table's default).
+  uint32_t creep_grid;
+  // Tables only: points per normalised-creepage axis (odd, 3–101); 0 for the default (21).
+  uint32_t table_points;
+  // Coefficient of friction μ \[-\], > 0 (default 0.3).
+  double friction;
+  // Static axle load W \[N\], > 0 (default 1.43e5, a 286 000 lb car's axle): the normal forces
+  // follow from it by the statics of the rigid wheelset.
+  double axle_load;
+  // Young's modulus of wheel and rail \[Pa\] (default 2.1e11).
+  double young_modulus;
+  // Poisson's ratio of wheel and rail \[-\], 0–0.5 (default 0.28).
+  double poisson_ratio;
+  // Scale on Kalker's creep coefficients \[-\], > 0 (default 1).
+  double creep_scale;
+  // Rolling radius r₀ of the centred wheelset \[m\]: the axle spins at V/r₀. 0 (default): the
+  // mean of the two wheels' rolling radii at y = 0 from the geometry.
+  double rolling_radius;
+  // Half the lateral distance l between the contact points of the centred wheelset \[m\],
+  // used for the cross-level's cant θ = cross_level/(2l). 0 (default): from the geometry at
+  // y = 0.
+  double contact_half_spacing;
+  // Gravitational yaw stiffness k_gψ \[N·m/rad\] added as −k_gψ·ψ (default 0).
+  double gravitational_yaw_stiffness;
+  // First lateral displacement of the geometry table \[m\] (default −0.012); with `y_max` it
+  // must cover every wheel's displacement relative to its rail during the run.
+  double y_min;
+  // Last lateral displacement of the geometry table \[m\] (default 0.012).
+  double y_max;
+  // Step of the geometry table \[m\] (default 2.5e-4).
+  double y_step;
+  // 1: the small-angle constraint relations (roll moves the wheel points only vertically);
+  // 0 (default): exact rotation.
+  int classical_kinematics;
+} FdWheelRailOptions;
+
+// The wheelset's state at one call.
+typedef struct {
+  // Lateral displacement y \[m\] (positive right).
+  double y;
+  // Yaw ψ \[rad\] (positive turns the front to the right).
+  double yaw;
+  // Relative rotation of the wheels about the axle ϑ \[rad\] (right wheel +ϑ/2; 0 for a rigid
+  // axle).
+  double torsion;
+  // ẏ \[m/s\].
+  double lateral_rate;
+  // ψ̇ \[rad/s\].
+  double yaw_rate;
+  // ϑ̇ \[rad/s\]: the wheels spin at V/r₀ ± ϑ̇/2 (right +).
+  double torsion_rate;
+} FdWheelsetState;
+
+// Track irregularities at the wheelset (pass NULL for none).
+typedef struct {
+  // Alignment: lateral displacement of the track centre line \[m\] (positive right).
+  double alignment;
+  // Its rate seen by the moving wheelset, V·dy_a/dx \[m/s\].
+  double alignment_rate;
+  // Cross-level: height of the left rail over the right one \[m\].
+  double cross_level;
+  // Gauge widening \[m\] (each rail moves out by half of it).
+  double gauge_widening;
+} FdTrackInputs;
+
+// One contact's details (wheel on its rail).
+typedef struct {
+  // Lateral position of the contact in the track frame \[m\].
+  double lateral_position;
+  // Rolling radius \[m\].
+  double rolling_radius;
+  // Contact angle δ \[rad\] (positive: the normal force on the wheel points to the track
+  // centre).
+  double contact_angle;
+  // Normal force \[N\] (0 when the wheel has lifted).
+  double normal_force;
+  // Longitudinal creepage ξ \[-\].
+  double longitudinal_creepage;
+  // Lateral creepage η \[-\].
+  double lateral_creepage;
+  // Spin creepage φ \[1/m\].
+  double spin_creepage;
+  // Longitudinal creep force on the wheel, contact frame \[N\].
+  double fx;
+  // Lateral creep force on the wheel, contact frame \[N\].
+  double fy;
+  // Spin creep moment on the wheel \[N·m\].
+  double mz;
+  // Contact-ellipse semi-axis along the rolling direction a \[m\].
+  double a;
+  // Lateral contact-ellipse semi-axis b \[m\].
+  double b;
+  // Lateral force of the rail on the wheel, track frame \[N\] (positive right).
+  double lateral_force;
+  // Vertical force of the rail on the wheel, upwards \[N\].
+  double vertical_force;
+  // L/V: lateral force towards the track centre over the vertical force \[-\].
+  double l_over_v;
+  // 1 for a flange contact (contact angle above 30°, or two contacts at the nearest table
+  // row), else 0.
+  int flange;
+} FdContactDetail;
+
+// The element's output at one call.
+typedef struct {
+  // Generalised lateral force on the wheelset Q_y \[N\] (track frame, positive right).
+  double lateral_force;
+  // Generalised yaw moment Q_ψ \[N·m\].
+  double yaw_moment;
+  // Generalised torque on the relative wheel rotation Q_ϑ \[N·m\].
+  double torsion_moment;
+  // Right wheel.
+  FdContactDetail right;
+  // Left wheel.
+  FdContactDetail left;
+} FdWheelsetForces;
+
+// Numbers the element derived when it was created.
+typedef struct {
+  // Rolling radius r₀ used for the axle's spin \[m\].
+  double rolling_radius;
+  // Half contact spacing l \[m\].
+  double contact_half_spacing;
+  // Range of the geometry table \[m\].
+  double y_min;
+  // Range of the geometry table \[m\].
+  double y_max;
+  // Rows of the geometry table.
+  size_t rows;
+} FdWheelRailInfo;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -301,6 +496,10 @@ size_t fd_last_error_message(char *buf, size_t len);
 
 // The library version as a static NUL-terminated string, e.g. "0.1.0".
 const char *fd_version(void);
+
+// The ABI version of the linked library ([`FD_ABI_VERSION`] of the header it was built with);
+// a program built against another header version should refuse to run.
+uint32_t fd_abi_version(void);
 
 // A static NUL-terminated name for a status code ("FD_OK", "FD_ERR_INVALID_INPUT", ...).
 const char *fd_status_name(int status);
@@ -410,6 +609,159 @@ int fd_creep_table_forces(const FdCreepTable *table, const FdCreepPatch *patch, 
 // # Safety
 // `table` must be NULL or a pointer from [`fd_creep_table_new`], freed only once.
 void fd_creep_table_free(FdCreepTable *table);
+
+// Create a slider with break-out force `breakout` in state `state` (FD_STICK,
+// FD_SLIP_POSITIVE or FD_SLIP_NEGATIVE).
+//
+// Returns FD_OK (and `*out` = a new handle), FD_ERR_NULL_POINTER, FD_ERR_INVALID_INPUT (a
+// negative or NaN force, a dither amplitude ≥ 1, an unknown state) or FD_ERR_INTERNAL.
+//
+// # Safety
+// `breakout` readable, `out` writable (either may be NULL, which is reported).
+int fd_slider_new(const FdBreakOut *breakout, int state, FdSlider **out);
+
+// Free a slider (NULL is ignored).
+//
+// # Safety
+// `slider` must be NULL or a handle from [`fd_slider_new`] not freed before.
+void fd_slider_free(FdSlider *slider);
+
+// The slider's friction force on side a \[N\] in its current state: the holding force `hold`
+// \[N\] when stuck, ∓F when slipping in the ± direction, at time `time` \[s\] and normal load
+// `normal_load` \[N\] (compressive positive).
+//
+// Returns FD_OK, FD_ERR_NULL_POINTER or FD_ERR_INVALID_INPUT (a NaN or infinite argument).
+//
+// # Safety
+// `slider` a live handle, `force` writable.
+int fd_slider_force(const FdSlider *slider,
+                    double hold,
+                    double time,
+                    double normal_load,
+                    double *force);
+
+// The event function of the current state: F − |h| when stuck \[N\], ±v when slipping in the ±
+// direction \[m/s\]; it crosses zero where the state switches (for hosts that locate events).
+//
+// Returns as [`fd_slider_force`].
+//
+// # Safety
+// `slider` a live handle, `value` writable.
+int fd_slider_event_value(const FdSlider *slider,
+                          double velocity,
+                          double hold,
+                          double time,
+                          double normal_load,
+                          double *value);
+
+// Switch at an event located at `time` \[s\]: a slip that reached zero velocity sticks if
+// |h| ≤ F and otherwise reverses; a stick breaks away against `hold` \[N\] (evaluated with zero
+// relative velocity). Writes the new state to `*state`; the host sets the relative velocity to
+// zero.
+//
+// Returns as [`fd_slider_force`].
+//
+// # Safety
+// `slider` a live handle used by this thread only, `state` writable.
+int fd_slider_switch(FdSlider *slider, double hold, double time, double normal_load, int *state);
+
+// State update by inspection after a host step without event location: a slip whose velocity
+// `velocity` \[m/s\] changed sign, or a stick whose holding force `hold` \[N\] exceeds F, switches as
+// in [`fd_slider_switch`]. Writes 1 to `*changed` when the state changed (then, if the new state
+// is FD_STICK, the host sets the relative velocity to zero), else 0.
+//
+// Returns as [`fd_slider_force`].
+//
+// # Safety
+// `slider` a live handle used by this thread only, `changed` writable.
+int fd_slider_update(FdSlider *slider,
+                     double velocity,
+                     double hold,
+                     double time,
+                     double normal_load,
+                     int *changed);
+
+// The slider's current state (FD_STICK, FD_SLIP_POSITIVE, FD_SLIP_NEGATIVE) to `*state`.
+//
+// Returns FD_OK or FD_ERR_NULL_POINTER.
+//
+// # Safety
+// `slider` a live handle, `state` writable.
+int fd_slider_state(const FdSlider *slider, int *state);
+
+// Set the slider's state (initial conditions).
+//
+// Returns FD_OK, FD_ERR_NULL_POINTER or FD_ERR_INVALID_INPUT (an unknown state).
+//
+// # Safety
+// `slider` a live handle used by this thread only.
+int fd_slider_set_state(FdSlider *slider, int state);
+
+// Create a spring–slider: series stiffness `stiffness` \[N/m\] (> 0), break-out force
+// `breakout`, slider position `slider_position` z \[m\] (the relative displacement at which the
+// spring is relaxed).
+//
+// Returns FD_OK (and `*out`), FD_ERR_NULL_POINTER, FD_ERR_INVALID_INPUT or FD_ERR_INTERNAL.
+//
+// # Safety
+// `breakout` readable, `out` writable (either may be NULL, which is reported).
+int fd_spring_slider_new(double stiffness,
+                         const FdBreakOut *breakout,
+                         double slider_position,
+                         FdSpringSlider **out);
+
+// Free a spring–slider (NULL is ignored).
+//
+// # Safety
+// `element` must be NULL or a handle from [`fd_spring_slider_new`] not freed before.
+void fd_spring_slider_free(FdSpringSlider *element);
+
+// Force on side a \[N\] at relative displacement `displacement` \[m\], time `time` \[s\] and normal
+// load `normal_load` \[N\]: −k_s·(x − z) capped at ±F, with the slider where it was last
+// committed.
+//
+// Returns FD_OK, FD_ERR_NULL_POINTER or FD_ERR_INVALID_INPUT (a NaN or infinite argument).
+//
+// # Safety
+// `element` a live handle, `force` writable.
+int fd_spring_slider_force(const FdSpringSlider *element,
+                           double displacement,
+                           double time,
+                           double normal_load,
+                           double *force);
+
+// The state at `displacement` \[m\]: FD_STICK below the cap, else the slip direction.
+//
+// Returns as [`fd_spring_slider_force`].
+//
+// # Safety
+// `element` a live handle, `state` writable.
+int fd_spring_slider_state(const FdSpringSlider *element,
+                           double displacement,
+                           double time,
+                           double normal_load,
+                           int *state);
+
+// Commit a host step: move the slider so that the spring force at `displacement` \[m\] does not
+// exceed F; writes the slider travel |Δz| \[m\] to `*travel` (the step dissipates F·|Δz|).
+//
+// Returns as [`fd_spring_slider_force`].
+//
+// # Safety
+// `element` a live handle used by this thread only, `travel` writable.
+int fd_spring_slider_commit(FdSpringSlider *element,
+                            double displacement,
+                            double time,
+                            double normal_load,
+                            double *travel);
+
+// The slider position z \[m\] to `*position`.
+//
+// Returns FD_OK or FD_ERR_NULL_POINTER.
+//
+// # Safety
+// `element` a live handle, `position` writable.
+int fd_spring_slider_position(const FdSpringSlider *element, double *position);
 
 // Build the constraint table for displacements `y_min`, `y_min + y_step`, … ≤ `y_max` \[m\].
 //
@@ -551,6 +903,80 @@ int fd_model_critical_speed(const FdModel *model,
                             int *found,
                             double *speed,
                             double *frequency);
+
+// Fill `*out` with the default options (FASTSIM 10 × 10, μ = 0.3, axle load 1.43e5 N, steel,
+// r₀ and l from the geometry, table −12..12 mm by 0.25 mm).
+//
+// Returns FD_OK or FD_ERR_NULL_POINTER.
+//
+// # Safety
+// `out` must be NULL (reported) or writable.
+int fd_wheel_rail_options_default(FdWheelRailOptions *out);
+
+// Create a force element from profile point arrays (canonical right-side frame, metres; see
+// [`FdProfilePoints`]), the track dimensions and the contact data.
+//
+// Returns FD_OK (and `*out` = a new handle), FD_ERR_NULL_POINTER, FD_ERR_INVALID_INPUT (a
+// NaN or out-of-range option, a table range without y = 0 when r₀ or l are derived),
+// FD_ERR_INVALID_PROFILE, FD_ERR_CONTACT_NOT_FOUND, FD_ERR_CONVERGENCE, FD_ERR_INVALID_MODEL
+// (inconsistent contact data) or FD_ERR_INTERNAL. `*out` is written only on FD_OK.
+//
+// # Safety
+// Each pointer must be NULL (reported) or valid: the profiles' arrays hold `n` values,
+// `track` and `options` are readable, `out` is writable.
+int fd_wheel_rail_new(const FdProfilePoints *wheel_left,
+                      const FdProfilePoints *wheel_right,
+                      const FdProfilePoints *rail_left,
+                      const FdProfilePoints *rail_right,
+                      const FdTrack *track,
+                      const FdWheelRailOptions *options,
+                      FdWheelRail **out);
+
+// [`fd_wheel_rail_new`] from profile files (NUL-terminated UTF-8 paths; the format follows the
+// extension: MiniProf `.whl`/`.ban`, SIMPACK `.prw`/`.prr`, CSV in mm), read as
+// `freightdyn.profiles.read_profile` reads them. The same return codes, and
+// FD_ERR_INVALID_PROFILE for a file that cannot be read (the message names it).
+//
+// # Safety
+// As [`fd_wheel_rail_new`]; the paths must be NULL (reported) or NUL-terminated.
+int fd_wheel_rail_new_files(const char *wheel_left,
+                            const char *wheel_right,
+                            const char *rail_left,
+                            const char *rail_right,
+                            const FdTrack *track,
+                            const FdWheelRailOptions *options,
+                            FdWheelRail **out);
+
+// The forces of the element at wheelset state `state`, forward speed `speed` \[m/s\] (> 0) and
+// track irregularities `inputs` (NULL for none), written to `*out`. No allocation (except with
+// FD_CREEP_EXACT, whose solver allocates its work arrays).
+//
+// Returns FD_OK, FD_ERR_NULL_POINTER, FD_ERR_INVALID_INPUT (a NaN or infinite state or input,
+// speed not > 0, a wheel beyond the geometry table: the message gives the value), or an error
+// of the creep solver (FD_ERR_CONVERGENCE) or FD_ERR_INTERNAL. `*out` is written only on FD_OK.
+//
+// # Safety
+// `element` must be a live handle; `state` readable, `inputs` NULL or readable, `out` writable.
+int fd_wheel_rail_forces(const FdWheelRail *element,
+                         const FdWheelsetState *state,
+                         double speed,
+                         const FdTrackInputs *inputs,
+                         FdWheelsetForces *out);
+
+// The numbers the element derived at creation (r₀, l, the table's range and rows).
+//
+// Returns FD_OK or FD_ERR_NULL_POINTER.
+//
+// # Safety
+// `element` must be a live handle, `out` writable.
+int fd_wheel_rail_info(const FdWheelRail *element, FdWheelRailInfo *out);
+
+// Free a force element (NULL is ignored).
+//
+// # Safety
+// `element` must be NULL or a handle from [`fd_wheel_rail_new`] / [`fd_wheel_rail_new_files`]
+// not freed before and not in use by another thread.
+void fd_wheel_rail_free(FdWheelRail *element);
 
 #ifdef __cplusplus
 }  // extern "C"

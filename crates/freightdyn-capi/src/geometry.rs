@@ -116,7 +116,7 @@ fn point_of(t: &ConstraintTable, i: usize) -> FdGeometryPoint {
 
 /// # Safety
 /// `p` must point to a readable `FdProfilePoints` whose arrays hold `n` values.
-unsafe fn profile(
+pub(crate) unsafe fn profile(
     p: *const FdProfilePoints,
     kind: ProfileKind,
     name: &str,

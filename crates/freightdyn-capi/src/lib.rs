@@ -13,9 +13,11 @@ use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 pub mod creep;
+pub mod friction;
 pub mod geometry;
 pub mod hertz;
 pub mod model;
+pub mod wheel_rail;
 pub use geometry::{
     fd_geometry_table_free, fd_geometry_table_len, fd_geometry_table_new, fd_geometry_table_query,
     FdGeometryPoint, FdGeometryTable, FdProfilePoints, FdTrack,
@@ -25,6 +27,10 @@ pub use model::{
     fd_model_critical_speed, fd_model_dof_count, fd_model_eigenvalues, fd_model_free,
     fd_model_matrices, fd_model_new_toml, fd_model_set_parameter, FdLinearization, FdModel,
 };
+
+/// Version of the C ABI: raised whenever a function, a struct layout or a constant changes
+/// incompatibly. Compare [`fd_abi_version`] at run time with the header's value.
+pub const FD_ABI_VERSION: u32 = 2;
 
 /// Success.
 pub const FD_OK: c_int = 0;
@@ -147,6 +153,13 @@ pub unsafe extern "C" fn fd_last_error_message(buf: *mut c_char, len: usize) -> 
 #[no_mangle]
 pub extern "C" fn fd_version() -> *const c_char {
     concat!(env!("CARGO_PKG_VERSION"), "\0").as_ptr().cast()
+}
+
+/// The ABI version of the linked library ([`FD_ABI_VERSION`] of the header it was built with);
+/// a program built against another header version should refuse to run.
+#[no_mangle]
+pub extern "C" fn fd_abi_version() -> u32 {
+    FD_ABI_VERSION
 }
 
 /// A static NUL-terminated name for a status code ("FD_OK", "FD_ERR_INVALID_INPUT", ...).

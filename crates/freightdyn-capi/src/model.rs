@@ -70,6 +70,16 @@ unsafe fn linearization(lin: *const FdLinearization) -> Result<Linearization, Fa
             )))
         }
     };
+    for (name, v, unit) in [
+        ("amplitude", l.amplitude, "m or rad"),
+        ("frequency", l.frequency, "rad/s"),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(invalid(format!(
+                "linearization {name} = {v} {unit}: must be finite and > 0"
+            )));
+        }
+    }
     Ok(Linearization {
         excitation,
         amplitude: l.amplitude,

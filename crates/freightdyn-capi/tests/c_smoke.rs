@@ -1,8 +1,11 @@
-//! Compile the C programs in `tests/` (`smoke.c`, `creep.c`, `geometry_smoke.c`, `model.c`) with the system C
-//! compiler, and `tests/smoke.f90` with gfortran against `include/freightdyn.f90`, link them with
-//! the static library that this test build produced, run them, and require them to pass. The
-//! Fortran test needs gfortran: without it the test says so and passes, unless
-//! `FREIGHTDYN_REQUIRE_FORTRAN=1` (set by CI, which installs gfortran) makes it fail.
+//! Compile the C programs in `tests/` (`smoke.c`, `creep.c`, `geometry_smoke.c`, `model.c`,
+//! `abi_errors.c`, `threads.c`) and `examples/wheelset_host.c` with the system C compiler, and
+//! `tests/smoke.f90` and `examples/fastsim_element.f90` with gfortran against
+//! `include/freightdyn.f90`, link them with the static library that this test build produced,
+//! run them, and require them to pass. The programs that need profiles get the Manchester
+//! benchmark's S1002 wheel and UIC60 rail from `tests/data/profiles/`. The Fortran tests need
+//! gfortran: without it they say so and pass, unless `FREIGHTDYN_REQUIRE_FORTRAN=1` (set by CI,
+//! which installs gfortran) makes them fail.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -30,6 +33,28 @@ fn static_library() -> PathBuf {
 /// Compile `sources` with `compiler` and `flags`, link the library, run the program and require
 /// it to exit 0 and print `expect`.
 fn build_and_run(compiler: &str, flags: &[&str], sources: &[PathBuf], name: &str, expect: &str) {
+    build_and_run_with(compiler, flags, sources, name, expect, &[]);
+}
+
+/// The Manchester benchmark profiles in the repository's test data: (S1002 wheel, UIC60 rail).
+fn benchmark_profiles() -> [String; 2] {
+    let dir = crate_dir().join("../../tests/data/profiles");
+    ["MBench_S1002_v3.prw", "MBench_UIC60_v3.prr"].map(|f| {
+        let p = dir.join(f);
+        assert!(p.exists(), "test profile missing: {}", p.display());
+        p.to_str().expect("UTF-8 path").to_string()
+    })
+}
+
+/// As [`build_and_run`], running the program with `args`.
+fn build_and_run_with(
+    compiler: &str,
+    flags: &[&str],
+    sources: &[PathBuf],
+    name: &str,
+    expect: &str,
+    args: &[String],
+) {
     let out_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join("programs")
         .join(name);
@@ -46,6 +71,7 @@ fn build_and_run(compiler: &str, flags: &[&str], sources: &[PathBuf], name: &str
         .unwrap_or_else(|e| panic!("could not run the compiler `{compiler}`: {e}"));
     assert!(status.success(), "{name} failed to compile");
     let run = Command::new(&exe)
+        .args(args)
         .output()
         .unwrap_or_else(|e| panic!("could not run {name}: {e}"));
     let stdout = String::from_utf8_lossy(&run.stdout);
@@ -73,6 +99,10 @@ fn sanitizer_flags() -> Vec<String> {
 }
 
 fn c_program(source: &str, name: &str, expect: &str) {
+    c_program_in("tests", source, name, expect, &[]);
+}
+
+fn c_program_in(folder: &str, source: &str, name: &str, expect: &str, args: &[String]) {
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
     let include = crate_dir().join("include");
     let include = include.to_str().expect("UTF-8 path");
@@ -87,12 +117,47 @@ fn c_program(source: &str, name: &str, expect: &str) {
         include,
     ];
     flags.extend(sanitize.iter().map(String::as_str));
-    build_and_run(
+    build_and_run_with(
         &cc,
         &flags,
-        &[crate_dir().join("tests").join(source)],
+        &[crate_dir().join(folder).join(source)],
         name,
         expect,
+        args,
+    );
+}
+
+#[test]
+fn c_abi_error_table_passes() {
+    c_program_in(
+        "tests",
+        "abi_errors.c",
+        "freightdyn_c_abi_errors",
+        "c abi errors: all",
+        &benchmark_profiles(),
+    );
+}
+
+#[test]
+fn c_threads_on_separate_handles_equal_serial() {
+    c_program_in(
+        "tests",
+        "threads.c",
+        "freightdyn_c_threads",
+        "c threads: all checks passed",
+        &benchmark_profiles(),
+    );
+}
+
+#[test]
+fn c_host_integrates_a_wheelset() {
+    let [wheel, rail] = benchmark_profiles();
+    c_program_in(
+        "examples",
+        "wheelset_host.c",
+        "freightdyn_wheelset_host",
+        "host: done",
+        &[wheel, rail, "2".into(), "200".into()],
     );
 }
 
@@ -136,8 +201,8 @@ fn fortran_available(fc: &str) -> bool {
     Command::new(fc).arg("--version").output().is_ok()
 }
 
-#[test]
-fn fortran_program_links_and_passes() {
+/// Build and run a Fortran program against the module, or report that no compiler is there.
+fn fortran_program(folder: &str, source: &str, name: &str, expect: &str, args: &[String]) {
     let fc = std::env::var("FC").unwrap_or_else(|_| "gfortran".into());
     let required = std::env::var("FREIGHTDYN_REQUIRE_FORTRAN").is_ok_and(|v| v == "1");
     if !fortran_available(&fc) {
@@ -152,14 +217,30 @@ fn fortran_program_links_and_passes() {
     }
     let sources = [
         crate_dir().join("include").join("freightdyn.f90"),
-        crate_dir().join("tests").join("smoke.f90"),
+        crate_dir().join(folder).join(source),
     ];
     let flags = ["-std=f2008", "-Wall", "-Werror"];
-    build_and_run(
-        &fc,
-        &flags,
-        &sources,
+    build_and_run_with(&fc, &flags, &sources, name, expect, args);
+}
+
+#[test]
+fn fortran_program_links_and_passes() {
+    fortran_program(
+        "tests",
+        "smoke.f90",
         "freightdyn_fortran_smoke",
         "fortran smoke: all checks passed",
+        &[],
+    );
+}
+
+#[test]
+fn fortran_example_calls_fastsim_and_the_force_element() {
+    fortran_program(
+        "examples",
+        "fastsim_element.f90",
+        "freightdyn_fortran_example",
+        "fortran example: all checks passed",
+        &benchmark_profiles(),
     );
 }

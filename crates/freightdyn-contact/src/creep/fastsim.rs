@@ -264,12 +264,15 @@ fn validate(i: &FastsimInput) -> Result<()> {
 
 /// Per-element sink for the general face; the totals face passes a no-op.
 trait Sink {
+    /// True when the sink records nothing, so that strips may be swept in any order.
+    const INDEPENDENT_STRIPS: bool = false;
     #[allow(clippy::too_many_arguments)]
     fn element(&mut self, x: f64, y: f64, area: f64, pn: f64, px: f64, py: f64, slip: bool);
 }
 
 struct NoSink;
 impl Sink for NoSink {
+    const INDEPENDENT_STRIPS: bool = true;
     #[inline(always)]
     fn element(&mut self, _: f64, _: f64, _: f64, _: f64, _: f64, _: f64, _: bool) {}
 }
@@ -297,7 +300,7 @@ fn shape(bound: TractionBound, s2: f64) -> f64 {
 }
 
 #[allow(clippy::needless_range_loop)] // the strip loop indexes the stack cache
-fn solve(input: &FastsimInput, sink: &mut impl Sink) -> Result<FastsimTotals> {
+fn solve<S: Sink>(input: &FastsimInput, sink: &mut S) -> Result<FastsimTotals> {
     validate(input)?;
     let [l1, l2, l3] = flex(input)?;
     let (a, b) = (input.a, input.b);
@@ -376,62 +379,146 @@ fn solve(input: &FastsimInput, sink: &mut impl Sink) -> Result<FastsimTotals> {
     let p_scale = input.normal_force / (sum_s * sum_y);
     let mu = input.friction;
     let (wx, wy, wsx, wsy) = (xi / l1, eta / l2, phi / l3, phi / l3);
-    let mut tot = FastsimTotals::default();
-    for j in 0..ny {
+    let setup = |j: usize| {
         let t = -1.0 + (j as f64 + 0.5) * 2.0 / ny as f64;
         let y = t * b;
         let root = (1.0 - t * t).sqrt();
         let aj = a * root;
         let dx = aj * ds;
-        let area = dx * dy;
         let hy = shape(input.bound, t * t);
         let dpx = -(wx - wsx * y);
-        let (mut px, mut py) = (0.0_f64, 0.0_f64);
-        let (mut sfx, mut sfy, mut smz, mut nslip) = (0.0, 0.0, 0.0, 0usize);
-        let gy = mu * p_scale * hy;
         // Increments from one element centre to the next: the first step is half an element,
         // then full ones; the spin term is integrated exactly (midpoint of each step).
-        let dpx_full = dpx * dx;
-        let mut x = aj - 0.5 * dx;
-        let mut dpy = -0.5 * dx * (wy + wsy * (aj - 0.25 * dx));
-        for i in 0..nx {
-            if i == 0 {
-                px += 0.5 * dpx_full;
-            } else {
-                px += dpx_full;
-                dpy = -dx * (wy + wsy * (x + 0.5 * dx));
-            }
-            py += dpy;
-            let h = if i < SHAPE_CACHE {
-                shape_s[i]
-            } else {
-                let s = x / aj;
-                shape(input.bound, s * s)
-            };
-            let g = gy * h;
-            let pt2 = px * px + py * py;
-            let slip = pt2 > g * g;
-            if slip {
-                let f = g / pt2.sqrt();
-                px *= f;
-                py *= f;
-                nslip += 1;
-            }
-            sfx += px;
-            sfy += py;
-            smz += x * py;
-            let pn = p_scale * hy * h;
-            sink.element(x, y, area, pn, px, py, slip);
-            x -= dx;
+        Strip {
+            y,
+            aj,
+            dx,
+            area: dx * dy,
+            hy,
+            gy: mu * p_scale * hy,
+            dpx_full: dpx * dx,
+            wy,
+            wsy,
+            x: aj - 0.5 * dx,
+            dpy: -0.5 * dx * (wy + wsy * (aj - 0.25 * dx)),
+            px: 0.0,
+            py: 0.0,
+            sfx: 0.0,
+            sfy: 0.0,
+            smz: 0.0,
+            nslip: 0,
         }
-        smz -= y * sfx;
-        tot.fx += sfx * area;
-        tot.fy += sfy * area;
-        tot.mz += smz * area;
-        tot.slip_area += nslip as f64 * area;
-        tot.contact_area += nx as f64 * area;
+    };
+    let shape_at = |st: &Strip, i: usize| {
+        if i < SHAPE_CACHE {
+            shape_s[i]
+        } else {
+            let s = st.x / st.aj;
+            shape(input.bound, s * s)
+        }
+    };
+    let mut tot = FastsimTotals::default();
+    if S::INDEPENDENT_STRIPS && nx <= SHAPE_CACHE {
+        // Totals only: two strips advance together. Each strip's element chain (traction,
+        // bound test, square root, scaling) is a dependent sequence whose latency bounds the
+        // loop; two independent chains overlap in the processor. Every strip computes exactly
+        // the operations of the serial loop and the totals are added in strip order, so the
+        // results are the same bit for bit.
+        let mut j = 0;
+        while j + 1 < ny {
+            let (mut s0, mut s1) = (setup(j), setup(j + 1));
+            for i in 0..nx {
+                let h = shape_s[i];
+                s0.step(i, h);
+                s1.step(i, h);
+            }
+            s0.finish(nx, &mut tot);
+            s1.finish(nx, &mut tot);
+            j += 2;
+        }
+        if j < ny {
+            let mut s0 = setup(j);
+            for (i, &h) in shape_s.iter().enumerate().take(nx) {
+                s0.step(i, h);
+            }
+            s0.finish(nx, &mut tot);
+        }
+        return Ok(tot);
+    }
+    for j in 0..ny {
+        let mut st = setup(j);
+        for i in 0..nx {
+            let h = shape_at(&st, i);
+            let x = st.x;
+            let slip = st.step(i, h);
+            let pn = p_scale * st.hy * h;
+            sink.element(x, st.y, st.area, pn, st.px, st.py, slip);
+        }
+        st.finish(nx, &mut tot);
     }
     Ok(tot)
+}
+
+/// One strip of the strip discretisation while its elements are swept from the leading edge.
+struct Strip {
+    y: f64,
+    aj: f64,
+    dx: f64,
+    area: f64,
+    hy: f64,
+    gy: f64,
+    dpx_full: f64,
+    wy: f64,
+    wsy: f64,
+    x: f64,
+    dpy: f64,
+    px: f64,
+    py: f64,
+    sfx: f64,
+    sfy: f64,
+    smz: f64,
+    nslip: usize,
+}
+
+impl Strip {
+    /// Element `i` with pressure shape `h` along the strip: integrate the rigid slip from the
+    /// previous centre, scale back onto the bound μ·p_n where exceeded, accumulate. Returns
+    /// whether the element slips.
+    #[inline(always)]
+    fn step(&mut self, i: usize, h: f64) -> bool {
+        if i == 0 {
+            self.px += 0.5 * self.dpx_full;
+        } else {
+            self.px += self.dpx_full;
+            self.dpy = -self.dx * (self.wy + self.wsy * (self.x + 0.5 * self.dx));
+        }
+        self.py += self.dpy;
+        let g = self.gy * h;
+        let pt2 = self.px * self.px + self.py * self.py;
+        let slip = pt2 > g * g;
+        if slip {
+            let f = g / pt2.sqrt();
+            self.px *= f;
+            self.py *= f;
+            self.nslip += 1;
+        }
+        self.sfx += self.px;
+        self.sfy += self.py;
+        self.smz += self.x * self.py;
+        self.x -= self.dx;
+        slip
+    }
+
+    /// Add the strip's totals.
+    #[inline(always)]
+    fn finish(mut self, nx: usize, tot: &mut FastsimTotals) {
+        self.smz -= self.y * self.sfx;
+        tot.fx += self.sfx * self.area;
+        tot.fy += self.sfy * self.area;
+        tot.mz += self.smz * self.area;
+        tot.slip_area += self.nslip as f64 * self.area;
+        tot.contact_area += nx as f64 * self.area;
+    }
 }
 
 fn solve_rectangular(
@@ -506,6 +593,23 @@ fn solve_rectangular(
 /// creepages, ν outside \[0, 0.5\] or a grid dimension outside 1…[`MAX_GRID`].
 pub fn fastsim_totals(input: &FastsimInput) -> Result<FastsimTotals> {
     solve(input, &mut NoSink)
+}
+
+/// A no-op sink that keeps the strips in order: [`fastsim_totals_serial`].
+struct SerialSink;
+impl Sink for SerialSink {
+    #[inline(always)]
+    fn element(&mut self, _: f64, _: f64, _: f64, _: f64, _: f64, _: f64, _: bool) {}
+}
+
+/// [`fastsim_totals`] sweeping one strip at a time (the loop before strips were paired): the same
+/// results bit for bit. For benchmarks and tests of the paired sweep; use [`fastsim_totals`].
+///
+/// # Errors
+/// As [`fastsim_totals`].
+#[doc(hidden)]
+pub fn fastsim_totals_serial(input: &FastsimInput) -> Result<FastsimTotals> {
+    solve(input, &mut SerialSink)
 }
 
 /// FASTSIM with the full output: totals, traction distribution and adhesion/slip map.
@@ -661,6 +765,56 @@ mod tests {
             let t = fastsim_totals(&case(xi, 0.0, 0.0)).unwrap();
             let u = fastsim_totals(&case(k * xi, 0.0, 0.0)).unwrap();
             prop_assert!(u.fx <= t.fx + 1e-9 * 0.3e5);
+        }
+    }
+
+    #[test]
+    fn paired_strips_equal_the_serial_sweep_bit_for_bit() {
+        // The totals face sweeps two strips at a time; the serial sweep and the full-output face
+        // must give the same bits (odd and even strip counts, a strip longer than the shape cache,
+        // partial and full slip, both bounds and all flexibilities).
+        let m = CreepMaterial::equal(82e9, 0.28).unwrap();
+        for (nx, ny) in [(10, 10), (20, 20), (7, 13), (1, 1), (300, 3), (4, 1)] {
+            for c in [
+                Creepage {
+                    longitudinal: 1e-3,
+                    lateral: -2e-3,
+                    spin: 2.0,
+                },
+                Creepage {
+                    longitudinal: 0.02,
+                    lateral: 0.01,
+                    spin: -5.0,
+                },
+            ] {
+                for bound in [TractionBound::Elliptic, TractionBound::Parabolic] {
+                    for flexibility in [
+                        Flexibility::Three,
+                        Flexibility::Weighted,
+                        Flexibility::Blended,
+                    ] {
+                        let mut inp = FastsimInput::new(3e-3, 6e-3, 1e4, 0.3, m, c);
+                        inp.nx = nx;
+                        inp.ny = ny;
+                        inp.bound = bound;
+                        inp.flexibility = flexibility;
+                        let paired = fastsim_totals(&inp).unwrap();
+                        let serial = fastsim_totals_serial(&inp).unwrap();
+                        let full = fastsim(&inp).unwrap().totals;
+                        for (p, q) in [
+                            (paired.fx, serial.fx),
+                            (paired.fy, serial.fy),
+                            (paired.mz, serial.mz),
+                            (paired.slip_area, serial.slip_area),
+                            (paired.contact_area, serial.contact_area),
+                            (paired.fx, full.fx),
+                            (paired.mz, full.mz),
+                        ] {
+                            assert_eq!(p.to_bits(), q.to_bits(), "{nx}x{ny} {c:?}");
+                        }
+                    }
+                }
+            }
         }
     }
 }

@@ -1,0 +1,96 @@
+! Fortran example of the freightdyn C ABI through the module in include/freightdyn.f90: FASTSIM
+! for one contact patch, then the wheel/rail force element built from profile files.
+! Usage: fastsim_element WHEEL_PROFILE RAIL_PROFILE (e.g. the Manchester benchmark's S1002 .prw
+! and UIC60 .prr). Stops with code 1 when a check fails.
+! Compile: gfortran freightdyn.f90 fastsim_element.f90 $(pkg-config --libs freightdyn)
+program fastsim_element
+  use, intrinsic :: iso_c_binding, only: c_int, c_double, c_char, c_size_t, c_ptr, c_null_ptr, &
+      c_null_char, c_associated
+  use freightdyn
+  implicit none
+  type(fd_creep_patch) :: patch
+  type(fd_fastsim_options) :: options
+  type(fd_creep_forces) :: forces
+  type(fd_creep_coefficients) :: coefficients
+  type(fd_track) :: track
+  type(fd_wheel_rail_options) :: wopt
+  type(fd_wheelset_state) :: state
+  type(fd_wheelset_forces) :: wf
+  type(fd_wheel_rail_info) :: info
+  type(c_ptr) :: element
+  character(len=512) :: wheel, rail
+  character(kind=c_char) :: message(256)
+  integer(c_size_t) :: n
+  integer(c_int) :: status
+  integer :: failures
+  real(c_double) :: linear, w
+
+  failures = 0
+  if (command_argument_count() < 2) then
+    print '(a)', "usage: fastsim_element WHEEL_PROFILE RAIL_PROFILE"
+    stop 2
+  end if
+  call get_command_argument(1, wheel)
+  call get_command_argument(2, rail)
+  call check(fd_abi_version() == FD_ABI_VERSION, "ABI version")
+
+  ! FASTSIM on a 6 mm x 4 mm patch, 100 kN, mu = 0.3, steel: at a small longitudinal creepage the
+  ! force is Kalker's linear -f11*xi (FASTSIM's three flexibilities reproduce it up to the grid's
+  ! O(1/n^2) error), at a large one it saturates at mu*N.
+  patch = fd_creep_patch(6.0d-3, 4.0d-3, 1.0d5, 0.3d0, 82.0d9, 0.28d0, 82.0d9, 0.28d0, 1.0d-6, 0.0d0, 0.0d0)
+  options = fd_fastsim_options(20, 20, 0, 0, 0.0d0, 1.0d0)
+  status = fd_fastsim(patch, options, forces)
+  call check(status == FD_OK, "fd_fastsim status")
+  call check(fd_creep_coefficients(patch, 1.0d0, coefficients) == FD_OK, "creep coefficients")
+  linear = -coefficients%f11 * patch%longitudinal
+  call check(abs(forces%fx - linear) < 0.03d0 * abs(linear), "FASTSIM linear limit")
+  patch%longitudinal = 0.05d0
+  call check(fd_fastsim(patch, options, forces) == FD_OK, "fd_fastsim full slip")
+  call check(abs(hypot(forces%fx, forces%fy) - 0.3d0 * 1.0d5) < 1.0d-9 * 1.0d5, "saturation at mu*N")
+  patch%normal_force = -1.0d0
+  call check(fd_fastsim(patch, options, forces) == FD_ERR_INVALID_INPUT, "negative load refused")
+  n = fd_last_error_message(message, int(size(message), c_size_t))
+  call check(n > 0, "error message present")
+
+  ! The force element from the profile files: at the centred position the rails carry the axle
+  ! load (the vertical forces sum to W) and a symmetric pair gives no lateral force.
+  track = fd_track(1.435d0, 0.014d0, atan(1.0d0 / 40.0d0), 1.360d0, 0.46d0)
+  call check(fd_wheel_rail_options_default(wopt) == FD_OK, "default options")
+  wopt%creep_law = FD_CREEP_FASTSIM
+  element = c_null_ptr
+  status = fd_wheel_rail_new_files(trim(wheel) // c_null_char, trim(wheel) // c_null_char, &
+      trim(rail) // c_null_char, trim(rail) // c_null_char, track, wopt, element)
+  call check(status == FD_OK .and. c_associated(element), "fd_wheel_rail_new_files")
+  if (status == FD_OK) then
+    call check(fd_wheel_rail_info(element, info) == FD_OK, "info")
+    call check(info%rolling_radius > 0.4d0 .and. info%rolling_radius < 0.5d0, "rolling radius")
+    state = fd_wheelset_state(0.0d0, 0.0d0, 0.0d0, 0.0d0, 0.0d0, 0.0d0)
+    call check(fd_wheel_rail_forces(element, state, 20.0d0, c_null_ptr, wf) == FD_OK, "forces centred")
+    w = wopt%axle_load
+    call check(abs(wf%right%vertical_force + wf%left%vertical_force - w) < 1.0d-9 * w, "vertical balance")
+    call check(abs(wf%lateral_force) < 1.0d-6 * w, "no lateral force when centred")
+    state%y = 4.0d-3
+    call check(fd_wheel_rail_forces(element, state, 20.0d0, c_null_ptr, wf) == FD_OK, "forces displaced")
+    call check(wf%right%normal_force > wf%left%normal_force, "the right wheel carries more when displaced right")
+    call check(fd_wheel_rail_forces(element, state, -1.0d0, c_null_ptr, wf) == FD_ERR_INVALID_INPUT, &
+        "negative speed refused")
+    call fd_wheel_rail_free(element)
+  end if
+
+  if (failures == 0) then
+    print '(a)', "fortran example: all checks passed"
+  else
+    print '(a,i0,a)', "fortran example: ", failures, " checks failed"
+    stop 1
+  end if
+
+contains
+  subroutine check(ok, what)
+    logical, intent(in) :: ok
+    character(len=*), intent(in) :: what
+    if (.not. ok) then
+      print '(2a)', "FAILED: ", what
+      failures = failures + 1
+    end if
+  end subroutine
+end program fastsim_element
