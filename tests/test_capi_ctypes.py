@@ -57,7 +57,10 @@ CREEP_LAWS = {
 
 
 class FdTrack(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in ("gauge", "gauge_height", "cant", "flange_back_distance", "nominal_radius")]
+    _fields_ = [
+        (n, ctypes.c_double)
+        for n in ("gauge", "gauge_height", "cant", "flange_back_distance", "nominal_radius")
+    ]
 
 
 class FdWheelRailOptions(ctypes.Structure):
@@ -86,11 +89,15 @@ class FdWheelRailOptions(ctypes.Structure):
 
 
 class FdWheelsetState(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in ("y", "yaw", "torsion", "lateral_rate", "yaw_rate", "torsion_rate")]
+    _fields_ = [
+        (n, ctypes.c_double) for n in ("y", "yaw", "torsion", "lateral_rate", "yaw_rate", "torsion_rate")
+    ]
 
 
 class FdTrackInputs(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in ("alignment", "alignment_rate", "cross_level", "gauge_widening")]
+    _fields_ = [
+        (n, ctypes.c_double) for n in ("alignment", "alignment_rate", "cross_level", "gauge_widening")
+    ]
 
 
 DETAIL_FIELDS = (
@@ -201,7 +208,13 @@ def _message(lib: ctypes.CDLL) -> str:
     return buf.value.decode()
 
 
-TRACK = Track(gauge=1.435, gauge_height=0.014, cant=math.atan(1.0 / 40.0), flange_back_distance=1.360, nominal_radius=0.46)
+TRACK = Track(
+    gauge=1.435,
+    gauge_height=0.014,
+    cant=math.atan(1.0 / 40.0),
+    flange_back_distance=1.360,
+    nominal_radius=0.46,
+)
 
 
 class Element:
@@ -209,7 +222,9 @@ class Element:
 
     def __init__(self, lib: ctypes.CDLL, law: int) -> None:
         self.lib = lib
-        track = FdTrack(TRACK.gauge, TRACK.gauge_height, TRACK.cant, TRACK.flange_back_distance, TRACK.nominal_radius)
+        track = FdTrack(
+            TRACK.gauge, TRACK.gauge_height, TRACK.cant, TRACK.flange_back_distance, TRACK.nominal_radius
+        )
         self.options = FdWheelRailOptions()
         assert lib.fd_wheel_rail_options_default(ctypes.byref(self.options)) == FD_OK
         self.options.creep_law = law
@@ -227,7 +242,7 @@ class Element:
         o, info = self.options, self.info
         wheel, rail = read_profile(WHEEL), read_profile(RAIL)
         ys = o.y_min + o.y_step * np.arange(info.rows, dtype=np.float64)
-        table = constraint_table(wheel, rail, track=TRACK, y=ys)
+        table = constraint_table(wheel=wheel, rail=rail, track=TRACK, y=ys)
         geometry = WheelRailGeometry.from_table(table, axle_load=o.axle_load, per_wheel=True)
         contact: dict[str, Any] = {
             "creep_law": CREEP_LAWS[law],
@@ -264,7 +279,9 @@ class Element:
         self.lib.fd_wheel_rail_free(self.handle)
 
 
-@pytest.fixture(scope="module", params=[FD_CREEP_FASTSIM, FD_CREEP_TABLE_FASTSIM, FD_CREEP_SHEN_HEDRICK_ELKINS])
+@pytest.fixture(
+    scope="module", params=[FD_CREEP_FASTSIM, FD_CREEP_TABLE_FASTSIM, FD_CREEP_SHEN_HEDRICK_ELKINS]
+)
 def element(request: pytest.FixtureRequest, lib: ctypes.CDLL) -> Iterator[Element]:
     e = Element(lib, request.param)
     yield e
@@ -331,13 +348,20 @@ def test_forces_equal_the_python_api_at_10000_random_states(element: Element) ->
         "vertical_force": ref.vertical_force,
         "l_over_v": ref.l_over_v,
     }
+
     # Same Rust element through two paths; the Python path's geometry passes through Python
     # floats and JSON (exact) and computes the contact depth as rail height − (z_reference − rise)
     # instead of rail height − z_axle, which may differ in the last bit: 1e-12 relative to each
     # quantity's scale.
     def close(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
-        scale = max(float(np.max(np.abs(b))), 1e-300)
-        return float(np.max(np.abs(a - b))) / scale
+        # Non-finite entries (L/V of a lifted wheel) must agree exactly, the rest to a scale.
+        finite = np.isfinite(b)
+        assert np.array_equal(np.isfinite(a), finite)
+        assert np.array_equal(a[~finite], b[~finite], equal_nan=True)
+        if not finite.any():
+            return 0.0
+        scale = max(float(np.max(np.abs(b[finite]))), 1e-300)
+        return float(np.max(np.abs(a[finite] - b[finite]))) / scale
 
     worst = {"generalised": close(got_q, ref.generalised)}
     worst.update({name: close(got[name], expected[name]) for name in DETAIL_FIELDS})
@@ -382,9 +406,8 @@ def test_c_host_run_matches_the_python_api(lib: ctypes.CDLL, library_path: Path,
             "-I",
             str(CRATE / "include"),
             str(CRATE / "examples" / "wheelset_host.c"),
-            f"-L{library_path.parent}",
+            str(library_path),
             f"-Wl,-rpath,{library_path.parent}",
-            "-lfreightdyn_capi",
             "-lm",
             "-o",
             str(exe),

@@ -4,6 +4,10 @@
 //! moving wheelset (y = 3 mm, ψ = 1 mrad, ẏ = 0.02 m/s, ψ̇ = 0.01 rad/s, V = 25 m/s), with the
 //! FASTSIM creep table (default: 9 ellipse ratios × 21³) and with FASTSIM solved at every call
 //! (10 × 10 per wheel). Goals (issue 18): table < 1 µs, FASTSIM < 3 µs per call.
+//!
+//! Also FASTSIM itself on the case of `benches/capi/fastsim_peer.cpp` (a/b = 0.5, ξ = 1e-3,
+//! η = −2e-3, φ = 2 1/m, N = 10 kN, μ = 0.3, steel), the strip sweep before (`serial`, one strip
+//! at a time) and after (`interleaved`, four strips at a time; the same bits) in the same run.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use freightdyn_capi::geometry::FdTrack;
@@ -66,13 +70,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 // SAFETY: a live handle and valid pointers.
                 unsafe {
-                    fd_wheel_rail_forces(
-                        e,
-                        black_box(&state),
-                        25.0,
-                        std::ptr::null(),
-                        &mut out,
-                    )
+                    fd_wheel_rail_forces(e, black_box(&state), 25.0, std::ptr::null(), &mut out)
                 }
             })
         });
@@ -81,5 +79,27 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+fn bench_fastsim(c: &mut Criterion) {
+    use freightdyn_contact::creep::fastsim::{fastsim_totals, fastsim_totals_serial, FastsimInput};
+    use freightdyn_contact::creep::{CreepMaterial, Creepage};
+    let m = CreepMaterial::equal(82e9, 0.28).expect("steel");
+    let cr = Creepage {
+        longitudinal: 1e-3,
+        lateral: -2e-3,
+        spin: 2.0,
+    };
+    for n in [10usize, 20] {
+        let mut inp = FastsimInput::new(3e-3, 6e-3, 1e4, 0.3, m, cr);
+        inp.nx = n;
+        inp.ny = n;
+        c.bench_function(&format!("fastsim_case4/serial/{n}x{n}"), |b| {
+            b.iter(|| fastsim_totals_serial(black_box(&inp)))
+        });
+        c.bench_function(&format!("fastsim_case4/interleaved/{n}x{n}"), |b| {
+            b.iter(|| fastsim_totals(black_box(&inp)))
+        });
+    }
+}
+
+criterion_group!(benches, bench, bench_fastsim);
 criterion_main!(benches);

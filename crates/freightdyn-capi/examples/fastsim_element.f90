@@ -11,12 +11,12 @@ program fastsim_element
   type(fd_creep_patch) :: patch
   type(fd_fastsim_options) :: options
   type(fd_creep_forces) :: forces
-  type(fd_creep_coefficients) :: coefficients
+  type(fd_creep_coefficients_t) :: coefficients
   type(fd_track) :: track
   type(fd_wheel_rail_options) :: wopt
   type(fd_wheelset_state) :: state
   type(fd_wheelset_forces) :: wf
-  type(fd_wheel_rail_info) :: info
+  type(fd_wheel_rail_info_t) :: info
   type(c_ptr) :: element
   character(len=512) :: wheel, rail
   character(kind=c_char) :: message(256)
@@ -32,7 +32,7 @@ program fastsim_element
   end if
   call get_command_argument(1, wheel)
   call get_command_argument(2, rail)
-  call check(fd_abi_version() == FD_ABI_VERSION, "ABI version")
+  call check(fd_abi_version() == FD_HEADER_ABI_VERSION, "ABI version")
 
   ! FASTSIM on a 6 mm x 4 mm patch, 100 kN, mu = 0.3, steel: at a small longitudinal creepage the
   ! force is Kalker's linear -f11*xi (FASTSIM's three flexibilities reproduce it up to the grid's
@@ -52,8 +52,8 @@ program fastsim_element
   n = fd_last_error_message(message, int(size(message), c_size_t))
   call check(n > 0, "error message present")
 
-  ! The force element from the profile files: at the centred position the rails carry the axle
-  ! load (the vertical forces sum to W) and a symmetric pair gives no lateral force.
+  ! The force element from the profile files: at the centred position the normal forces carry the
+  ! axle load (their vertical components sum to W) and a symmetric pair gives no lateral force.
   track = fd_track(1.435d0, 0.014d0, atan(1.0d0 / 40.0d0), 1.360d0, 0.46d0)
   call check(fd_wheel_rail_options_default(wopt) == FD_OK, "default options")
   wopt%creep_law = FD_CREEP_FASTSIM
@@ -67,7 +67,8 @@ program fastsim_element
     state = fd_wheelset_state(0.0d0, 0.0d0, 0.0d0, 0.0d0, 0.0d0, 0.0d0)
     call check(fd_wheel_rail_forces(element, state, 20.0d0, c_null_ptr, wf) == FD_OK, "forces centred")
     w = wopt%axle_load
-    call check(abs(wf%right%vertical_force + wf%left%vertical_force - w) < 1.0d-9 * w, "vertical balance")
+    call check(abs(wf%right%normal_force * cos(wf%right%contact_angle) &
+        + wf%left%normal_force * cos(wf%left%contact_angle) - w) < 1.0d-9 * w, "vertical balance")
     call check(abs(wf%lateral_force) < 1.0d-6 * w, "no lateral force when centred")
     state%y = 4.0d-3
     call check(fd_wheel_rail_forces(element, state, 20.0d0, c_null_ptr, wf) == FD_OK, "forces displaced")

@@ -4,7 +4,9 @@
 ! Every function returns an FD_* status (FD_OK = 0); after a failure, fd_last_error_message gives
 ! the reason for the calling thread. Opaque handles are type(c_ptr). Arguments that C allows to be
 ! NULL are type(c_ptr), value: pass c_null_ptr or c_loc(x) of a target. Text arguments are
-! character(kind=c_char) arrays; paths must end in c_null_char.
+! character(kind=c_char) arrays; paths must end in c_null_char. Derived types are the C structs'
+! names in lower case with underscores (FdWheelsetState: fd_wheelset_state); the two whose name is
+! also a function's carry a _t suffix (fd_creep_coefficients_t, fd_wheel_rail_info_t).
 ! Compile this file with your program and link libfreightdyn_capi (static: also -lm -lpthread
 ! -ldl). Kept in step with the C header by crates/freightdyn-capi/tests/c_smoke.rs, which builds
 ! and runs tests/smoke.f90 and examples/fastsim_element.f90 against it.
@@ -13,7 +15,8 @@ module freightdyn
   implicit none
   private
 
-  integer(c_int32_t), parameter, public :: FD_ABI_VERSION = 2
+  !> The C header's FD_ABI_VERSION (Fortran names ignore case, so it cannot share fd_abi_version's name).
+  integer(c_int32_t), parameter, public :: FD_HEADER_ABI_VERSION = 2
   integer(c_int), parameter, public :: FD_OK = 0
   integer(c_int), parameter, public :: FD_ERR_INVALID_INPUT = 1
   integer(c_int), parameter, public :: FD_ERR_INVALID_PROFILE = 2
@@ -59,7 +62,7 @@ module freightdyn
   end type
 
   !> Kalker's C11, C22, C23, C33 [-] and f11, f22 [N], f23 [N*m], f33 [N*m^2].
-  type, bind(c), public :: fd_creep_coefficients
+  type, bind(c), public :: fd_creep_coefficients_t
     real(c_double) :: c11, c22, c23, c33, f11, f22, f23, f33
   end type
 
@@ -154,7 +157,7 @@ module freightdyn
   end type
 
   !> What the element derived: r0 [m], l [m], table range [m], rows.
-  type, bind(c), public :: fd_wheel_rail_info
+  type, bind(c), public :: fd_wheel_rail_info_t
     real(c_double) :: rolling_radius, contact_half_spacing, y_min, y_max
     integer(c_size_t) :: rows
   end type
@@ -215,10 +218,10 @@ module freightdyn
 
     ! --- creep ---
     integer(c_int) function fd_creep_coefficients(patch, scale, output) bind(c, name="fd_creep_coefficients")
-      import :: c_int, c_double, fd_creep_patch, fd_creep_coefficients
+      import :: c_int, c_double, fd_creep_patch, fd_creep_coefficients_t
       type(fd_creep_patch), intent(in) :: patch
       real(c_double), value :: scale
-      type(fd_creep_coefficients), intent(out) :: output
+      type(fd_creep_coefficients_t), intent(out) :: output
     end function
 
     integer(c_int) function fd_kalker_coefficients(a_over_b, poisson_ratio, output) &
@@ -424,9 +427,9 @@ module freightdyn
     end function
 
     integer(c_int) function fd_wheel_rail_info(element, output) bind(c, name="fd_wheel_rail_info")
-      import :: c_int, c_ptr, fd_wheel_rail_info
+      import :: c_int, c_ptr, fd_wheel_rail_info_t
       type(c_ptr), value :: element
-      type(fd_wheel_rail_info), intent(out) :: output
+      type(fd_wheel_rail_info_t), intent(out) :: output
     end function
 
     subroutine fd_wheel_rail_free(element) bind(c, name="fd_wheel_rail_free")

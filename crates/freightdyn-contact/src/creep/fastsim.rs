@@ -419,29 +419,32 @@ fn solve<S: Sink>(input: &FastsimInput, sink: &mut S) -> Result<FastsimTotals> {
     };
     let mut tot = FastsimTotals::default();
     if S::INDEPENDENT_STRIPS && nx <= SHAPE_CACHE {
-        // Totals only: two strips advance together. Each strip's element chain (traction,
-        // bound test, square root, scaling) is a dependent sequence whose latency bounds the
-        // loop; two independent chains overlap in the processor. Every strip computes exactly
-        // the operations of the serial loop and the totals are added in strip order, so the
-        // results are the same bit for bit.
+        // Totals only: four strips (then one at a time) advance together. Each strip's element
+        // chain (traction, bound test, square root, scaling) is a dependent sequence whose
+        // latency bounds the loop; independent chains overlap in the processor. Every strip
+        // computes exactly the operations of the serial loop and the totals are added in strip
+        // order, so the results are the same bit for bit.
+        const LANES: usize = 4;
         let mut j = 0;
-        while j + 1 < ny {
-            let (mut s0, mut s1) = (setup(j), setup(j + 1));
-            for i in 0..nx {
-                let h = shape_s[i];
-                s0.step(i, h);
-                s1.step(i, h);
-            }
-            s0.finish(nx, &mut tot);
-            s1.finish(nx, &mut tot);
-            j += 2;
-        }
-        if j < ny {
-            let mut s0 = setup(j);
+        while j + LANES <= ny {
+            let mut lanes: [Strip; LANES] = std::array::from_fn(|k| setup(j + k));
             for (i, &h) in shape_s.iter().enumerate().take(nx) {
-                s0.step(i, h);
+                for st in lanes.iter_mut() {
+                    st.step(i, h);
+                }
             }
-            s0.finish(nx, &mut tot);
+            for st in lanes {
+                st.finish(nx, &mut tot);
+            }
+            j += LANES;
+        }
+        while j < ny {
+            let mut st = setup(j);
+            for (i, &h) in shape_s.iter().enumerate().take(nx) {
+                st.step(i, h);
+            }
+            st.finish(nx, &mut tot);
+            j += 1;
         }
         return Ok(tot);
     }
@@ -602,8 +605,8 @@ impl Sink for SerialSink {
     fn element(&mut self, _: f64, _: f64, _: f64, _: f64, _: f64, _: f64, _: bool) {}
 }
 
-/// [`fastsim_totals`] sweeping one strip at a time (the loop before strips were paired): the same
-/// results bit for bit. For benchmarks and tests of the paired sweep; use [`fastsim_totals`].
+/// [`fastsim_totals`] sweeping one strip at a time (the loop before strips were interleaved): the same
+/// results bit for bit. For benchmarks and tests of the interleaved sweep; use [`fastsim_totals`].
 ///
 /// # Errors
 /// As [`fastsim_totals`].
