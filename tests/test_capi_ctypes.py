@@ -51,7 +51,25 @@ CREEP_LAWS = {
         "theory": "fastsim",
         "points": 11,
         # the C element's TABLE_RATIOS (crates/freightdyn-capi/src/wheel_rail.rs)
-        "ellipse_ratios": [0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0],
+        "ellipse_ratios": [
+            0.1,
+            0.2,
+            0.3,
+            0.5,
+            0.7,
+            1.0,
+            1.5,
+            2.0,
+            3.0,
+            5.0,
+            7.0,
+            10.0,
+            15.0,
+            20.0,
+            30.0,
+            50.0,
+            100.0,
+        ],
     },
 }
 

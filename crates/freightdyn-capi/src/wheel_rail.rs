@@ -50,10 +50,10 @@ pub const FD_CREEP_TABLE_FASTSIM: c_int = 4;
 pub const FD_CREEP_TABLE_EXACT: c_int = 5;
 
 /// Ellipse ratios a/b of the element's creep tables \[-\]: wider than the table's default
-/// (0.2–5) because flange contacts reach a/b ≈ 6–15; a ratio outside them is an
+/// (0.2–5) because flange contacts reach a/b ≈ 6–25 (S1002 on UIC60 at 7 mm: 22.7); a ratio outside them is an
 /// FD_ERR_INVALID_INPUT at that call.
-pub const TABLE_RATIOS: [f64; 14] = [
-    0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0,
+pub const TABLE_RATIOS: [f64; 17] = [
+    0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0, 50.0, 100.0,
 ];
 
 /// Contact data and options of the force element. Fill it with

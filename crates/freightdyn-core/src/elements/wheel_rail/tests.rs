@@ -454,7 +454,11 @@ fn fastsim_and_exact_laws_solve_each_wheel_at_its_ellipse() {
         None,
         Some(saturating(CreepLaw::Fastsim { grid: 16 })),
     );
-    let ex = law(params(), None, Some(saturating(CreepLaw::Exact { grid: 11 })));
+    let ex = law(
+        params(),
+        None,
+        Some(saturating(CreepLaw::Exact { grid: 11 })),
+    );
     let mut out = WheelsetForces::default();
     let x = [2e-3, 1e-3, 0.0, 0.01, -0.02, 0.0];
     fast.forces(
@@ -488,7 +492,10 @@ fn fastsim_and_exact_laws_solve_each_wheel_at_its_ellipse() {
     .unwrap();
     for d in [out.right, out.left] {
         let f = d.forces.fx.hypot(d.forces.fy);
-        assert!((f - 0.3 * d.normal_force).abs() <= 1e-9 * d.normal_force, "{f}");
+        assert!(
+            (f - 0.3 * d.normal_force).abs() <= 1e-9 * d.normal_force,
+            "{f}"
+        );
     }
     // Small creepage: within 3 % of Kalker's linear Fy (FASTSIM's three flexibilities give the
     // linear limit for ξ and η up to the O(1/n²) discretisation error).
