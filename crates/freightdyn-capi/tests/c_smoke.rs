@@ -30,12 +30,6 @@ fn static_library() -> PathBuf {
     lib
 }
 
-/// Compile `sources` with `compiler` and `flags`, link the library, run the program and require
-/// it to exit 0 and print `expect`.
-fn build_and_run(compiler: &str, flags: &[&str], sources: &[PathBuf], name: &str, expect: &str) {
-    build_and_run_with(compiler, flags, sources, name, expect, &[]);
-}
-
 /// The Manchester benchmark profiles in the repository's test data: (S1002 wheel, UIC60 rail).
 fn benchmark_profiles() -> [String; 2] {
     let dir = crate_dir().join("../../tests/data/profiles");
@@ -46,7 +40,8 @@ fn benchmark_profiles() -> [String; 2] {
     })
 }
 
-/// As [`build_and_run`], running the program with `args`.
+/// Compile `sources` with `compiler` and `flags`, link the library, run the program with `args`
+/// and require it to exit 0 and print `expect`.
 fn build_and_run_with(
     compiler: &str,
     flags: &[&str],

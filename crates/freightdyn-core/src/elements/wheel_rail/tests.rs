@@ -480,7 +480,10 @@ fn fastsim_and_exact_laws_solve_each_wheel_at_its_ellipse() {
         inp.nx = 16;
         inp.ny = 16;
         let t = fastsim_totals(&inp).unwrap();
-        assert_eq!([t.fx, t.fy, t.mz], [d.forces.fx, d.forces.fy, d.forces.mz]);
+        assert_eq!(
+            [t.fx, t.fy, t.mz].map(f64::to_bits),
+            [d.forces.fx, d.forces.fy, d.forces.mz].map(f64::to_bits)
+        );
     }
     // Large lateral creepage (a yaw of 0.05 rad): |F| = μN to rounding.
     fast.forces(
