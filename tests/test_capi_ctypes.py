@@ -50,7 +50,7 @@ CREEP_LAWS = {
         "law": "table",
         "theory": "fastsim",
         "points": 11,
-        # the C element's TABLE_RATIOS (crates/freightdyn-capi/src/wheel_rail.rs)
+        # the C element's FD_CREEP_TABLE_RATIOS (crates/freightdyn-capi/src/wheel_rail.rs)
         "ellipse_ratios": [
             0.1,
             0.2,

@@ -482,6 +482,12 @@ typedef struct {
   size_t rows;
 } FdWheelRailInfo;
 
+// Ellipse ratios a/b of the element's creep tables \[-\]: wider than the table's default
+// (0.2–5) because flange contacts reach a/b ≈ 6–25 (S1002 on UIC60 at 7 mm: 22.7); a
+// ratio outside them is an
+// FD_ERR_INVALID_INPUT at that call.
+#define FD_CREEP_TABLE_RATIOS { 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0, 50.0, 100.0, }
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

@@ -50,9 +50,10 @@ pub const FD_CREEP_TABLE_FASTSIM: c_int = 4;
 pub const FD_CREEP_TABLE_EXACT: c_int = 5;
 
 /// Ellipse ratios a/b of the element's creep tables \[-\]: wider than the table's default
-/// (0.2–5) because flange contacts reach a/b ≈ 6–25 (S1002 on UIC60 at 7 mm: 22.7); a ratio outside them is an
+/// (0.2–5) because flange contacts reach a/b ≈ 6–25 (S1002 on UIC60 at 7 mm: 22.7); a
+/// ratio outside them is an
 /// FD_ERR_INVALID_INPUT at that call.
-pub const TABLE_RATIOS: [f64; 17] = [
+pub const FD_CREEP_TABLE_RATIOS: [f64; 17] = [
     0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0, 50.0, 100.0,
 ];
 
@@ -253,7 +254,7 @@ fn creep_law(o: &FdWheelRailOptions) -> Result<CreepLaw, Failure> {
     };
     let table = |theory| CreepLaw::Table {
         theory,
-        ellipse_ratios: Some(TABLE_RATIOS.to_vec()),
+        ellipse_ratios: Some(FD_CREEP_TABLE_RATIOS.to_vec()),
         points: (o.table_points != 0).then_some(o.table_points as usize),
         range: None,
         grid: (o.creep_grid != 0).then_some(o.creep_grid as usize),
