@@ -1,7 +1,7 @@
 """The C ABI's wheel/rail force element, loaded with ctypes, against the Python API.
 
-The shared library is built with cargo (``cargo build --release -p freightdyn-capi``; a no-op when
-it is current) or taken from ``FREIGHTDYN_CAPI_LIB``. Without cargo or a built library the tests
+The shared library is built with cargo (``cargo build [--release] -p freightdyn-capi``; a no-op
+when it is current) or taken from ``FREIGHTDYN_CAPI_LIB``. Without cargo or a built library the tests
 fail with the reason: the C ABI is part of the project and a missing build is a defect, not a
 skip.
 
@@ -171,8 +171,13 @@ def _library_path() -> Path:
             "the C ABI tests need the shared library: install the Rust toolchain (cargo) or set "
             "FREIGHTDYN_CAPI_LIB to a built libfreightdyn_capi.so"
         )
+    # Rebuild (a no-op when current) in the profile that is already built: release when a
+    # release library exists (a developer's tree), else the debug one that `cargo test` leaves
+    # (CI runs cargo test before pytest), so that the test never compiles the dependencies anew.
+    release = (ROOT / "target" / "release" / "libfreightdyn_capi.so").exists()
+    profile_args, folder = (["--release"], "release") if release else ([], "debug")
     run = subprocess.run(
-        [cargo, "build", "--release", "-p", "freightdyn-capi", "--lib"],
+        [cargo, "build", *profile_args, "-p", "freightdyn-capi", "--lib"],
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -180,7 +185,7 @@ def _library_path() -> Path:
     )
     if run.returncode != 0:
         pytest.fail(f"cargo could not build freightdyn-capi:\n{run.stderr[-3000:]}")
-    path = ROOT / "target" / "release" / "libfreightdyn_capi.so"
+    path = ROOT / "target" / folder / "libfreightdyn_capi.so"
     if not path.exists():
         pytest.fail(f"cargo built freightdyn-capi but {path} is missing")
     return path
