@@ -33,6 +33,7 @@ __all__ = [
     "friction_steady_response",
     "geometry_table",
     "hertz_contact",
+    "integrate_model",
     "model_critical_speed",
     "model_matrices",
     "model_modes",
@@ -396,3 +397,14 @@ def track_synthesize(
     correlation: list[float] | None = None,
 ) -> dict[str, Any]: ...
 def model_plausibility(model_json: str) -> list[str]: ...
+def integrate_model(
+    model_json: str,
+    *,
+    speed: float,
+    initial_state: NDArray[np.float64],
+    times: NDArray[np.float64],
+    method: str,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    step: float = 0.0,
+) -> dict[str, Any]: ...

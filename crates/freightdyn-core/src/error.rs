@@ -60,6 +60,33 @@ pub enum CoreError {
         /// How much finished before the cancellation.
         completed: usize,
     },
+    /// An adaptive integrator's step fell to round-off of the time (a singularity, or an
+    /// event function that cannot be resolved).
+    #[error("the adaptive step fell to {step:e} s at t = {time} s (round-off of the time)")]
+    StepUnderflow {
+        /// Time reached \[s\].
+        time: f64,
+        /// The step size at failure \[s\].
+        step: f64,
+    },
+    /// An adaptive integrator used up its allowance of steps before the end time.
+    #[error(
+        "the adaptive integrator took its maximum of {steps} steps and reached only t = {time} s"
+    )]
+    TooManySteps {
+        /// Time reached \[s\].
+        time: f64,
+        /// Steps taken.
+        steps: usize,
+    },
+    /// Events kept switching at one instant without the time advancing (chattering).
+    #[error("{events} events at t = {time} s without the time advancing (chattering)")]
+    EventChatter {
+        /// Time of the events \[s\].
+        time: f64,
+        /// Events counted there.
+        events: usize,
+    },
 }
 
 impl CoreError {
@@ -73,6 +100,9 @@ impl CoreError {
             | CoreError::InvalidArgument(_)
             | CoreError::StepTooLarge { .. } => ErrorKind::InvalidInput,
             CoreError::NonFinite { .. } => ErrorKind::Convergence,
+            CoreError::StepUnderflow { .. }
+            | CoreError::TooManySteps { .. }
+            | CoreError::EventChatter { .. } => ErrorKind::Convergence,
             CoreError::Cancelled { .. } => ErrorKind::Cancelled,
         }
     }

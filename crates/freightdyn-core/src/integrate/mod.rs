@@ -56,6 +56,9 @@
 //! [`CancelToken`] between chunks of [`FixedStep::chunk_steps`] steps. On cancellation the state
 //! slice holds the last completed step and the observer keeps every sample it received.
 
+pub mod adaptive;
+pub use adaptive::{AdaptiveSettings, AdaptiveStats, DormandPrince};
+
 use crate::cancel::CancelToken;
 use crate::error::{CoreError, Result};
 
