@@ -1,5 +1,4 @@
-"""The 9 DOF hopper through scipy's ``solve_ivp`` (LSODA, RK45) against our integrators, at equal
-accuracy.
+"""The 9 DOF hopper through scipy's ``solve_ivp`` (LSODA, RK45) against ours at equal accuracy.
 
 Usage: ``python benches/python/simulate_peer.py [duration_s] [speed_m_per_s]`` (defaults 5 s and
 20 m/s).
@@ -66,7 +65,9 @@ def viscous_variant(description: dict[str, Any]) -> dict[str, Any]:
     for e in description["elements"]:
         if e["type"] in ("coulomb_friction", "centerplate_friction"):
             c = friction_force(e) / REFERENCE_VELOCITY
-            elements.append({"type": "damper", "name": e["name"], "deflection": e["deflection"], "damping": c})
+            elements.append(
+                {"type": "damper", "name": e["name"], "deflection": e["deflection"], "damping": c}
+            )
         else:
             elements.append(e)
     out["elements"] = elements
@@ -113,10 +114,13 @@ class PeerModel:
                 raise ValueError(f"element type {e['type']!r} is not in the peer's equations")
         first = wheel_rail[0]
         for e in wheel_rail:
-            same = {k: v for k, v in e.items() if k not in ("name", "lateral", "yaw", "longitudinal_position")}
-            ref = {k: v for k, v in first.items() if k not in ("name", "lateral", "yaw", "longitudinal_position")}
+            own = ("name", "lateral", "yaw", "longitudinal_position")
+            same = {k: v for k, v in e.items() if k not in own}
+            ref = {k: v for k, v in first.items() if k not in own}
             if same != ref or "torsion" in e or "contact" in e or e.get("flange") is not None:
-                raise ValueError("the peer's vectorised law needs identical wheel/rail elements without contact data")
+                raise ValueError(
+                    "the peer's vectorised law needs identical wheel/rail elements without contact data"
+                )
         self.lateral = np.array([row(e["lateral"]) for e in wheel_rail])
         self.yaw = np.array([row(e["yaw"]) for e in wheel_rail])
         g = first["geometry"]
@@ -270,7 +274,8 @@ def main() -> None:
                 ratios[method] = cpu / ours_cpu
                 break
         else:
-            rows.append((f"scipy {method}: no tolerance down to 1e-12 reached {target:.1e}", np.nan, np.nan, np.nan, 0))
+            label = f"scipy {method}: no tolerance down to 1e-12 reached {target:.1e}"
+            rows.append((label, np.nan, np.nan, np.nan, 0))
     print(f"{'run':44s} {'error':>9s} {'CPU s':>9s} {'wall s':>9s} {'f evals':>9s}")
     for label, err, cpu, wall, evals in rows:
         print(f"{label:44s} {err:9.2e} {cpu:9.4f} {wall:9.4f} {evals:9d}")

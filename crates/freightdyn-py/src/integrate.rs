@@ -2,13 +2,13 @@
 //! `freightdyn_core::analysis::simulate::ModelSystem`): states at requested times, for reference
 //! runs and the peer benchmark.
 
-use crate::errors::{run_interruptible, to_pyerr};
+use crate::errors::run_interruptible;
 use freightdyn_core::analysis::simulate::ModelSystem;
 use freightdyn_core::integrate::{
     AdaptiveSettings, Discard, DormandPrince, FixedStep, Integrator, Method,
 };
 use freightdyn_core::model::Model;
-use freightdyn_core::{CancelToken, CoreError, ErrorKind};
+use freightdyn_core::{CancelToken, CoreError};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -134,6 +134,7 @@ fn integrate_model<'py>(
     step: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let initial = initial_state.as_slice()?.to_vec();
+    let dim = initial.len();
     let times = times.as_slice()?.to_vec();
     let text = model_json.to_owned();
     let method_name = method.to_owned();
@@ -156,12 +157,9 @@ fn integrate_model<'py>(
         return Err(e);
     }
     let (states, counts) = outcome?;
-    let dim = initial_state.len()?;
     let rows = states.len() / dim.max(1);
     let out = PyDict::new(py);
-    let array = PyArray1::from_vec(py, states)
-        .reshape([rows, dim])
-        .map_err(|e| to_pyerr(py, ErrorKind::InvalidInput, e.to_string()))?;
+    let array = PyArray1::from_vec(py, states).reshape([rows, dim])?;
     out.set_item("states", array)?;
     out.set_item("steps", counts.steps)?;
     out.set_item("rejected", counts.rejected)?;

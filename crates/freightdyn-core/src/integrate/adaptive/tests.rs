@@ -59,6 +59,10 @@ fn harmonic_oscillator_error_follows_the_tolerance() {
         let mut y = [1.0, 0.0];
         let stats = run_to(&mut Harmonic, &mut y, t_end, tol(r));
         let err = (y[0] - t_end.cos()).hypot(y[1] + t_end.sin());
+        println!(
+            "harmonic tol {r:e}: error {err:.2e}, steps {}, rejected {}, f {}",
+            stats.run.steps, stats.rejected, stats.rhs_evaluations
+        );
         assert!(err < 100.0 * r, "tol {r}: error {err}");
         assert!(last / err > 30.0, "tol {r}: error {err} after {last}");
         assert!(stats.run.steps > 0 && stats.rhs_evaluations >= 6 * stats.run.steps);
@@ -77,6 +81,10 @@ fn exponential_decay_relative_error_and_step_count() {
         let stats = run_to(&mut Decay(1.0), &mut y, 20.0, settings);
         let exact = (-20f64).exp();
         let rel = (y[0] - exact).abs() / exact;
+        println!(
+            "decay rtol {r:e}: relative error {rel:.2e}, steps {}",
+            stats.run.steps
+        );
         assert!(rel < 50.0 * r, "rtol {r}: relative error {rel}");
         counts.push(stats.run.steps as f64);
     }
@@ -153,6 +161,7 @@ fn events_are_located_on_the_dense_output() {
     let events: Vec<_> = log.iter().filter(|s| s.0 == Sample::Event).collect();
     for (i, e) in events.iter().enumerate() {
         let exact = (2 * i + 1) as f64 * 2f64.sqrt();
+        println!("bounce {i}: event time error {:.2e} s", e.1 - exact);
         assert!((e.1 - exact).abs() < 1e-11, "event {i} at {}", e.1);
         // Rising after the switch at the landing speed √2.
         assert!((e.2 - 2f64.sqrt()).abs() < 1e-10);
@@ -197,6 +206,7 @@ fn den_hartog_non_stop_motion_with_the_rigid_slider() {
         it.run(&mut sys, t0, &mut y, t_end, &CancelToken::new(), &mut obs)
             .unwrap();
         let err = (y[X] - sol.amplitude_ratio).abs();
+        println!("den hartog r {r} mu {mu}: amplitude error {err:.2e}");
         assert!(
             err < 1e-7,
             "r {r} mu {mu}: x {} vs X {}",
@@ -209,6 +219,10 @@ fn den_hartog_non_stop_motion_with_the_rigid_slider() {
         assert!(events.len() == 4 || events.len() == 5, "{events:?}");
         for (i, &te) in events.iter().enumerate() {
             let exact = t0 + (i + 1) as f64 * half;
+            println!(
+                "den hartog r {r} mu {mu}: reversal {i} time error {:.2e} s",
+                te - exact
+            );
             assert!((te - exact).abs() < 1e-6, "event {i} at {te} vs {exact}");
         }
     }
@@ -246,14 +260,21 @@ fn slider_with_stops_agrees_with_fixed_step_rk4_events() {
         fs.events >= 6 && stats.run.events == fs.events,
         "{stats:?} {fs:?}"
     );
+    let worst = (0..5).fold(0.0f64, |m, i| m.max((ya[i] - yf[i]).abs()));
+    println!(
+        "slider with stops: {} events, largest state difference {worst:.2e}, f {} vs {}",
+        stats.run.events,
+        stats.rhs_evaluations,
+        4 * steps
+    );
     for i in 0..5 {
         assert!(
             (ya[i] - yf[i]).abs() < 1e-7 * yf[i].abs().max(1.0),
             "state {i}: {ya:?} vs {yf:?}"
         );
     }
-    // Far fewer right-hand sides than the fixed-step reference.
-    assert!(stats.rhs_evaluations < 4 * steps / 4, "{stats:?}");
+    // Fewer than a quarter of the fixed-step reference's right-hand sides (4 per step).
+    assert!(stats.rhs_evaluations < steps, "{stats:?}");
 }
 
 /// A wheelset with a lateral rigid slider, linear wheel/rail element and a lateral drive.
@@ -335,6 +356,11 @@ fn model_system_with_rigid_slider_agrees_with_rk4_events() {
     assert_eq!(stats.run.events, fs.events, "{stats:?} {fs:?}");
     assert_eq!(sys.is_stuck(0), fixed_sys.is_stuck(0));
     let scale = [1e-3, 1e-3, 1e-2, 1e-2];
+    println!(
+        "slider wheelset: {} events, differences {:?}",
+        stats.run.events,
+        (0..4).map(|i| (ya[i] - yf[i]).abs()).collect::<Vec<_>>()
+    );
     for i in 0..4 {
         assert!(
             (ya[i] - yf[i]).abs() < 1e-6 * scale[i],
@@ -386,6 +412,13 @@ fn hopper_9dof_agrees_with_fixed_step_rk4() {
     );
     let dmax = yf[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let vmax = yf[n..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = (0..2 * n).fold(0.0f64, |m, i| {
+        m.max((ya[i] - yf[i]).abs() / if i < n { dmax } else { vmax })
+    });
+    println!(
+        "hopper 9dof: largest relative difference {worst:.2e}, {} steps, {} rejected",
+        stats.run.steps, stats.rejected
+    );
     for i in 0..2 * n {
         let scale = if i < n { dmax } else { vmax };
         assert!(
