@@ -15,7 +15,8 @@ use freightdyn_core::analysis::simulate::ModelSystem;
 use freightdyn_core::integrate::{
     AdaptiveSettings, Discard, DormandPrince, FixedStep, Integrator, Method,
 };
-use freightdyn_core::model::{CompiledModel, Element, Model};
+use freightdyn_core::model::compile::CompiledModel;
+use freightdyn_core::model::{Element, Model};
 use freightdyn_core::CancelToken;
 use std::hint::black_box;
 

@@ -114,7 +114,7 @@ class PeerModel:
                 raise ValueError(f"element type {e['type']!r} is not in the peer's equations")
         first = wheel_rail[0]
         for e in wheel_rail:
-            own = ("name", "lateral", "yaw", "longitudinal_position")
+            own = ("name", "lateral", "yaw", "position")
             same = {k: v for k, v in e.items() if k not in own}
             ref = {k: v for k, v in first.items() if k not in own}
             if same != ref or "torsion" in e or "contact" in e or e.get("flange") is not None:

@@ -180,7 +180,7 @@ impl AdaptiveSettings {
                 return bad("first_step", h, "must be finite and > 0 [s]");
             }
         }
-        if !(self.max_step > 0.0) {
+        if self.max_step.is_nan() || self.max_step <= 0.0 {
             return bad("max_step", self.max_step, "must be > 0 [s]");
         }
         if !(self.event_tolerance.is_finite() && self.event_tolerance > 0.0) {
@@ -516,7 +516,7 @@ impl DormandPrince {
             }
             let err = self.step(system, t, h_try);
             stats.rhs_evaluations += 6;
-            if !(err <= 1.0) {
+            if err.is_nan() || err > 1.0 {
                 // Rejected (a non-finite estimate counts as a large error).
                 stats.rejected += 1;
                 let fac = if err.is_finite() {
@@ -548,7 +548,7 @@ impl DormandPrince {
                 if any_negative {
                     for i in 0..self.events {
                         let (ga, gb) = (self.g0[i], self.g1[i]);
-                        if !(gb < 0.0) {
+                        if gb.is_nan() || gb >= 0.0 {
                             continue;
                         }
                         // A start at g ≤ 0 (a switch that has just happened there): only a
@@ -559,7 +559,7 @@ impl DormandPrince {
                             Self::interpolate(&self.dense, 0.5, &mut self.y_probe);
                             system.events(t + 0.5 * h_try, &self.y_probe, &mut self.gt);
                             stats.run.location_substeps += 1;
-                            if !(self.gt[i] > 0.0) {
+                            if self.gt[i].is_nan() || self.gt[i] <= 0.0 {
                                 continue;
                             }
                             (0.5, self.gt[i])

@@ -1,6 +1,9 @@
 //! Tests of the Dormand–Prince integrator against closed forms, Den Hartog's exact friction
 //! solution and the fixed-step methods.
 
+// Exact comparisons are intended where a value is copied or must be reproduced bit for bit.
+#![allow(clippy::float_cmp)]
+
 use super::*;
 use crate::analysis::simulate::{Drive, DriveShape, ModelSystem};
 use crate::integrate::{Discard, FixedStep, Integrator, Method};
