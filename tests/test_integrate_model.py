@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from typing import Any
 
 import numpy as np
 import pytest
@@ -20,7 +21,7 @@ OSCILLATOR = json.dumps(
 )
 
 
-def run(method: str, **kw: float) -> dict[str, object]:
+def run(method: str, **kw: float) -> dict[str, Any]:
     times = np.linspace(0.0, 4.0 * np.pi, 9)
     return _core.integrate_model(
         OSCILLATOR, speed=1.0, initial_state=np.array([1.0, 0.0]), times=times, method=method, **kw
