@@ -34,6 +34,7 @@ __all__ = [
     "friction_steady_response",
     "geometry_table",
     "hertz_contact",
+    "integrate_model",
     "model_critical_speed",
     "model_matrices",
     "model_modes",
@@ -431,3 +432,14 @@ def response_covariance(
 def shaping_filter_psd(filter_json: str, big_omega: NDArray[np.float64]) -> NDArray[np.float64]: ...
 def solve_lyapunov(a: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np.float64]: ...
 def vertical_vehicle(name: str, config: int) -> tuple[str, list[tuple[str, float]]]: ...
+def integrate_model(
+    model_json: str,
+    *,
+    speed: float,
+    initial_state: NDArray[np.float64],
+    times: NDArray[np.float64],
+    method: str,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    step: float = 0.0,
+) -> dict[str, Any]: ...

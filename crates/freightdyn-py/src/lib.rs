@@ -7,6 +7,7 @@ mod creep;
 mod errors;
 mod friction;
 mod geometry;
+mod integrate;
 mod model;
 mod response;
 mod track;
@@ -39,5 +40,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     wheel_rail::register(m)?;
     track::register(m)?;
     response::register(m)?;
+    integrate::register(m)?;
     Ok(())
 }
