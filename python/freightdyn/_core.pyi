@@ -34,6 +34,8 @@ __all__ = [
     "geometry_table",
     "hertz_contact",
     "model_critical_speed",
+    "model_limit_cycles_continuation",
+    "model_limit_cycles_quasilinear",
     "model_matrices",
     "model_modes",
     "model_plausibility",
@@ -396,3 +398,29 @@ def track_synthesize(
     correlation: list[float] | None = None,
 ) -> dict[str, Any]: ...
 def model_plausibility(model_json: str) -> list[str]: ...
+
+# Limit cycles (crates/freightdyn-py/src/limit_cycles.rs)
+def model_limit_cycles_quasilinear(
+    model: CompiledModel,
+    reference: str | None,
+    amplitude_min: float,
+    amplitude_max: float,
+    amplitude_step: float,
+    speed_min: float,
+    speed_max: float,
+    speed_guess: float | None,
+    linearization_json: str,
+) -> dict[str, Any]: ...
+def model_limit_cycles_continuation(
+    model: CompiledModel,
+    reference: str | None,
+    start_amplitude: float,
+    amplitude_step: float,
+    speed_min: float,
+    speed_max: float,
+    linearization_json: str,
+    steps_per_period: int,
+    max_points: int,
+    step: float,
+    direction: float,
+) -> dict[str, Any]: ...

@@ -53,7 +53,14 @@ class ContactNotFoundError(FreightDynError, RuntimeError):
 
 
 class ConvergenceError(FreightDynError, RuntimeError):
-    """An iterative solver did not reach its tolerance; the message gives the residual."""
+    """An iterative solver did not reach its tolerance; the message gives the residual.
+
+    Attributes:
+        partial: what was found before the failure, when the computation keeps it (the limit-cycle
+            branch up to the failing point); ``None`` otherwise.
+    """
+
+    partial: object = None
 
 
 class CancelledError(FreightDynError):

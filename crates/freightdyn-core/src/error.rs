@@ -54,6 +54,10 @@ pub enum CoreError {
         /// The offending value.
         value: f64,
     },
+    /// A continuation or iterative analysis stopped before its end; the message says where (the
+    /// amplitude, speed, ...) and why. The analysis keeps what it found up to there.
+    #[error("{0}")]
+    Stopped(String),
     /// The caller cancelled a long computation; `completed` steps or cases were kept.
     #[error("cancelled after {completed} completed steps")]
     Cancelled {
@@ -72,7 +76,7 @@ impl CoreError {
             CoreError::InvalidInput { .. }
             | CoreError::InvalidArgument(_)
             | CoreError::StepTooLarge { .. } => ErrorKind::InvalidInput,
-            CoreError::NonFinite { .. } => ErrorKind::Convergence,
+            CoreError::NonFinite { .. } | CoreError::Stopped(_) => ErrorKind::Convergence,
             CoreError::Cancelled { .. } => ErrorKind::Cancelled,
         }
     }

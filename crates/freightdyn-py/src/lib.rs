@@ -7,6 +7,7 @@ mod creep;
 mod errors;
 mod friction;
 mod geometry;
+mod limit_cycles;
 mod model;
 mod track;
 mod vehicles;
@@ -37,5 +38,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     vehicles::register(m)?;
     wheel_rail::register(m)?;
     track::register(m)?;
+    limit_cycles::register(m)?;
     Ok(())
 }

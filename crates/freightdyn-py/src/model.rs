@@ -12,7 +12,7 @@ use numpy::{
 };
 use pyo3::prelude::*;
 
-fn parse_lin(lin_json: &str) -> Result<Linearization, CoreError> {
+pub(crate) fn parse_lin(lin_json: &str) -> Result<Linearization, CoreError> {
     // The text comes from `Linearization.to_json`; a syntax error means a non-finite number
     // (Python writes NaN), which is reported as such rather than as a JSON position.
     serde_json::from_str(lin_json).map_err(|e| {
@@ -29,7 +29,7 @@ fn parse_lin(lin_json: &str) -> Result<Linearization, CoreError> {
 #[pyclass(name = "CompiledModel", module = "freightdyn._core", frozen)]
 pub struct PyCompiledModel {
     model: Model,
-    compiled: CompiledModel,
+    pub(crate) compiled: CompiledModel,
 }
 
 /// Plausibility warnings of a model (JSON text); `InvalidModelError` for impossible values (see

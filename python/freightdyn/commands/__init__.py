@@ -16,4 +16,5 @@ MODULES: list[str] = [
     "init",
     "analyze",
     "track",
+    "limit_cycles",
 ]

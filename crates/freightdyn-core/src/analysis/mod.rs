@@ -4,4 +4,6 @@
 
 pub mod linear;
 pub mod modal;
+pub mod periodic;
+pub mod quasilinear;
 pub mod simulate;

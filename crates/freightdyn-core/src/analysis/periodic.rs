@@ -1,0 +1,933 @@
+//! Exact periodic orbits of the nonlinear model: shooting, pseudo-arclength continuation in a
+//! parameter (the speed), Floquet multipliers, folds and period doublings.
+//!
+//! **Shooting.** An orbit of period T through x₀ satisfies φ_T(x₀; p) − x₀ = 0, with φ the flow
+//! of the fixed-step integrator ([`crate::integrate`], classical RK4 with N steps of h = T/N, so
+//! the discrete flow is smooth in T). A phase condition ℓ·x₀ = 0 picks one point of the orbit
+//! (by default: the reference coordinate's velocity is zero, i.e. x₀ lies at an extreme of the
+//! reference coordinate). The unknowns are z = (x₀, T, p); the Jacobian is
+//!
+//! ```text
+//!   [ M − I   f(φ_T)   ∂φ/∂p ]
+//!   [ ℓᵀ      0        0     ]
+//!   [ τᵀ (arclength row)     ]
+//! ```
+//!
+//! with the monodromy matrix M = ∂φ_T/∂x₀ and ∂φ/∂p by central finite differences of the flow
+//! (2·dim + 2 integrations per Newton iteration) and ∂φ_T/∂T = f(φ_T).
+//!
+//! **Continuation.** Pseudo-arclength in scaled unknowns u = z/w (w the sizes of the first orbit's
+//! state, period and parameter): predictor u + Δs·τ along the unit tangent τ (the null vector of
+//! the first two block rows, its sign kept from one point to the next), Newton corrector with the
+//! arclength condition τ·(u − u_k) = Δs; Δs halves after a failed corrector and grows after easy
+//! ones. Folds (a multiplier through +1, where the branch turns back in p) are located where
+//! dp/ds changes sign, at the interpolated zero of dp/ds; period doublings (a multiplier through
+//! −1) where Π(1 + μ_i) over the non-trivial multipliers changes sign, by linear interpolation.
+//! Both are regular points of the arclength parametrisation, so the branch is followed through a
+//! fold onto its unstable part.
+//!
+//! **Floquet multipliers** are the eigenvalues of M at the converged orbit; the trivial one (the
+//! flow direction, μ = 1) is the one nearest 1. An orbit is stable when every other multiplier
+//! lies inside the unit circle.
+//!
+//! The flow must be smooth enough for finite differences: models with stick/slip friction
+//! (rigid sliders, Jenkins elements) switch discrete states inside the flow and are refused;
+//! the wheel/rail nonlinearity (creep laws, geometry tables, the flange dead band) is allowed.
+
+use super::modal::{eigen_dense, C64};
+use super::quasilinear::should_stop;
+use crate::analysis::simulate::ModelSystem;
+use crate::cancel::CancelToken;
+use crate::elements::scalar::ScalarLaw;
+use crate::error::{CoreError, Result};
+use crate::integrate::{Discard, FixedStep, Integrator, Method, Sample, SwitchedSystem};
+use crate::model::compile::{CompiledModel, Resolved, Sparse};
+use nalgebra::{DMatrix, DVector};
+
+/// An autonomous flow depending on one parameter, as the shooting method sees it.
+pub trait ParametricFlow {
+    /// Number of states.
+    fn dim(&self) -> usize;
+    /// Integrate `x` over a time `period` \[s\] at parameter `p` in `steps` fixed steps, calling
+    /// `sample(x)` at every step when given.
+    fn flow(
+        &self,
+        p: f64,
+        x: &mut [f64],
+        period: f64,
+        steps: usize,
+        cancel: &CancelToken,
+        sample: Option<&mut dyn FnMut(&[f64])>,
+    ) -> Result<()>;
+    /// ẋ = f(x; p).
+    fn rhs(&self, p: f64, x: &[f64], dx: &mut [f64]) -> Result<()>;
+}
+
+/// A [`ParametricFlow`] from a function building a [`SwitchedSystem`] at each parameter value
+/// (RK4; the system must have no events).
+pub struct SystemFlow<F> {
+    build: F,
+    dim: usize,
+}
+
+impl<S: SwitchedSystem, F: Fn(f64) -> Result<S>> SystemFlow<F> {
+    /// The flow of the systems `build(p)`; `p0` is a parameter value to check them at.
+    ///
+    /// # Errors
+    /// `build`'s error; `InvalidModel` when the system has located events (stick/slip).
+    pub fn new(build: F, p0: f64) -> Result<Self> {
+        let s = build(p0)?;
+        if s.event_count() > 0 {
+            return Err(CoreError::InvalidModel(
+                "periodic orbits by shooting need a smooth flow: the system has stick/slip \
+                 events (rigid friction sliders)"
+                    .into(),
+            ));
+        }
+        Ok(SystemFlow {
+            dim: s.dim(),
+            build,
+        })
+    }
+}
+
+impl<S: SwitchedSystem, F: Fn(f64) -> Result<S>> ParametricFlow for SystemFlow<F> {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn flow(
+        &self,
+        p: f64,
+        x: &mut [f64],
+        period: f64,
+        steps: usize,
+        cancel: &CancelToken,
+        sample: Option<&mut dyn FnMut(&[f64])>,
+    ) -> Result<()> {
+        let mut s = (self.build)(p)?;
+        let settings = FixedStep::new(Method::Rk4, period / steps as f64)?;
+        let mut it = Integrator::new(settings, &s)?;
+        match sample {
+            Some(f) => {
+                let mut obs = |kind: Sample, _t: f64, y: &[f64], _s: &S| {
+                    if kind != Sample::Start {
+                        f(y);
+                    }
+                };
+                it.run(&mut s, 0.0, x, steps, cancel, &mut obs)?;
+            }
+            None => {
+                it.run(&mut s, 0.0, x, steps, cancel, &mut Discard)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn rhs(&self, p: f64, x: &[f64], dx: &mut [f64]) -> Result<()> {
+        let s = (self.build)(p)?;
+        s.rhs(0.0, x, dx);
+        Ok(())
+    }
+}
+
+/// A compiled model at speed p as a [`ParametricFlow`]; force-law failures (a displacement
+/// beyond a geometry table) become errors.
+pub struct ModelFlow<'a> {
+    model: &'a CompiledModel,
+}
+
+impl<'a> ModelFlow<'a> {
+    /// The model's flow; `InvalidModel` when it has friction elements with stick/slip.
+    ///
+    /// # Errors
+    /// As said.
+    pub fn new(model: &'a CompiledModel) -> Result<Self> {
+        for (name, e) in model.element_names.iter().zip(&model.elements) {
+            if let Resolved::Scalar { law, .. } = e {
+                if matches!(law, ScalarLaw::Coulomb(_) | ScalarLaw::Jenkins(..)) {
+                    return Err(CoreError::InvalidModel(format!(
+                        "periodic orbits by shooting need a smooth flow, but element {name:?} is \
+                         a friction element with stick/slip; use the quasi-linear method for \
+                         this model"
+                    )));
+                }
+            }
+        }
+        Ok(ModelFlow { model })
+    }
+
+    fn check(system: &ModelSystem<'_>) -> Result<()> {
+        match system.take_error() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}
+
+impl ParametricFlow for ModelFlow<'_> {
+    fn dim(&self) -> usize {
+        2 * self.model.n()
+    }
+
+    fn flow(
+        &self,
+        p: f64,
+        x: &mut [f64],
+        period: f64,
+        steps: usize,
+        cancel: &CancelToken,
+        sample: Option<&mut dyn FnMut(&[f64])>,
+    ) -> Result<()> {
+        let mut s = ModelSystem::new(self.model, p, Vec::new())?;
+        let settings = FixedStep::new(Method::Rk4, period / steps as f64)?;
+        let mut it = Integrator::new(settings, &s)?;
+        let outcome = match sample {
+            Some(f) => {
+                let mut obs = |kind: Sample, _t: f64, y: &[f64], _s: &ModelSystem<'_>| {
+                    if kind != Sample::Start {
+                        f(y);
+                    }
+                };
+                it.run(&mut s, 0.0, x, steps, cancel, &mut obs)
+            }
+            None => it.run(&mut s, 0.0, x, steps, cancel, &mut Discard),
+        };
+        Self::check(&s)?;
+        outcome.map(|_| ())
+    }
+
+    fn rhs(&self, p: f64, x: &[f64], dx: &mut [f64]) -> Result<()> {
+        let s = ModelSystem::new(self.model, p, Vec::new())?;
+        s.rhs(0.0, x, dx);
+        Self::check(&s)
+    }
+}
+
+/// Options of the shooting and the continuation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicOptions {
+    /// RK4 steps per period N.
+    pub steps_per_period: usize,
+    /// Newton tolerance on the scaled residual and correction \[-\].
+    pub tolerance: f64,
+    /// Newton iterations per point.
+    pub max_newton: usize,
+    /// Relative finite-difference step of the Jacobian \[-\] (of the unknowns' sizes).
+    pub fd_step: f64,
+    /// Initial arclength step in scaled unknowns \[-\].
+    pub step: f64,
+    /// Smallest arclength step before the branch stops \[-\].
+    pub step_min: f64,
+    /// Largest arclength step \[-\].
+    pub step_max: f64,
+    /// Number of points to compute (the first included).
+    pub max_points: usize,
+    /// The branch stops when the parameter leaves \[param_min, param_max\].
+    pub param_min: f64,
+    /// Upper end of the parameter range.
+    pub param_max: f64,
+    /// Initial direction of the parameter: +1 increasing, −1 decreasing.
+    pub direction: f64,
+    /// Size of the parameter in the arclength metric (`None`: its starting value).
+    pub parameter_scale: Option<f64>,
+    /// Largest Newton correction in scaled unknowns; a longer one is shortened (damped Newton).
+    pub max_correction: f64,
+}
+
+impl Default for PeriodicOptions {
+    fn default() -> Self {
+        PeriodicOptions {
+            steps_per_period: 1000,
+            tolerance: 1e-10,
+            max_newton: 20,
+            fd_step: 1e-6,
+            step: 0.05,
+            step_min: 1e-4,
+            step_max: 0.2,
+            max_points: 100,
+            param_min: f64::NEG_INFINITY,
+            param_max: f64::INFINITY,
+            direction: -1.0,
+            parameter_scale: None,
+            max_correction: 0.25,
+        }
+    }
+}
+
+/// One periodic orbit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicOrbit {
+    /// Parameter value p (the speed \[m/s\] for a model).
+    pub parameter: f64,
+    /// Period T \[s\].
+    pub period: f64,
+    /// A point x₀ of the orbit (on the phase condition).
+    pub initial_state: Vec<f64>,
+    /// Half the peak-to-peak excursion of the reference functional over the orbit \[m\].
+    pub amplitude: f64,
+    /// Floquet multipliers (eigenvalues of the monodromy matrix), the trivial one included.
+    pub multipliers: Vec<C64>,
+    /// Index of the trivial multiplier in `multipliers`.
+    pub trivial: usize,
+    /// Largest modulus of the non-trivial multipliers \[-\].
+    pub floquet_max: f64,
+    /// Whether every non-trivial multiplier lies inside the unit circle.
+    pub stable: bool,
+    /// Newton iterations this point took.
+    pub newton_iterations: usize,
+}
+
+impl PeriodicOrbit {
+    /// Angular frequency 2π/T \[rad/s\].
+    pub fn frequency(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.period
+    }
+}
+
+/// A located bifurcation of the branch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bifurcation {
+    /// Parameter value \[m/s\] for a model.
+    pub parameter: f64,
+    /// Amplitude there (interpolated) \[m\].
+    pub amplitude: f64,
+    /// Index of the branch point after which it lies.
+    pub after: usize,
+}
+
+/// A branch of periodic orbits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicBranch {
+    /// The orbits in continuation order.
+    pub points: Vec<PeriodicOrbit>,
+    /// Folds (a multiplier through +1).
+    pub folds: Vec<Bifurcation>,
+    /// Period doublings (a multiplier through −1).
+    pub period_doublings: Vec<Bifurcation>,
+    /// Why the branch stopped early, if it did (the points found are kept).
+    pub error: Option<CoreError>,
+}
+
+/// The shooting problem: flow, phase functional, reference functional, options.
+pub struct Shooting<'a, F: ParametricFlow> {
+    flow: &'a F,
+    phase: Vec<f64>,
+    reference: Vec<f64>,
+    opts: PeriodicOptions,
+    cancel: CancelToken,
+}
+
+/// Newton's outcome: the unknowns, the Jacobian (first d+1 rows) at the solution, iterations.
+struct Solved {
+    z: Vec<f64>,
+    jac: DMatrix<f64>,
+    iterations: usize,
+}
+
+fn stopped(p: f64, why: impl std::fmt::Display) -> CoreError {
+    CoreError::Stopped(format!("periodic-orbit continuation at parameter {p:.6}: {why}"))
+}
+
+impl<'a, F: ParametricFlow> Shooting<'a, F> {
+    /// A shooting problem on `flow` with phase condition `phase`·x₀ = 0 and amplitude measured on
+    /// `reference`·x (both of length dim).
+    ///
+    /// # Errors
+    /// `InvalidInput` for bad options or functional lengths.
+    pub fn new(
+        flow: &'a F,
+        phase: Vec<f64>,
+        reference: Vec<f64>,
+        opts: PeriodicOptions,
+        cancel: Option<&CancelToken>,
+    ) -> Result<Self> {
+        let d = flow.dim();
+        if phase.len() != d || reference.len() != d || phase.iter().all(|c| *c == 0.0) {
+            return Err(CoreError::InvalidInput {
+                name: "phase",
+                value: phase.len() as f64,
+                reason: "the phase and reference functionals need one nonzero entry per state",
+            });
+        }
+        for (name, v) in [
+            ("tolerance", opts.tolerance),
+            ("fd_step", opts.fd_step),
+            ("step", opts.step),
+            ("step_min", opts.step_min),
+            ("step_max", opts.step_max),
+            ("max_correction", opts.max_correction),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(CoreError::InvalidInput {
+                    name,
+                    value: v,
+                    reason: "must be finite and > 0",
+                });
+            }
+        }
+        if opts.steps_per_period < 8 || opts.max_newton == 0 || opts.max_points == 0 {
+            return Err(CoreError::InvalidInput {
+                name: "steps_per_period",
+                value: opts.steps_per_period as f64,
+                reason: "needs steps_per_period >= 8, max_newton >= 1 and max_points >= 1",
+            });
+        }
+        Ok(Shooting {
+            flow,
+            phase,
+            reference,
+            opts,
+            cancel: cancel.cloned().unwrap_or_else(|| {
+                crate::cancel::ambient().unwrap_or_default()
+            }),
+        })
+    }
+
+    fn d(&self) -> usize {
+        self.flow.dim()
+    }
+
+    fn flow_end(&self, x0: &[f64], period: f64, p: f64) -> Result<Vec<f64>> {
+        if should_stop(Some(&self.cancel)) {
+            return Err(CoreError::Cancelled { completed: 0 });
+        }
+        let mut x = x0.to_vec();
+        self.flow
+            .flow(p, &mut x, period, self.opts.steps_per_period, &self.cancel, None)?;
+        Ok(x)
+    }
+
+    /// Residual R = φ_T(x₀) − x₀ and the Jacobian rows [M − I, f(φ), ∂φ/∂p; ℓ, 0, 0] at z,
+    /// the finite-difference steps scaled by `w`.
+    fn residual_jacobian(&self, z: &[f64], w: &[f64]) -> Result<(Vec<f64>, DMatrix<f64>)> {
+        let d = self.d();
+        let (x0, period, p) = (&z[..d], z[d], z[d + 1]);
+        let end = self.flow_end(x0, period, p)?;
+        let r: Vec<f64> = end.iter().zip(x0).map(|(a, b)| a - b).collect();
+        let mut jac = DMatrix::zeros(d + 1, d + 2);
+        let mut xp = x0.to_vec();
+        for j in 0..d {
+            let h = self.opts.fd_step * w[j];
+            xp[j] = x0[j] + h;
+            let plus = self.flow_end(&xp, period, p)?;
+            xp[j] = x0[j] - h;
+            let minus = self.flow_end(&xp, period, p)?;
+            xp[j] = x0[j];
+            for i in 0..d {
+                jac[(i, j)] = (plus[i] - minus[i]) / (2.0 * h) - if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let mut f = vec![0.0; d];
+        self.flow.rhs(p, &end, &mut f)?;
+        let hp = self.opts.fd_step * w[d + 1];
+        let plus = self.flow_end(x0, period, p + hp)?;
+        let minus = self.flow_end(x0, period, p - hp)?;
+        for i in 0..d {
+            jac[(i, d)] = f[i];
+            jac[(i, d + 1)] = (plus[i] - minus[i]) / (2.0 * hp);
+        }
+        for j in 0..d {
+            jac[(d, j)] = self.phase[j];
+        }
+        Ok((r, jac))
+    }
+
+    /// Newton on [R; ℓ·x₀; extra(z)] where `extra` is either p = p_fixed (None) or the arclength
+    /// condition τ·(z − z_k)/w = Δs.
+    fn newton(
+        &self,
+        mut z: Vec<f64>,
+        w: &[f64],
+        arclength: Option<(&[f64], &[f64], f64)>,
+    ) -> Result<Solved> {
+        let d = self.d();
+        let p_fixed = z[d + 1];
+        for it in 1..=self.opts.max_newton {
+            let (r, jac) = self.residual_jacobian(&z, w)?;
+            let mut full = DMatrix::zeros(d + 2, d + 2);
+            full.view_mut((0, 0), (d + 1, d + 2)).copy_from(&jac);
+            let mut rhs = DVector::zeros(d + 2);
+            for i in 0..d {
+                rhs[i] = -r[i];
+            }
+            rhs[d] = -(0..d).map(|j| self.phase[j] * z[j]).sum::<f64>();
+            match arclength {
+                None => {
+                    full[(d + 1, d + 1)] = 1.0;
+                    rhs[d + 1] = p_fixed - z[d + 1];
+                }
+                Some((tau, zk, ds)) => {
+                    let mut g = -ds;
+                    for j in 0..d + 2 {
+                        full[(d + 1, j)] = tau[j] / w[j];
+                        g += tau[j] * (z[j] - zk[j]) / w[j];
+                    }
+                    rhs[d + 1] = -g;
+                }
+            }
+            let dz = full
+                .lu()
+                .solve(&rhs)
+                .ok_or_else(|| stopped(z[d + 1], "singular shooting Jacobian"))?;
+            let scaled_res = r
+                .iter()
+                .zip(w)
+                .map(|(a, b)| (a / b).abs())
+                .fold(0.0, f64::max);
+            let scaled_dz = dz
+                .iter()
+                .zip(w)
+                .map(|(a, b)| (a / b).abs())
+                .fold(0.0, f64::max);
+            let damp = (self.opts.max_correction / scaled_dz).min(1.0);
+            for j in 0..d + 2 {
+                z[j] += damp * dz[j];
+            }
+            if !(z[d].is_finite() && z[d] > 0.0) {
+                return Err(stopped(z[d + 1], "the period became non-positive"));
+            }
+            if damp == 1.0
+                && (scaled_dz < self.opts.tolerance || scaled_res < 0.1 * self.opts.tolerance)
+            {
+                let (_, jac) = self.residual_jacobian(&z, w)?;
+                return Ok(Solved {
+                    z,
+                    jac,
+                    iterations: it,
+                });
+            }
+        }
+        Err(stopped(
+            z[d + 1],
+            format!(
+                "Newton did not converge in {} iterations",
+                self.opts.max_newton
+            ),
+        ))
+    }
+
+    /// The orbit of the solved unknowns: multipliers from M = J[:d, :d] + I, the amplitude from
+    /// one sampled period.
+    fn orbit(&self, s: &Solved) -> Result<PeriodicOrbit> {
+        let d = self.d();
+        let mut mono = vec![0.0; d * d];
+        for i in 0..d {
+            for j in 0..d {
+                mono[i * d + j] = s.jac[(i, j)] + if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let (p, period) = (s.z[d + 1], s.z[d]);
+        let (multipliers, _, _) = eigen_dense(&mono, d, p)?;
+        let trivial = (0..d)
+            .min_by(|&a, &b| {
+                (multipliers[a] - 1.0)
+                    .norm()
+                    .total_cmp(&(multipliers[b] - 1.0).norm())
+            })
+            .unwrap_or(0);
+        let floquet_max = (0..d)
+            .filter(|&j| j != trivial)
+            .map(|j| multipliers[j].norm())
+            .fold(0.0, f64::max);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let reference = &self.reference;
+        let mut sample = |y: &[f64]| {
+            let r: f64 = y.iter().zip(reference).map(|(a, b)| a * b).sum();
+            lo = lo.min(r);
+            hi = hi.max(r);
+        };
+        let mut x = s.z[..d].to_vec();
+        let r0: f64 = x.iter().zip(reference).map(|(a, b)| a * b).sum();
+        self.flow.flow(
+            p,
+            &mut x,
+            period,
+            self.opts.steps_per_period,
+            &self.cancel,
+            Some(&mut sample),
+        )?;
+        Ok(PeriodicOrbit {
+            parameter: p,
+            period,
+            initial_state: s.z[..d].to_vec(),
+            amplitude: 0.5 * (hi.max(r0) - lo.min(r0)),
+            multipliers,
+            trivial,
+            floquet_max,
+            stable: floquet_max < 1.0,
+            newton_iterations: s.iterations,
+        })
+    }
+
+    /// Correct a guess (x₀, T) at fixed parameter `p` to a periodic orbit.
+    ///
+    /// # Errors
+    /// [`CoreError::Stopped`] when Newton fails; the flow's errors.
+    pub fn correct(&self, x0: &[f64], period: f64, p: f64) -> Result<PeriodicOrbit> {
+        let (z, w) = self.start(x0, period, p)?;
+        let s = self.newton(z, &w, None)?;
+        self.orbit(&s)
+    }
+
+    fn start(&self, x0: &[f64], period: f64, p: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+        let d = self.d();
+        if x0.len() != d || !(period.is_finite() && period > 0.0) || !p.is_finite() {
+            return Err(CoreError::InvalidInput {
+                name: "initial_state",
+                value: x0.len() as f64,
+                reason: "the guess needs dim states, a period > 0 [s] and a finite parameter",
+            });
+        }
+        let mut z = x0.to_vec();
+        z.push(period);
+        z.push(p);
+        // Sizes: positions and velocities by their own largest entry, period and parameter by
+        // their values.
+        let half = d / 2;
+        let size = |r: std::ops::Range<usize>| {
+            x0[r]
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+                .max(1e-12)
+        };
+        let (sq, sv) = if d % 2 == 0 && half > 0 {
+            (size(0..half), size(half..d))
+        } else {
+            let s = size(0..d);
+            (s, s)
+        };
+        // A half that is zero at the guess (a phase condition on it) takes a share of the other.
+        let floor = 1e-2 * sq.max(sv);
+        let (sq, sv) = (sq.max(floor), sv.max(floor));
+        let mut w: Vec<f64> = (0..d).map(|j| if j < half { sq } else { sv }).collect();
+        w.push(period);
+        w.push(self.opts.parameter_scale.unwrap_or(p.abs().max(1e-3)));
+        Ok((z, w))
+    }
+
+    /// Unit tangent (in scaled unknowns) of the branch at a solution: the null vector of the
+    /// Jacobian rows, oriented along `prev`.
+    fn tangent(&self, jac: &DMatrix<f64>, w: &[f64], prev: &[f64]) -> Result<Vec<f64>> {
+        let d = self.d();
+        let mut full = DMatrix::zeros(d + 2, d + 2);
+        for i in 0..d + 1 {
+            for j in 0..d + 2 {
+                full[(i, j)] = jac[(i, j)] * w[j];
+            }
+        }
+        for j in 0..d + 2 {
+            full[(d + 1, j)] = prev[j];
+        }
+        let mut rhs = DVector::zeros(d + 2);
+        rhs[d + 1] = 1.0;
+        let t = full
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| stopped(f64::NAN, "singular tangent system"))?;
+        let norm = t.norm();
+        Ok(t.iter().map(|x| x / norm).collect())
+    }
+
+    /// Trace the branch from the guess (x₀, T, p): correct at fixed p, then pseudo-arclength
+    /// continuation for up to `max_points` points.
+    ///
+    /// # Errors
+    /// The first point's failure. Later failures and cancellation end the branch with the
+    /// points kept and the error in [`PeriodicBranch::error`].
+    pub fn branch(&self, x0: &[f64], period: f64, p: f64) -> Result<PeriodicBranch> {
+        let d = self.d();
+        let (z0, w) = self.start(x0, period, p)?;
+        let first = self.newton(z0, &w, None)?;
+        let mut points = vec![self.orbit(&first)?];
+        let mut dir = vec![0.0; d + 2];
+        dir[d + 1] = self.opts.direction.signum();
+        let mut tau = self.tangent(&first.jac, &w, &dir)?;
+        let mut z = first.z;
+        let mut ds = self.opts.step;
+        let mut taus = vec![tau.clone()];
+        let mut error = None;
+        while points.len() < self.opts.max_points {
+            let pred: Vec<f64> = (0..d + 2).map(|j| z[j] + ds * tau[j] * w[j]).collect();
+            match self.newton(pred, &w, Some((&tau, &z, ds))) {
+                Ok(s) => {
+                    let orbit = self.orbit(&s)?;
+                    let new_tau = self.tangent(&s.jac, &w, &tau)?;
+                    let easy = s.iterations <= 3;
+                    z = s.z;
+                    tau = new_tau;
+                    taus.push(tau.clone());
+                    let p_now = orbit.parameter;
+                    points.push(orbit);
+                    if easy {
+                        ds = (ds * 1.5).min(self.opts.step_max);
+                    }
+                    if !(self.opts.param_min..=self.opts.param_max).contains(&p_now) {
+                        break;
+                    }
+                }
+                Err(CoreError::Cancelled { .. }) => {
+                    error = Some(CoreError::Cancelled {
+                        completed: points.len(),
+                    });
+                    break;
+                }
+                Err(e) => {
+                    if ds * 0.5 >= self.opts.step_min {
+                        ds *= 0.5;
+                    } else {
+                        error = Some(e);
+                        break;
+                    }
+                }
+            }
+        }
+        let (folds, period_doublings) = locate(&points, &taus, d);
+        Ok(PeriodicBranch {
+            points,
+            folds,
+            period_doublings,
+            error,
+        })
+    }
+}
+
+/// Folds (sign change of dp/ds) and period doublings (sign change of Π(1 + μ)) between points.
+fn locate(points: &[PeriodicOrbit], taus: &[Vec<f64>], d: usize) -> (Vec<Bifurcation>, Vec<Bifurcation>) {
+    let mut folds = Vec::new();
+    let mut pds = Vec::new();
+    let pd_test = |o: &PeriodicOrbit| {
+        o.multipliers
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != o.trivial)
+            .fold(C64::new(1.0, 0.0), |acc, (_, m)| acc * (m + 1.0))
+            .re
+    };
+    for k in 1..points.len() {
+        let (a, b) = (&points[k - 1], &points[k]);
+        let (ta, tb) = (taus[k - 1][d + 1], taus[k][d + 1]);
+        if ta.signum() != tb.signum() && ta != 0.0 {
+            // dp/ds linear between the points: the extremum of p at its zero.
+            let f = ta / (ta - tb);
+            let parameter = {
+                // p(s) with p' linear from ta to tb over the step (w_p·Δs = span): the extreme
+                // value at s = f·Δs.
+                let span = (b.parameter - a.parameter) / (0.5 * (ta + tb));
+                if span.is_finite() && (ta + tb).abs() > 1e-3 * ta.abs() {
+                    a.parameter + ta * f * span * 0.5
+                } else {
+                    a.parameter + f * (b.parameter - a.parameter)
+                }
+            };
+            folds.push(Bifurcation {
+                parameter,
+                amplitude: a.amplitude + f * (b.amplitude - a.amplitude),
+                after: k - 1,
+            });
+        }
+        let (ga, gb) = (pd_test(a), pd_test(b));
+        if ga.signum() != gb.signum() && ga != 0.0 {
+            let f = ga / (ga - gb);
+            pds.push(Bifurcation {
+                parameter: a.parameter + f * (b.parameter - a.parameter),
+                amplitude: a.amplitude + f * (b.amplitude - a.amplitude),
+                after: k - 1,
+            });
+        }
+    }
+    (folds, pds)
+}
+
+/// The phase and reference functionals of a model for the reference row `reference` (over the
+/// DOFs): phase J·q̇ = 0 (x₀ at an extreme of the reference coordinate), amplitude J·q.
+pub fn model_functionals(model: &CompiledModel, reference: &Sparse) -> (Vec<f64>, Vec<f64>) {
+    let n = model.n();
+    let mut phase = vec![0.0; 2 * n];
+    let mut refr = vec![0.0; 2 * n];
+    for &(i, c) in reference {
+        phase[n + i] += c;
+        refr[i] += c;
+    }
+    (phase, refr)
+}
+
+/// A shooting guess from a quasi-linear cycle: x₀ = \[A·Re v, −A·ω·Im v\] (the reference
+/// coordinate at its maximum A, its velocity zero) and T = 2π/ω.
+pub fn guess_from_quasilinear(point: &super::quasilinear::QuasiLinearPoint) -> (Vec<f64>, f64) {
+    let (a, w) = (point.amplitude, point.frequency);
+    let mut x0: Vec<f64> = point.mode_shape.iter().map(|v| a * v.re).collect();
+    x0.extend(point.mode_shape.iter().map(|v| -a * w * v.im));
+    (x0, 2.0 * std::f64::consts::PI / w)
+}
+
+/// Continue the periodic orbits of `model` in speed from the quasi-linear cycle `start`, with
+/// the amplitude and phase on the reference coordinate `reference` (as
+/// [`super::quasilinear::QuasiLinearOptions::reference`]).
+///
+/// # Errors
+/// A model with stick/slip friction (`InvalidModel`), a bad reference, the first point's
+/// failure; later failures end the branch (see [`Shooting::branch`]).
+pub fn model_branch(
+    model: &CompiledModel,
+    reference: Option<&str>,
+    start: &super::quasilinear::QuasiLinearPoint,
+    options: PeriodicOptions,
+    cancel: Option<&CancelToken>,
+) -> Result<PeriodicBranch> {
+    let flow = ModelFlow::new(model)?;
+    let (_, row) = super::quasilinear::reference_row(model, reference)?;
+    let (phase, refr) = model_functionals(model, &row);
+    let shooting = Shooting::new(&flow, phase, refr, options, cancel)?;
+    let (x0, period) = guess_from_quasilinear(start);
+    shooting.branch(&x0, period, start.speed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::quasilinear::{limit_cycle_branch, tests::flanged_wheelset, QuasiLinearOptions};
+    use std::f64::consts::PI;
+
+    /// Hopf normal forms in Cartesian form: ṙ = r·g(r²), θ̇ = ω, with g = μ − r² (supercritical)
+    /// or g = μ + r² − r⁴ (subcritical, a fold of cycles at μ = −1/4).
+    struct Hopf {
+        mu: f64,
+        omega: f64,
+        sub: bool,
+    }
+
+    impl SwitchedSystem for Hopf {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&self, _t: f64, y: &[f64], d: &mut [f64]) {
+            let r2 = y[0] * y[0] + y[1] * y[1];
+            let g = if self.sub {
+                self.mu + r2 - r2 * r2
+            } else {
+                self.mu - r2
+            };
+            d[0] = g * y[0] - self.omega * y[1];
+            d[1] = self.omega * y[0] + g * y[1];
+        }
+    }
+
+    #[test]
+    fn floquet_multipliers_of_the_hopf_normal_form() {
+        // r' = μr − r³: the cycle r = √μ, T = 2π/ω has multipliers 1 and exp(−2μT).
+        let omega = 2.0 * PI * 1.3;
+        for mu in [0.25, 1.0] {
+            let flow = SystemFlow::new(|m: f64| Ok(Hopf { mu: m, omega, sub: false }), mu).unwrap();
+            let opts = PeriodicOptions {
+                steps_per_period: 400,
+                ..PeriodicOptions::default()
+            };
+            let s = Shooting::new(&flow, vec![0.0, 1.0], vec![1.0, 0.0], opts, None).unwrap();
+            let o = s
+                .correct(&[0.9 * mu.sqrt(), 0.0], 1.05 * 2.0 * PI / omega, mu)
+                .unwrap();
+            let t = 2.0 * PI / omega;
+            assert!((o.period - t).abs() < 1e-9 * t, "{} vs {t}", o.period);
+            assert!((o.amplitude - mu.sqrt()).abs() < 1e-8, "{}", o.amplitude);
+            let nontrivial = o.multipliers[1 - o.trivial];
+            let expect = (-2.0 * mu * t).exp();
+            assert!((o.multipliers[o.trivial] - 1.0).norm() < 1e-6);
+            assert!((nontrivial - expect).norm() < 1e-6, "{nontrivial} vs {expect}");
+            assert!(o.stable && (o.floquet_max - expect).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn continuation_through_the_fold_of_the_subcritical_hopf_form() {
+        // r' = r(μ + r² − r⁴): cycles r² = (1 ± √(1 + 4μ))/2, a fold at μ = −1/4, r² = 1/2; the
+        // outer cycles are stable (multiplier exp(T·(2r² − 4r⁴)) < 1), the inner unstable.
+        let omega = 2.0 * PI;
+        let flow = SystemFlow::new(|m: f64| Ok(Hopf { mu: m, omega, sub: true }), 0.0).unwrap();
+        let opts = PeriodicOptions {
+            steps_per_period: 400,
+            step: 0.05,
+            step_max: 0.1,
+            max_points: 60,
+            param_min: -0.3,
+            param_max: 0.05,
+            direction: -1.0,
+            parameter_scale: Some(0.1),
+            ..PeriodicOptions::default()
+        };
+        let s = Shooting::new(&flow, vec![0.0, 1.0], vec![1.0, 0.0], opts, None).unwrap();
+        let b = s.branch(&[1.0, 0.0], 1.0, 0.0).unwrap();
+        assert!(b.error.is_none(), "{:?}", b.error);
+        assert_eq!(b.folds.len(), 1, "{:?}", b.folds);
+        let fold = b.folds[0];
+        assert!((fold.parameter + 0.25).abs() < 2e-4, "fold at {}", fold.parameter);
+        assert!((fold.amplitude - 0.5f64.sqrt()).abs() < 0.02, "{}", fold.amplitude);
+        let t = 1.0;
+        for o in &b.points {
+            let r2 = o.amplitude * o.amplitude;
+            let g = o.parameter + r2 - r2 * r2;
+            assert!(g.abs() < 1e-7, "off the cycle: μ = {}, r = {}", o.parameter, o.amplitude);
+            let expect = (t * (2.0 * r2 - 4.0 * r2 * r2)).exp();
+            let m = o.multipliers[1 - o.trivial].re;
+            assert!((m - expect).abs() < 1e-6, "{m} vs {expect}");
+            assert_eq!(o.stable, r2 > 0.5, "r² = {r2}");
+        }
+        assert!(b.points.iter().any(|o| !o.stable) && b.points.iter().any(|o| o.stable));
+    }
+
+    #[test]
+    fn friction_models_are_refused() {
+        let m = crate::model::vehicles::vehicle("ln-hopper", 6, "5dof")
+            .unwrap()
+            .compile()
+            .unwrap();
+        let err = ModelFlow::new(&m).err().unwrap().to_string();
+        assert!(err.contains("stick/slip"), "{err}");
+    }
+
+    #[test]
+    fn flanged_wheelset_exact_cycles_against_harmonic_balance() {
+        let model = flanged_wheelset().compile().unwrap();
+        let q = QuasiLinearOptions {
+            amplitude_min: 2e-3,
+            amplitude_max: 0.03,
+            amplitude_step: 1e-3,
+            speed_max: 400.0,
+            ..QuasiLinearOptions::default()
+        };
+        let ql = limit_cycle_branch(&model, &q, None).unwrap();
+        let start = ql
+            .points
+            .iter()
+            .find(|p| p.amplitude > 0.015)
+            .unwrap()
+            .clone();
+        let opts = PeriodicOptions {
+            steps_per_period: 800,
+            max_points: 25,
+            step: 0.05,
+            step_max: 0.1,
+            param_min: 80.0,
+            direction: -1.0,
+            ..PeriodicOptions::default()
+        };
+        let b = model_branch(&model, None, &start, opts, None).unwrap();
+        eprintln!("start {} {} err {:?}", start.speed, start.amplitude, b.error);
+        for o in &b.points {
+            // Quasi-linear amplitude at this speed, interpolated on the branch.
+            let ql_amp = ql
+                .points
+                .windows(2)
+                .find(|w| (w[0].speed - o.parameter) * (w[1].speed - o.parameter) <= 0.0)
+                .map(|w| {
+                    w[0].amplitude
+                        + (o.parameter - w[0].speed) / (w[1].speed - w[0].speed)
+                            * (w[1].amplitude - w[0].amplitude)
+                });
+            eprintln!(
+                "V {:.4} A {:.5e} T {:.5} fmax {:.5} stable {} ql {:?}",
+                o.parameter, o.amplitude, o.period, o.floquet_max, o.stable, ql_amp
+            );
+        }
+    }
+}

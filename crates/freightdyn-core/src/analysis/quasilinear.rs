@@ -1,0 +1,902 @@
+//! Limit cycles by harmonic balance: the report's quasi-linear analysis.
+//!
+//! Every nonlinear element is replaced by its sinusoidal describing function
+//! ([`super::linear`]) at its *own* operating amplitude and at the frequency of the motion. A limit
+//! cycle of amplitude A (of a reference coordinate r, by default the lateral coordinate of the
+//! first wheel/rail element: the leading wheelset) at speed V and angular frequency ω is a point
+//! where the quasi-linear state matrix has a pair λ = ±iω on the imaginary axis and the element
+//! amplitudes are consistent with that pair's mode shape v (the configuration part):
+//!
+//! ```text
+//!   Re λ(V; X, ω) = 0,    X_e = A · |J_e v| / |J_r v|,    ω = Im λ
+//! ```
+//!
+//! with J_e the element's coordinate row (the lateral row of a wheel/rail element). At a given A
+//! the equations are solved by a fixed-point iteration on (X, ω), each step solving the speed V
+//! at which the critical pair has zero real part (bracketing, then the Illinois variant of
+//! regula falsi on Re λ(V)), until the amplitudes change by less than the tolerance.
+//!
+//! **Continuation in amplitude.** The curve A ↦ V(A) is traced by natural continuation in A
+//! (not a grid search over V): each new amplitude A + h starts from the secant extrapolation of
+//! the last two points, and the step h grows after easy steps and halves after a failed or
+//! too-large jump, down to a minimum step. Folds of the curve in speed (points A and B of the
+//! report's Figure 2-4, where dV/dA = 0) are regular points of this parametrisation; a fold in
+//! amplitude would not be, and stops the branch with the points found so far kept.
+//!
+//! **Stability.** A cycle is stable when a small growth of its amplitude at fixed speed makes the
+//! critical pair damped, i.e. ∂Re λ/∂A < 0 at fixed V (the amplitude decays back); this is
+//! evaluated by a central difference in A with the mode shape, frequency and speed frozen. Where
+//! the pair crosses the axis with ∂Re λ/∂V > 0 this is the familiar rule "stable where V(A)
+//! rises".
+//!
+//! **Points A and B.** A is the lowest speed of any point of the branch (the lowest speed at which
+//! hunting can be sustained), located at an interior minimum by a parabola through the three
+//! neighbouring points; B the highest speed of a stable point (an interior maximum likewise, else
+//! the branch end, marked as such).
+
+use super::linear::{Excitation, Linearization, Operating};
+use super::modal::{ModalWork, C64};
+use crate::cancel::CancelToken;
+use crate::error::{CoreError, Result};
+use crate::model::compile::{CompiledModel, Resolved, Sparse};
+
+/// Options of the quasi-linear limit-cycle analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuasiLinearOptions {
+    /// The reference coordinate whose amplitude is A: a DOF name, or an element name (a
+    /// wheel/rail element's lateral coordinate, a one-coordinate element's deflection); `None`
+    /// for the lateral coordinate of the first wheel/rail element (the leading wheelset).
+    pub reference: Option<String>,
+    /// First amplitude of the branch \[m\] (or \[rad\]).
+    pub amplitude_min: f64,
+    /// Last amplitude of the branch \[m\].
+    pub amplitude_max: f64,
+    /// Initial amplitude step \[m\]; it adapts between `amplitude_step / 64` and
+    /// `2 · amplitude_step`.
+    pub amplitude_step: f64,
+    /// Speed range searched for the crossing \[m/s\].
+    pub speed_min: f64,
+    /// Upper end of the speed range \[m/s\].
+    pub speed_max: f64,
+    /// Initial speed guess for the first point \[m/s\]; `None` for the linear critical speed at
+    /// the first amplitude (scanned in the range).
+    pub speed_guess: Option<f64>,
+    /// Relative tolerance of the element amplitudes and the frequency (fixed point) \[-\].
+    pub tolerance: f64,
+    /// Speed tolerance \[m/s\].
+    pub speed_tolerance: f64,
+    /// Iteration limit of the fixed point and of the speed solve.
+    pub max_iterations: usize,
+    /// Largest number of branch points.
+    pub max_points: usize,
+    /// Overrides and operating points of elements that the mode shape does not set (the
+    /// excitation is always sinusoidal here).
+    pub base: Linearization,
+}
+
+impl Default for QuasiLinearOptions {
+    fn default() -> Self {
+        QuasiLinearOptions {
+            reference: None,
+            amplitude_min: 1e-4,
+            amplitude_max: 0.02,
+            amplitude_step: 2.5e-4,
+            speed_min: 1.0,
+            speed_max: 100.0,
+            speed_guess: None,
+            tolerance: 1e-8,
+            speed_tolerance: 1e-7,
+            max_iterations: 200,
+            max_points: 2000,
+            base: Linearization::default(),
+        }
+    }
+}
+
+/// One limit cycle of the quasi-linear system.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuasiLinearPoint {
+    /// Amplitude A of the reference coordinate \[m\] (or \[rad\]).
+    pub amplitude: f64,
+    /// Forward speed V \[m/s\].
+    pub speed: f64,
+    /// Angular frequency ω of the cycle \[rad/s\].
+    pub frequency: f64,
+    /// ∂Re λ/∂A at fixed speed \[1/(s·m)\]: negative for a stable cycle.
+    pub growth_slope: f64,
+    /// Whether the cycle is stable (`growth_slope < 0`).
+    pub stable: bool,
+    /// Operating amplitude of each nonlinear element, in [`QuasiLinearBranch::elements`] order
+    /// \[m\] or \[rad\].
+    pub element_amplitudes: Vec<f64>,
+    /// Fixed-point iterations this point took.
+    pub iterations: usize,
+    /// Configuration part of the critical mode shape, scaled so that the reference coordinate's
+    /// entry is 1 (multiply by A for the cycle's complex amplitudes) \[-\].
+    pub mode_shape: Vec<C64>,
+}
+
+/// A point of the branch where the speed is extreme (Figure 2-4's A or B).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BranchPoint {
+    /// Speed \[m/s\].
+    pub speed: f64,
+    /// Amplitude \[m\].
+    pub amplitude: f64,
+    /// True at an interior extremum of V(A) (a fold of the branch in speed); false when it is an
+    /// end of the branch.
+    pub fold: bool,
+}
+
+/// The traced A–V curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuasiLinearBranch {
+    /// Name of the reference coordinate.
+    pub reference: String,
+    /// Names of the nonlinear elements whose amplitudes follow the mode shape.
+    pub elements: Vec<String>,
+    /// Points in order of increasing amplitude.
+    pub points: Vec<QuasiLinearPoint>,
+    /// Point A: lowest speed at which a limit cycle exists.
+    pub point_a: Option<BranchPoint>,
+    /// Point B: highest speed of a stable limit cycle.
+    pub point_b: Option<BranchPoint>,
+    /// Why the branch stopped before `amplitude_max`, if it did (the points up to there are
+    /// kept).
+    pub error: Option<CoreError>,
+}
+
+/// A nonlinear element whose amplitude follows the mode shape.
+struct Tracked {
+    name: String,
+    row: Sparse,
+}
+
+fn row_amplitude(row: &Sparse, v: &[C64]) -> f64 {
+    row.iter()
+        .fold(C64::new(0.0, 0.0), |s, &(i, c)| s + v[i] * c)
+        .norm()
+}
+
+/// Whether the caller (explicit token or the thread's ambient one) asks to stop.
+pub(crate) fn should_stop(cancel: Option<&CancelToken>) -> bool {
+    cancel.is_some_and(CancelToken::is_cancelled) || crate::cancel::cancelled()
+}
+
+fn stopped(what: &str, amplitude: f64, speed: f64, why: impl std::fmt::Display) -> CoreError {
+    CoreError::Stopped(format!(
+        "{what} at amplitude {amplitude:.6e} m, speed {speed:.4} m/s: {why}"
+    ))
+}
+
+/// The critical pair at one evaluation: eigenvalue (Im > 0) and the configuration part of its
+/// mode shape scaled to |J_r v| = 1.
+struct Critical {
+    lambda: C64,
+    shape: Vec<C64>,
+}
+
+/// The solver state shared by the points of one branch.
+struct Solver<'a> {
+    model: &'a CompiledModel,
+    opts: &'a QuasiLinearOptions,
+    reference_name: String,
+    reference: Sparse,
+    tracked: Vec<Tracked>,
+    work: ModalWork,
+    a: Vec<f64>,
+    vals: Vec<C64>,
+    vecs: Vec<C64>,
+    res: Vec<f64>,
+}
+
+/// The reference coordinate and the nonlinear elements of a model: (name, row), tracked.
+fn reference_and_tracked(
+    model: &CompiledModel,
+    reference: Option<&str>,
+) -> Result<((String, Sparse), Vec<Tracked>)> {
+    let mut tracked = Vec::new();
+    let mut first_lateral = None;
+    let mut named = None;
+    for (name, e) in model.element_names.iter().zip(&model.elements) {
+        let (row, linear) = match e {
+            Resolved::Scalar { coordinate, law } => (coordinate, law.is_linear()),
+            Resolved::WheelRail {
+                lateral, element, ..
+            } => {
+                first_lateral.get_or_insert_with(|| (name.clone(), lateral.clone()));
+                (lateral, element.is_linear())
+            }
+        };
+        if reference == Some(name.as_str()) {
+            named = Some((name.clone(), row.clone()));
+        }
+        if !linear {
+            tracked.push(Tracked {
+                name: name.clone(),
+                row: row.clone(),
+            });
+        }
+    }
+    let reference = match reference {
+        None => first_lateral.ok_or_else(|| {
+            CoreError::InvalidArgument(
+                "reference = None, but the model has no wheel/rail element: name the reference \
+                 coordinate (a DOF or an element)"
+                    .into(),
+            )
+        })?,
+        Some(r) => match named {
+            Some(found) => found,
+            None => match model.dof_names.iter().position(|d| d == r) {
+                Some(i) => (r.to_string(), vec![(i, 1.0)]),
+                None => {
+                    return Err(CoreError::InvalidArgument(format!(
+                        "reference = {r:?} is neither a DOF nor an element of the model; DOFs: {}",
+                        model.dof_names.join(", ")
+                    )))
+                }
+            },
+        },
+    };
+    Ok((reference, tracked))
+}
+
+/// The reference coordinate of a model as a row over its DOFs, with its name (see
+/// [`QuasiLinearOptions::reference`]).
+pub fn reference_row(model: &CompiledModel, reference: Option<&str>) -> Result<(String, Sparse)> {
+    Ok(reference_and_tracked(model, reference)?.0)
+}
+
+fn check_options(o: &QuasiLinearOptions) -> Result<()> {
+    let positive = |name: &'static str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(CoreError::InvalidInput {
+                name,
+                value: v,
+                reason: "must be finite and > 0",
+            })
+        }
+    };
+    positive("amplitude_min", o.amplitude_min)?;
+    positive("amplitude_max", o.amplitude_max)?;
+    positive("amplitude_step", o.amplitude_step)?;
+    positive("speed_min", o.speed_min)?;
+    positive("speed_max", o.speed_max)?;
+    positive("tolerance", o.tolerance)?;
+    positive("speed_tolerance", o.speed_tolerance)?;
+    if o.amplitude_max <= o.amplitude_min {
+        return Err(CoreError::InvalidInput {
+            name: "amplitude_max",
+            value: o.amplitude_max,
+            reason: "must exceed amplitude_min [m]",
+        });
+    }
+    if o.speed_max <= o.speed_min {
+        return Err(CoreError::InvalidInput {
+            name: "speed_max",
+            value: o.speed_max,
+            reason: "must exceed speed_min [m/s]",
+        });
+    }
+    if let Some(g) = o.speed_guess {
+        if !(g.is_finite() && g >= o.speed_min && g <= o.speed_max) {
+            return Err(CoreError::InvalidInput {
+                name: "speed_guess",
+                value: g,
+                reason: "must lie in [speed_min, speed_max] [m/s]",
+            });
+        }
+    }
+    if o.max_iterations == 0 || o.max_points < 2 {
+        return Err(CoreError::InvalidInput {
+            name: "max_iterations",
+            value: o.max_iterations as f64,
+            reason: "max_iterations must be > 0 and max_points >= 2",
+        });
+    }
+    Ok(())
+}
+
+impl<'a> Solver<'a> {
+    fn new(model: &'a CompiledModel, opts: &'a QuasiLinearOptions) -> Result<Self> {
+        check_options(opts)?;
+        let ((reference_name, reference), tracked) =
+            reference_and_tracked(model, opts.reference.as_deref())?;
+        Ok(Solver {
+            model,
+            opts,
+            reference_name,
+            reference,
+            tracked,
+            work: ModalWork::new(2 * model.n()),
+            a: Vec::new(),
+            vals: Vec::new(),
+            vecs: Vec::new(),
+            res: Vec::new(),
+        })
+    }
+
+    /// The linearisation with element amplitudes `x` at frequency `w`.
+    fn linearization(&self, x: &[f64], w: f64) -> Linearization {
+        let mut lin = self.opts.base.clone();
+        lin.excitation = Excitation::Sinusoidal;
+        lin.frequency = w;
+        for (t, &xe) in self.tracked.iter().zip(x) {
+            lin.elements.insert(
+                t.name.clone(),
+                Operating {
+                    amplitude: Some(xe),
+                    frequency: Some(w),
+                },
+            );
+        }
+        lin
+    }
+
+    /// The critical pair of the quasi-linear system (element amplitudes `x`, frequency `w`) at
+    /// speed `v`: the oscillatory eigenvalue nearest `near` (or the rightmost oscillatory one).
+    fn critical(
+        &mut self,
+        lin: &super::linear::LinearModel,
+        v: f64,
+        near: Option<C64>,
+        shape: bool,
+    ) -> Result<Critical> {
+        let n = lin.n();
+        let m = 2 * n;
+        lin.state_matrix_into(v, &mut self.a)?;
+        self.vals.clear();
+        self.vecs.clear();
+        self.res.clear();
+        if shape {
+            self.work.eigen_into(
+                &self.a,
+                m,
+                v,
+                &mut self.vals,
+                &mut self.vecs,
+                &mut self.res,
+            )?;
+        } else {
+            self.vals = self.work.eigenvalues(&self.a, m, v)?;
+        }
+        let mut best: Option<(usize, f64)> = None;
+        for (j, l) in self.vals.iter().enumerate() {
+            if l.im <= 1e-9 * l.norm().max(1e-300) {
+                continue;
+            }
+            let score = match near {
+                Some(z) => -(*l - z).norm(),
+                None => l.re,
+            };
+            if best.is_none_or(|(_, s)| score > s) {
+                best = Some((j, score));
+            }
+        }
+        let (j, _) = best.ok_or_else(|| {
+            stopped(
+                "quasi-linear analysis",
+                f64::NAN,
+                v,
+                "the system has no oscillatory eigenvalue",
+            )
+        })?;
+        let lambda = self.vals[j];
+        let shape = if shape {
+            let q: Vec<C64> = (0..n).map(|r| self.vecs[r * m + j]).collect();
+            let r = self
+                .reference
+                .iter()
+                .fold(C64::new(0.0, 0.0), |s, &(i, c)| s + q[i] * c);
+            if r.norm() == 0.0 {
+                return Err(stopped(
+                    "quasi-linear analysis",
+                    f64::NAN,
+                    v,
+                    "the critical mode does not move the reference coordinate",
+                ));
+            }
+            q.into_iter().map(|z| z / r).collect()
+        } else {
+            Vec::new()
+        };
+        Ok(Critical { lambda, shape })
+    }
+
+    /// Speed in [speed_min, speed_max] nearest `guess` where the critical pair of `lin` has zero
+    /// real part, and that pair.
+    fn solve_speed(
+        &mut self,
+        lin: &super::linear::LinearModel,
+        guess: f64,
+        near: Option<C64>,
+    ) -> Result<(f64, C64)> {
+        let (lo, hi) = (self.opts.speed_min, self.opts.speed_max);
+        let mut near = near;
+        let eval = |s: &mut Self, v: f64, near: &mut Option<C64>| -> Result<f64> {
+            let c = s.critical(lin, v, *near, false)?;
+            *near = Some(c.lambda);
+            Ok(c.lambda.re)
+        };
+        let v0 = guess.clamp(lo, hi);
+        let g0 = eval(self, v0, &mut near)?;
+        let near0 = near;
+        // Bracket outwards from the guess, both sides in turn, the step growing.
+        let mut step = 0.01 * v0.max(1.0);
+        let (mut a, mut ga) = (v0, g0);
+        let (mut up, mut gup, mut near_up) = (v0, g0, near0);
+        let (mut down, mut gdown, mut near_down) = (v0, g0, near0);
+        let mut found = g0 == 0.0;
+        let mut b = v0;
+        let mut gb = g0;
+        let mut iterations = 0;
+        while !found {
+            iterations += 1;
+            if iterations > self.opts.max_iterations || (up >= hi && down <= lo) {
+                return Err(CoreError::Stopped(format!(
+                    "quasi-linear analysis: no speed in [{lo}, {hi}] m/s puts the critical pair \
+                     on the imaginary axis (searched from {v0:.4} m/s; Re λ = {g0:.4e} 1/s there)"
+                )));
+            }
+            if up < hi {
+                let v = (up + step).min(hi);
+                let g = eval(self, v, &mut near_up)?;
+                if g.signum() != gup.signum() {
+                    (a, ga, b, gb) = (up, gup, v, g);
+                    near = near_up;
+                    found = true;
+                    continue;
+                }
+                (up, gup) = (v, g);
+            }
+            if down > lo {
+                let v = (down - step).max(lo);
+                let g = eval(self, v, &mut near_down)?;
+                if g.signum() != gdown.signum() {
+                    (a, ga, b, gb) = (down, gdown, v, g);
+                    near = near_down;
+                    found = true;
+                    continue;
+                }
+                (down, gdown) = (v, g);
+            }
+            step *= 1.6;
+        }
+        if gb == 0.0 && b == v0 {
+            let c = self.critical(lin, v0, near0, false)?;
+            return Ok((v0, c.lambda));
+        }
+        // Illinois regula falsi on the bracket [a, b].
+        let mut side = 0;
+        for _ in 0..self.opts.max_iterations {
+            let v = (a * gb - b * ga) / (gb - ga);
+            let g = eval(self, v, &mut near)?;
+            if g == 0.0 || (b - a).abs() < self.opts.speed_tolerance {
+                let c = self.critical(lin, v, near, false)?;
+                return Ok((v, c.lambda));
+            }
+            if g.signum() == gb.signum() {
+                (b, gb) = (v, g);
+                if side == 1 {
+                    ga *= 0.5;
+                }
+                side = 1;
+            } else {
+                (a, ga) = (v, g);
+                if side == -1 {
+                    gb *= 0.5;
+                }
+                side = -1;
+            }
+            if (b - a).abs() < self.opts.speed_tolerance {
+                let v = if ga.abs() < gb.abs() { a } else { b };
+                let c = self.critical(lin, v, near, false)?;
+                return Ok((v, c.lambda));
+            }
+        }
+        Err(CoreError::Stopped(format!(
+            "quasi-linear analysis: the speed solve did not converge in {} iterations \
+             (bracket [{a:.6}, {b:.6}] m/s)",
+            self.opts.max_iterations
+        )))
+    }
+
+    /// Element amplitudes of the mode `shape` at reference amplitude `amp`.
+    fn amplitudes(&self, shape: &[C64], amp: f64) -> Vec<f64> {
+        self.tracked
+            .iter()
+            .map(|t| (amp * row_amplitude(&t.row, shape)).max(amp * 1e-9))
+            .collect()
+    }
+
+    /// The limit cycle at reference amplitude `amp`, starting from speed `v` and pair `near`.
+    fn point(
+        &mut self,
+        amp: f64,
+        v: f64,
+        near: Option<C64>,
+        x0: Option<&[f64]>,
+    ) -> Result<(QuasiLinearPoint, C64)> {
+        let mut w = near.map_or(self.opts.base.frequency, |z| z.im);
+        let mut x: Vec<f64> = match x0 {
+            Some(x) => x.iter().map(|xe| xe * amp).collect(),
+            None => vec![amp; self.tracked.len()],
+        };
+        let (mut v, mut near) = (v, near);
+        for it in 1..=self.opts.max_iterations {
+            let lin = self
+                .model
+                .linearise(&self.linearization(&x, w))
+                .map_err(|e| stopped("quasi-linear analysis", amp, v, e))?;
+            let (vs, lambda) = self.solve_speed(&lin, v, near)?;
+            let c = self.critical(&lin, vs, Some(lambda), true)?;
+            let new_x = self.amplitudes(&c.shape, amp);
+            let new_w = c.lambda.im;
+            let change = x
+                .iter()
+                .zip(&new_x)
+                .map(|(a, b)| (a - b).abs() / b.abs().max(1e-300))
+                .fold((new_w - w).abs() / new_w, f64::max);
+            // Relax after many iterations (an oscillating fixed point).
+            let relax = if it > 30 { 0.5 } else { 1.0 };
+            x = x
+                .iter()
+                .zip(&new_x)
+                .map(|(a, b)| a + relax * (b - a))
+                .collect();
+            w += relax * (new_w - w);
+            v = vs;
+            near = Some(c.lambda);
+            if change < self.opts.tolerance {
+                let slope = self.growth_slope(amp, &x, w, v, c.lambda)?;
+                return Ok((
+                    QuasiLinearPoint {
+                        amplitude: amp,
+                        speed: v,
+                        frequency: c.lambda.im,
+                        growth_slope: slope,
+                        stable: slope < 0.0,
+                        element_amplitudes: x,
+                        iterations: it,
+                        mode_shape: c.shape,
+                    },
+                    c.lambda,
+                ));
+            }
+        }
+        Err(stopped(
+            "quasi-linear analysis",
+            amp,
+            v,
+            format!(
+                "the element amplitudes did not become consistent with the mode shape in {} \
+                 iterations",
+                self.opts.max_iterations
+            ),
+        ))
+    }
+
+    /// ∂Re λ/∂A at fixed speed, mode shape and frequency (central difference, ±0.1 %).
+    fn growth_slope(&mut self, amp: f64, x: &[f64], w: f64, v: f64, near: C64) -> Result<f64> {
+        let h = 1e-3;
+        let mut re = [0.0; 2];
+        for (k, f) in [1.0 + h, 1.0 - h].into_iter().enumerate() {
+            let xs: Vec<f64> = x.iter().map(|xe| xe * f).collect();
+            let lin = self
+                .model
+                .linearise(&self.linearization(&xs, w))
+                .map_err(|e| stopped("quasi-linear analysis", amp * f, v, e))?;
+            re[k] = self.critical(&lin, v, Some(near), false)?.lambda.re;
+        }
+        Ok((re[0] - re[1]) / (2.0 * h * amp))
+    }
+}
+
+/// The quasi-linear limit cycle at one reference amplitude `amplitude` \[m\]: the speed \[m/s\]
+/// and frequency where the quasi-linear system with consistent element amplitudes has a pair on
+/// the imaginary axis, searched from `options.speed_guess` (or the rightmost pair at the
+/// middle of the speed range).
+///
+/// # Errors
+/// `InvalidInput`/`InvalidArgument` for bad options; [`CoreError::Stopped`] saying where and why
+/// when no consistent crossing is found.
+pub fn limit_cycle_at(
+    model: &CompiledModel,
+    amplitude: f64,
+    options: &QuasiLinearOptions,
+) -> Result<QuasiLinearPoint> {
+    let mut s = Solver::new(model, options)?;
+    let v = options
+        .speed_guess
+        .unwrap_or(0.5 * (options.speed_min + options.speed_max));
+    Ok(s.point(amplitude, v, None, None)?.0)
+}
+
+/// Extreme speed over `pts` by `key` (−1 minimum, +1 maximum) with a parabola at an interior
+/// extremum.
+fn extremum(pts: &[&QuasiLinearPoint], sign: f64) -> Option<BranchPoint> {
+    let (k, _) = pts
+        .iter()
+        .enumerate()
+        .max_by(|a, b| (sign * a.1.speed).total_cmp(&(sign * b.1.speed)))?;
+    if k == 0 || k + 1 == pts.len() {
+        return Some(BranchPoint {
+            speed: pts[k].speed,
+            amplitude: pts[k].amplitude,
+            fold: false,
+        });
+    }
+    // Parabola V(A) through the three points around the extremum.
+    let (a0, a1, a2) = (pts[k - 1].amplitude, pts[k].amplitude, pts[k + 1].amplitude);
+    let (v0, v1, v2) = (pts[k - 1].speed, pts[k].speed, pts[k + 1].speed);
+    let d01 = (v1 - v0) / (a1 - a0);
+    let d12 = (v2 - v1) / (a2 - a1);
+    let c2 = (d12 - d01) / (a2 - a0);
+    // A plateau (a dead band's: V does not change with A) is no fold.
+    let flat = (v0 - v1).abs().max((v2 - v1).abs()) <= 1e-9 * v1.abs().max(1.0);
+    if flat {
+        return Some(BranchPoint {
+            speed: v1,
+            amplitude: a1,
+            fold: false,
+        });
+    }
+    let (mut speed, mut amplitude) = (v1, a1);
+    if c2 != 0.0 && c2.is_finite() {
+        let c1 = d01 - c2 * (a0 + a1);
+        let a_ext = -c1 / (2.0 * c2);
+        if a_ext > a0 && a_ext < a2 {
+            amplitude = a_ext;
+            speed = v0 + (a_ext - a0) * (d01 + c2 * (a_ext - a1));
+        }
+    }
+    Some(BranchPoint {
+        speed,
+        amplitude,
+        fold: true,
+    })
+}
+
+/// Points A (lowest speed of any cycle) and B (highest speed of a stable cycle) of a branch.
+pub fn points_a_b(points: &[QuasiLinearPoint]) -> (Option<BranchPoint>, Option<BranchPoint>) {
+    let all: Vec<&QuasiLinearPoint> = points.iter().collect();
+    let a = extremum(&all, -1.0);
+    // B over the longest run of stable points that holds the fastest stable point.
+    let fastest = points
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.stable)
+        .max_by(|x, y| x.1.speed.total_cmp(&y.1.speed))
+        .map(|(i, _)| i);
+    let b = fastest.and_then(|i| {
+        let mut lo = i;
+        while lo > 0 && points[lo - 1].stable {
+            lo -= 1;
+        }
+        let mut hi = i;
+        while hi + 1 < points.len() && points[hi + 1].stable {
+            hi += 1;
+        }
+        let run: Vec<&QuasiLinearPoint> = points[lo..=hi].iter().collect();
+        let mut b = extremum(&run, 1.0)?;
+        // An end of the stable run that is not an end of the branch is a change of stability,
+        // not a fold in speed: it stays marked as no fold.
+        if !b.fold && (lo > 0 || hi + 1 < points.len()) && run.len() > 1 {
+            b.fold = false;
+        }
+        Some(b)
+    });
+    (a, b)
+}
+
+/// Trace the quasi-linear limit-cycle curve A ↦ (V, ω) from `amplitude_min` to
+/// `amplitude_max` by continuation in amplitude (see the module documentation).
+///
+/// # Errors
+/// `InvalidInput`/`InvalidArgument` for bad options or reference; the first point's failure.
+/// A failure further on (or a cancellation) ends the branch: it is returned with the points
+/// found so far and the error in [`QuasiLinearBranch::error`].
+pub fn limit_cycle_branch(
+    model: &CompiledModel,
+    options: &QuasiLinearOptions,
+    cancel: Option<&CancelToken>,
+) -> Result<QuasiLinearBranch> {
+    let o = options;
+    let mut s = Solver::new(model, o)?;
+    let guess = match o.speed_guess {
+        Some(g) => g,
+        None => {
+            // The linear critical speed of the system at the first amplitude: start there.
+            let x = vec![o.amplitude_min; s.tracked.len()];
+            let lin = model.linearise(&s.linearization(&x, o.base.frequency))?;
+            let (v, _) = s.solve_speed(&lin, 0.5 * (o.speed_min + o.speed_max), None)?;
+            v
+        }
+    };
+    let (first, mut lambda) = s.point(o.amplitude_min, guess, None, None)?;
+    let mut points = vec![first];
+    let h_min = o.amplitude_step / 64.0;
+    let h_max = 2.0 * o.amplitude_step;
+    let mut h = o.amplitude_step;
+    let mut error = None;
+    let span = o.speed_max - o.speed_min;
+    while points.len() < o.max_points {
+        if should_stop(cancel) {
+            error = Some(CoreError::Cancelled {
+                completed: points.len(),
+            });
+            break;
+        }
+        let last = &points[points.len() - 1];
+        if last.amplitude >= o.amplitude_max {
+            break;
+        }
+        let amp = (last.amplitude + h).min(o.amplitude_max);
+        // Secant predictor of the speed and of the normalised element amplitudes.
+        let (v_pred, x_pred) = if points.len() >= 2 {
+            let prev = &points[points.len() - 2];
+            let t = (amp - last.amplitude) / (last.amplitude - prev.amplitude);
+            let x: Vec<f64> = last
+                .element_amplitudes
+                .iter()
+                .zip(&prev.element_amplitudes)
+                .map(|(a, b)| {
+                    let (ra, rb) = (a / last.amplitude, b / prev.amplitude);
+                    (ra + t * (ra - rb)).max(1e-9)
+                })
+                .collect();
+            (last.speed + t * (last.speed - prev.speed), x)
+        } else {
+            let x = last
+                .element_amplitudes
+                .iter()
+                .map(|a| a / last.amplitude)
+                .collect();
+            (last.speed, x)
+        };
+        let v_pred = v_pred.clamp(o.speed_min, o.speed_max);
+        let outcome = s.point(amp, v_pred, Some(lambda), Some(&x_pred));
+        match outcome {
+            Ok((p, l)) if (p.speed - last.speed).abs() <= 0.05 * span || h <= h_min => {
+                let easy = p.iterations <= 6 && (p.speed - v_pred).abs() < 0.005 * span;
+                points.push(p);
+                lambda = l;
+                if easy {
+                    h = (h * 1.5).min(h_max);
+                }
+            }
+            Ok(_) | Err(_) if h > h_min => h *= 0.5,
+            Ok(_) => unreachable!("accepted above at the minimum step"),
+            Err(e) => {
+                error = Some(e);
+                break;
+            }
+        }
+    }
+    let (point_a, point_b) = points_a_b(&points);
+    Ok(QuasiLinearBranch {
+        reference: s.reference_name.clone(),
+        elements: s.tracked.iter().map(|t| t.name.clone()).collect(),
+        points,
+        point_a,
+        point_b,
+        error,
+    })
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::model::vehicles::{
+        cooperrider_bogie, restrained_wheelset, CooperriderParams, RestrainedWheelsetParams,
+    };
+    use crate::model::{Element, FlangeSpring, Model, WheelRailContact};
+    use std::f64::consts::PI;
+
+    /// Flange clearance δ \[m\] and stiffness k₀ \[N/m\] of the test wheelset (Cooperrider's).
+    pub(crate) const FLANGE: (f64, f64) = (9.1e-3, 1.46e7);
+
+    /// Wickens' restrained wheelset with a dead-band flange spring in its wheel/rail element.
+    pub(crate) fn flanged_wheelset() -> Model {
+        let mut m = restrained_wheelset(&RestrainedWheelsetParams::default()).unwrap();
+        for e in &mut m.elements {
+            if let Element::WheelRail { contact, .. } = e {
+                *contact = Some(Box::new(WheelRailContact {
+                    flange: Some(FlangeSpring {
+                        clearance: FLANGE.0,
+                        stiffness: FLANGE.1,
+                    }),
+                    ..WheelRailContact::default()
+                }));
+            }
+        }
+        m
+    }
+
+    /// Critical speed of the restrained wheelset with lateral restraint `ky` from the
+    /// Routh–Hurwitz condition of its characteristic quartic, written from the equations
+    /// m ÿ + (2f22/V) ẏ + k_y y − 2f22 ψ = 0, I ψ̈ + (2f11 l²/V) ψ̇ + k_ψ ψ + (2f11 l λ/r₀) y = 0.
+    fn wickens_critical_speed(p: &RestrainedWheelsetParams, ky: f64) -> f64 {
+        let hurwitz = |v: f64| {
+            let (cy, cp) = (2.0 * p.f22 / v, 2.0 * p.f11 * p.contact_half_spacing.powi(2) / v);
+            let coupling = 4.0 * p.f11 * p.f22 * p.contact_half_spacing * p.conicity
+                / p.rolling_radius;
+            let a4 = p.mass * p.yaw_inertia;
+            let a3 = p.mass * cp + p.yaw_inertia * cy;
+            let a2 = p.mass * p.yaw_stiffness + cy * cp + p.yaw_inertia * ky;
+            let a1 = cy * p.yaw_stiffness + ky * cp;
+            let a0 = ky * p.yaw_stiffness + coupling;
+            a3 * a2 * a1 - a1 * a1 * a4 - a3 * a3 * a0
+        };
+        let (mut lo, mut hi) = (1.0, 1000.0);
+        assert!(hurwitz(lo) > 0.0 && hurwitz(hi) < 0.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if hurwitz(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    fn dead_band_df(a: f64) -> f64 {
+        let (d, k) = FLANGE;
+        if a <= d {
+            return 0.0;
+        }
+        let r = d / a;
+        k * (1.0 - 2.0 / PI * (r.asin() + r * (1.0 - r * r).sqrt()))
+    }
+
+    #[test]
+    fn wheelset_branch_matches_the_routh_hurwitz_speed_with_the_flange_df() {
+        let model = flanged_wheelset().compile().unwrap();
+        let p = RestrainedWheelsetParams::default();
+        let opts = QuasiLinearOptions {
+            amplitude_min: 2e-3,
+            amplitude_max: 0.03,
+            amplitude_step: 1e-3,
+            speed_max: 400.0,
+            ..QuasiLinearOptions::default()
+        };
+        let b = limit_cycle_branch(&model, &opts, None).unwrap();
+        assert!(b.error.is_none(), "{:?}", b.error);
+        assert_eq!(b.reference, "contact");
+        assert!(b.points.len() > 10);
+        for pt in &b.points {
+            let expect = wickens_critical_speed(&p, p.lateral_stiffness + dead_band_df(pt.amplitude));
+            assert!(
+                (pt.speed - expect).abs() < 1e-6 * expect,
+                "A = {}: {} vs {expect}",
+                pt.amplitude,
+                pt.speed
+            );
+        }
+        eprintln!("{:?} {:?}", b.point_a, b.point_b);
+        for pt in b.points.iter().step_by(4) {
+            eprintln!("{:.4e} {:.4} {:.4} {} {:.3e}", pt.amplitude, pt.speed, pt.frequency, pt.stable, pt.growth_slope);
+        }
+    }
+
+    #[test]
+    fn cooperrider_branch_explore() {
+        let model = cooperrider_bogie(&CooperriderParams::default()).unwrap().compile().unwrap();
+        let opts = QuasiLinearOptions {
+            amplitude_min: 1e-3,
+            amplitude_max: 0.03,
+            amplitude_step: 5e-4,
+            speed_max: 300.0,
+            ..QuasiLinearOptions::default()
+        };
+        let b = limit_cycle_branch(&model, &opts, None).unwrap();
+        eprintln!("{:?} {:?} {:?} {:?}", b.elements, b.point_a, b.point_b, b.error);
+        for pt in b.points.iter().step_by(4) {
+            eprintln!("{:.4e} {:.4} {:.4} {} {:.3e} {:?}", pt.amplitude, pt.speed, pt.frequency, pt.stable, pt.growth_slope, pt.element_amplitudes);
+        }
+    }
+}
