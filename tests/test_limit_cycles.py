@@ -162,6 +162,8 @@ def test_cli_writes_the_branch(tmp_path: Path, capsys: pytest.CaptureFixture[str
 def test_cli_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["limit-cycles", "--vehicle", "wickens-wheelset", "--speeds", "80"]) == 1
     assert "start:stop" in capsys.readouterr().err
-    assert main(["limit-cycles", "--vehicle", "ln-hopper", "--model", "5dof", "--method", "continuation"]) == 1
+    assert (
+        main(["limit-cycles", "--vehicle", "ln-hopper", "--model", "5dof", "--method", "continuation"]) == 1
+    )
     err = capsys.readouterr().err
     assert "stick/slip" in err and "Traceback" not in err

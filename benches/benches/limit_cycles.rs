@@ -48,7 +48,10 @@ fn bench_limit_cycles(c: &mut Criterion) {
         ..PeriodicOptions::default()
     };
     g.bench_function("cooperrider_continuation_5_orbits", |b| {
-        b.iter(|| model_branch(black_box(&bogie), None, &start, opts.clone(), None).map(|b| b.points.len()))
+        b.iter(|| {
+            model_branch(black_box(&bogie), None, &start, opts.clone(), None)
+                .map(|b| b.points.len())
+        })
     });
     g.finish();
 }

@@ -19,7 +19,8 @@ fn branch_point(p: Option<BranchPoint>) -> Option<(f64, f64, bool)> {
 }
 
 fn error_pair(e: &Option<CoreError>) -> Option<(&'static str, String)> {
-    e.as_ref().map(|e| (exception_name(e.kind()), e.to_string()))
+    e.as_ref()
+        .map(|e| (exception_name(e.kind()), e.to_string()))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -56,7 +57,10 @@ fn ql_dict<'py>(py: Python<'py>, b: QuasiLinearBranch) -> PyResult<Bound<'py, Py
     d.set_item("amplitude", PyArray1::from_vec(py, col(&|p| p.amplitude)))?;
     d.set_item("speed", PyArray1::from_vec(py, col(&|p| p.speed)))?;
     d.set_item("frequency", PyArray1::from_vec(py, col(&|p| p.frequency)))?;
-    d.set_item("growth_slope", PyArray1::from_vec(py, col(&|p| p.growth_slope)))?;
+    d.set_item(
+        "growth_slope",
+        PyArray1::from_vec(py, col(&|p| p.growth_slope)),
+    )?;
     d.set_item(
         "stable",
         PyArray1::from_vec(py, b.points.iter().map(|p| p.stable).collect::<Vec<bool>>()),
@@ -126,7 +130,10 @@ fn periodic_dict<'py>(
     d.set_item("amplitude", PyArray1::from_vec(py, col(&|p| p.amplitude)))?;
     d.set_item("frequency", PyArray1::from_vec(py, col(&|p| p.frequency())))?;
     d.set_item("period", PyArray1::from_vec(py, col(&|p| p.period)))?;
-    d.set_item("floquet_max", PyArray1::from_vec(py, col(&|p| p.floquet_max)))?;
+    d.set_item(
+        "floquet_max",
+        PyArray1::from_vec(py, col(&|p| p.floquet_max)),
+    )?;
     d.set_item(
         "stable",
         PyArray1::from_vec(py, b.points.iter().map(|p| p.stable).collect::<Vec<bool>>()),

@@ -30,10 +30,10 @@ import numpy as np
 import numpy.typing as npt
 
 from freightdyn import _args, _core
-from freightdyn.errors import ConvergenceError, FreightDynError, InvalidInputError
+from freightdyn.errors import CancelledError, ConvergenceError, FreightDynError, InvalidInputError
 from freightdyn.models.description import Linearization, Model
 
-__all__ = ["BranchPoint", "LimitCycleBranch", "continuation", "quasi_linear"]
+__all__ = ["BranchPoint", "LimitCycleBranch", "continuation", "plot_limit_cycles", "quasi_linear"]
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -108,19 +108,22 @@ def _point(p: tuple[float, float, bool] | None) -> BranchPoint | None:
 
 
 def _raise_partial(error: tuple[str, str] | None, branch: LimitCycleBranch) -> None:
+    """Raise the error a branch stopped with, the branch attached as ``partial``."""
     if error is None:
         return
     name, message = error
-    if name != "ConvergenceError":
-        from freightdyn import errors
+    if name == "ConvergenceError":
+        err = ConvergenceError(message)
+        err.partial = branch
+        raise err
+    if name == "CancelledError":
+        cancelled = CancelledError(message)
+        cancelled.partial = branch
+        raise cancelled
+    from freightdyn import errors
 
-        cls = getattr(errors, name, FreightDynError)
-        exc = cls(message)
-        exc.partial = branch
-        raise exc
-    err = ConvergenceError(message)
-    err.partial = branch
-    raise err
+    cls = getattr(errors, name, FreightDynError)
+    raise cls(message)
 
 
 def _check_common(amplitude_max: float, speed_min: float, speed_max: float) -> tuple[float, float, float]:
@@ -211,7 +214,11 @@ def quasi_linear(
 
 
 def _extreme(
-    speed: FloatArray, amplitude: FloatArray, mask: BoolArray, folds: tuple[tuple[float, float], ...], low: bool
+    speed: FloatArray,
+    amplitude: FloatArray,
+    mask: BoolArray,
+    folds: tuple[tuple[float, float], ...],
+    low: bool,
 ) -> BranchPoint | None:
     """The lowest (or highest) speed over the masked points, or a located fold beyond it."""
     if not mask.any():
@@ -347,8 +354,25 @@ def continuation(
 def plot_limit_cycles(
     branches: list[LimitCycleBranch], *, speed_unit: str = "m/s", amplitude_unit: str = "mm"
 ) -> Any:
-    """A figure like the report's Figure 2-4: amplitude vs speed, stable cycles solid, unstable
-    dashed, points A and B marked (needs matplotlib, the ``plot`` extra)."""
+    """A figure like the report's Figure 2-4: limit-cycle amplitude vs speed.
+
+    Stable cycles are drawn solid, unstable ones dashed, points A and B marked. Needs matplotlib
+    (the ``plot`` extra).
+
+    Parameters
+    ----------
+    branches : list of LimitCycleBranch
+        The branches to draw, one colour each.
+    speed_unit : str
+        ``"m/s"``, ``"mph"`` or ``"km/h"``.
+    amplitude_unit : str
+        ``"mm"``, ``"m"`` or ``"in"``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     from freightdyn._plotting import pyplot
     from freightdyn.commands.stability import SPEED_UNITS
 
@@ -366,7 +390,9 @@ def plot_limit_cycles(
         for name, p in (("A", b.point_a), ("B", b.point_b)):
             if p is not None:
                 ax.plot(p.speed / fv, p.amplitude / fa, "o", color=color)
-                ax.annotate(f"{name}", (p.speed / fv, p.amplitude / fa), textcoords="offset points", xytext=(5, 5))
+                ax.annotate(
+                    f"{name}", (p.speed / fv, p.amplitude / fa), textcoords="offset points", xytext=(5, 5)
+                )
     ax.set_xlabel(f"speed [{speed_unit}]")
     ax.set_ylabel(f"limit-cycle amplitude [{amplitude_unit}]")
     ax.grid(True, alpha=0.3)

@@ -86,7 +86,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="continuation: amplitude of the quasi-linear cycle to start from [m]",
     )
     p.add_argument(
-        "--steps-per-period", type=_args.cli_positive_int, default=1000, help="continuation: RK4 steps per period"
+        "--steps-per-period",
+        type=_args.cli_positive_int,
+        default=1000,
+        help="continuation: RK4 steps per period",
     )
     p.add_argument(
         "--max-points", type=_args.cli_positive_int, default=40, help="continuation: orbits per direction"
@@ -174,7 +177,10 @@ def _run(args: argparse.Namespace) -> int:
 def _report(b: LimitCycleBranch, unit: str) -> None:
     f = SPEED_UNITS[unit]
     print(f"{b.method} limit cycles of {b.reference}: {len(b)} points")
-    for name, p in (("A (lowest speed of a cycle)", b.point_a), ("B (highest speed of a stable cycle)", b.point_b)):
+    for name, p in (
+        ("A (lowest speed of a cycle)", b.point_a),
+        ("B (highest speed of a stable cycle)", b.point_b),
+    ):
         if p is None:
             print(f"  point {name}: none")
         else:

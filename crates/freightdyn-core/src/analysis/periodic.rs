@@ -255,6 +255,10 @@ impl Default for PeriodicOptions {
     }
 }
 
+/// Multipliers within this of the unit circle count as neutral, not stable (a linear family of
+/// orbits, as inside a dead band, has a second multiplier 1 up to the finite differences).
+pub const NEUTRAL: f64 = 1e-6;
+
 /// One periodic orbit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PeriodicOrbit {
@@ -272,7 +276,8 @@ pub struct PeriodicOrbit {
     pub trivial: usize,
     /// Largest modulus of the non-trivial multipliers \[-\].
     pub floquet_max: f64,
-    /// Whether every non-trivial multiplier lies inside the unit circle.
+    /// Whether every non-trivial multiplier lies inside the unit circle (by more than
+    /// [`NEUTRAL`]).
     pub stable: bool,
     /// Newton iterations this point took.
     pub newton_iterations: usize,
@@ -326,7 +331,9 @@ struct Solved {
 }
 
 fn stopped(p: f64, why: impl std::fmt::Display) -> CoreError {
-    CoreError::Stopped(format!("periodic-orbit continuation at parameter {p:.6}: {why}"))
+    CoreError::Stopped(format!(
+        "periodic-orbit continuation at parameter {p:.6}: {why}"
+    ))
 }
 
 impl<'a, F: ParametricFlow> Shooting<'a, F> {
@@ -378,9 +385,9 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
             phase,
             reference,
             opts,
-            cancel: cancel.cloned().unwrap_or_else(|| {
-                crate::cancel::ambient().unwrap_or_default()
-            }),
+            cancel: cancel
+                .cloned()
+                .unwrap_or_else(|| crate::cancel::ambient().unwrap_or_default()),
         })
     }
 
@@ -393,8 +400,14 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
             return Err(CoreError::Cancelled { completed: 0 });
         }
         let mut x = x0.to_vec();
-        self.flow
-            .flow(p, &mut x, period, self.opts.steps_per_period, &self.cancel, None)?;
+        self.flow.flow(
+            p,
+            &mut x,
+            period,
+            self.opts.steps_per_period,
+            &self.cancel,
+            None,
+        )?;
         Ok(x)
     }
 
@@ -555,7 +568,7 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
             multipliers,
             trivial,
             floquet_max,
-            stable: floquet_max < 1.0,
+            stable: floquet_max < 1.0 - NEUTRAL,
             newton_iterations: s.iterations,
         })
     }
@@ -585,12 +598,8 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
         // Sizes: positions and velocities by their own largest entry, period and parameter by
         // their values.
         let half = d / 2;
-        let size = |r: std::ops::Range<usize>| {
-            x0[r]
-                .iter()
-                .fold(0.0f64, |m, v| m.max(v.abs()))
-                .max(1e-12)
-        };
+        let size =
+            |r: std::ops::Range<usize>| x0[r].iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-12);
         let (sq, sv) = if d % 2 == 0 && half > 0 {
             (size(0..half), size(half..d))
         } else {
@@ -658,7 +667,12 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
                     tau = new_tau;
                     taus.push(tau.clone());
                     let p_now = orbit.parameter;
+                    // A cycle shrunk onto the equilibrium (a Hopf point): the branch ends.
+                    let vanished = orbit.amplitude < 1e-6 * points[0].amplitude;
                     points.push(orbit);
+                    if vanished {
+                        break;
+                    }
                     if easy {
                         ds = (ds * 1.5).min(self.opts.step_max);
                     }
@@ -693,7 +707,11 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
 }
 
 /// Folds (sign change of dp/ds) and period doublings (sign change of Π(1 + μ)) between points.
-fn locate(points: &[PeriodicOrbit], taus: &[Vec<f64>], d: usize) -> (Vec<Bifurcation>, Vec<Bifurcation>) {
+fn locate(
+    points: &[PeriodicOrbit],
+    taus: &[Vec<f64>],
+    d: usize,
+) -> (Vec<Bifurcation>, Vec<Bifurcation>) {
     let mut folds = Vec::new();
     let mut pds = Vec::new();
     let pd_test = |o: &PeriodicOrbit| {
@@ -786,7 +804,9 @@ pub fn model_branch(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::quasilinear::{limit_cycle_branch, tests::flanged_wheelset, QuasiLinearOptions};
+    use crate::analysis::quasilinear::{
+        limit_cycle_branch, tests::flanged_wheelset, QuasiLinearOptions,
+    };
     use std::f64::consts::PI;
 
     /// Hopf normal forms in Cartesian form: ṙ = r·g(r²), θ̇ = ω, with g = μ − r² (supercritical)
@@ -818,7 +838,17 @@ mod tests {
         // r' = μr − r³: the cycle r = √μ, T = 2π/ω has multipliers 1 and exp(−2μT).
         let omega = 2.0 * PI * 1.3;
         for mu in [0.25, 1.0] {
-            let flow = SystemFlow::new(|m: f64| Ok(Hopf { mu: m, omega, sub: false }), mu).unwrap();
+            let flow = SystemFlow::new(
+                |m: f64| {
+                    Ok(Hopf {
+                        mu: m,
+                        omega,
+                        sub: false,
+                    })
+                },
+                mu,
+            )
+            .unwrap();
             let opts = PeriodicOptions {
                 steps_per_period: 400,
                 ..PeriodicOptions::default()
@@ -833,7 +863,10 @@ mod tests {
             let nontrivial = o.multipliers[1 - o.trivial];
             let expect = (-2.0 * mu * t).exp();
             assert!((o.multipliers[o.trivial] - 1.0).norm() < 1e-6);
-            assert!((nontrivial - expect).norm() < 1e-6, "{nontrivial} vs {expect}");
+            assert!(
+                (nontrivial - expect).norm() < 1e-6,
+                "{nontrivial} vs {expect}"
+            );
             assert!(o.stable && (o.floquet_max - expect).abs() < 1e-6);
         }
     }
@@ -843,30 +876,56 @@ mod tests {
         // r' = r(μ + r² − r⁴): cycles r² = (1 ± √(1 + 4μ))/2, a fold at μ = −1/4, r² = 1/2; the
         // outer cycles are stable (multiplier exp(T·(2r² − 4r⁴)) < 1), the inner unstable.
         let omega = 2.0 * PI;
-        let flow = SystemFlow::new(|m: f64| Ok(Hopf { mu: m, omega, sub: true }), 0.0).unwrap();
+        let flow = SystemFlow::new(
+            |m: f64| {
+                Ok(Hopf {
+                    mu: m,
+                    omega,
+                    sub: true,
+                })
+            },
+            0.0,
+        )
+        .unwrap();
         let opts = PeriodicOptions {
             steps_per_period: 400,
             step: 0.05,
             step_max: 0.1,
             max_points: 60,
             param_min: -0.3,
-            param_max: 0.05,
+            param_max: -0.03,
             direction: -1.0,
             parameter_scale: Some(0.1),
             ..PeriodicOptions::default()
         };
         let s = Shooting::new(&flow, vec![0.0, 1.0], vec![1.0, 0.0], opts, None).unwrap();
-        let b = s.branch(&[1.0, 0.0], 1.0, 0.0).unwrap();
+        // Start on the outer branch at μ = −0.05 (r² = (1 + √0.8)/2); stop before the inner branch
+        // reaches the Hopf point μ = 0, where it shrinks onto the equilibrium.
+        let r0 = (0.5 * (1.0 + 0.8f64.sqrt())).sqrt();
+        let b = s.branch(&[r0, 0.0], 1.0, -0.05).unwrap();
         assert!(b.error.is_none(), "{:?}", b.error);
         assert_eq!(b.folds.len(), 1, "{:?}", b.folds);
         let fold = b.folds[0];
-        assert!((fold.parameter + 0.25).abs() < 2e-4, "fold at {}", fold.parameter);
-        assert!((fold.amplitude - 0.5f64.sqrt()).abs() < 0.02, "{}", fold.amplitude);
+        assert!(
+            (fold.parameter + 0.25).abs() < 2e-4,
+            "fold at {}",
+            fold.parameter
+        );
+        assert!(
+            (fold.amplitude - 0.5f64.sqrt()).abs() < 0.02,
+            "{}",
+            fold.amplitude
+        );
         let t = 1.0;
         for o in &b.points {
             let r2 = o.amplitude * o.amplitude;
             let g = o.parameter + r2 - r2 * r2;
-            assert!(g.abs() < 1e-7, "off the cycle: μ = {}, r = {}", o.parameter, o.amplitude);
+            assert!(
+                g.abs() < 1e-7,
+                "off the cycle: μ = {}, r = {}",
+                o.parameter,
+                o.amplitude
+            );
             let expect = (t * (2.0 * r2 - 4.0 * r2 * r2)).exp();
             let m = o.multipliers[1 - o.trivial].re;
             assert!((m - expect).abs() < 1e-6, "{m} vs {expect}");
@@ -912,7 +971,10 @@ mod tests {
             ..PeriodicOptions::default()
         };
         let b = model_branch(&model, None, &start, opts, None).unwrap();
-        eprintln!("start {} {} err {:?}", start.speed, start.amplitude, b.error);
+        eprintln!(
+            "start {} {} err {:?}",
+            start.speed, start.amplitude, b.error
+        );
         for o in &b.points {
             // Quasi-linear amplitude at this speed, interpolated on the branch.
             let ql_amp = ql

@@ -352,14 +352,8 @@ impl<'a> Solver<'a> {
         self.vecs.clear();
         self.res.clear();
         if shape {
-            self.work.eigen_into(
-                &self.a,
-                m,
-                v,
-                &mut self.vals,
-                &mut self.vecs,
-                &mut self.res,
-            )?;
+            self.work
+                .eigen_into(&self.a, m, v, &mut self.vals, &mut self.vecs, &mut self.res)?;
         } else {
             self.vals = self.work.eigenvalues(&self.a, m, v)?;
         }
@@ -636,7 +630,7 @@ fn extremum(pts: &[&QuasiLinearPoint], sign: f64) -> Option<BranchPoint> {
     let d12 = (v2 - v1) / (a2 - a1);
     let c2 = (d12 - d01) / (a2 - a0);
     // A plateau (a dead band's: V does not change with A) is no fold.
-    let flat = (v0 - v1).abs().max((v2 - v1).abs()) <= 1e-9 * v1.abs().max(1.0);
+    let flat = (v0 - v1).abs().max((v2 - v1).abs()) <= 1e-6 * v1.abs().max(1.0);
     if flat {
         return Some(BranchPoint {
             speed: v1,
@@ -821,9 +815,12 @@ pub(crate) mod tests {
     /// m ÿ + (2f22/V) ẏ + k_y y − 2f22 ψ = 0, I ψ̈ + (2f11 l²/V) ψ̇ + k_ψ ψ + (2f11 l λ/r₀) y = 0.
     fn wickens_critical_speed(p: &RestrainedWheelsetParams, ky: f64) -> f64 {
         let hurwitz = |v: f64| {
-            let (cy, cp) = (2.0 * p.f22 / v, 2.0 * p.f11 * p.contact_half_spacing.powi(2) / v);
-            let coupling = 4.0 * p.f11 * p.f22 * p.contact_half_spacing * p.conicity
-                / p.rolling_radius;
+            let (cy, cp) = (
+                2.0 * p.f22 / v,
+                2.0 * p.f11 * p.contact_half_spacing.powi(2) / v,
+            );
+            let coupling =
+                4.0 * p.f11 * p.f22 * p.contact_half_spacing * p.conicity / p.rolling_radius;
             let a4 = p.mass * p.yaw_inertia;
             let a3 = p.mass * cp + p.yaw_inertia * cy;
             let a2 = p.mass * p.yaw_stiffness + cy * cp + p.yaw_inertia * ky;
@@ -869,7 +866,8 @@ pub(crate) mod tests {
         assert_eq!(b.reference, "contact");
         assert!(b.points.len() > 10);
         for pt in &b.points {
-            let expect = wickens_critical_speed(&p, p.lateral_stiffness + dead_band_df(pt.amplitude));
+            let expect =
+                wickens_critical_speed(&p, p.lateral_stiffness + dead_band_df(pt.amplitude));
             assert!(
                 (pt.speed - expect).abs() < 1e-6 * expect,
                 "A = {}: {} vs {expect}",
@@ -879,13 +877,19 @@ pub(crate) mod tests {
         }
         eprintln!("{:?} {:?}", b.point_a, b.point_b);
         for pt in b.points.iter().step_by(4) {
-            eprintln!("{:.4e} {:.4} {:.4} {} {:.3e}", pt.amplitude, pt.speed, pt.frequency, pt.stable, pt.growth_slope);
+            eprintln!(
+                "{:.4e} {:.4} {:.4} {} {:.3e}",
+                pt.amplitude, pt.speed, pt.frequency, pt.stable, pt.growth_slope
+            );
         }
     }
 
     #[test]
     fn cooperrider_branch_explore() {
-        let model = cooperrider_bogie(&CooperriderParams::default()).unwrap().compile().unwrap();
+        let model = cooperrider_bogie(&CooperriderParams::default())
+            .unwrap()
+            .compile()
+            .unwrap();
         let opts = QuasiLinearOptions {
             amplitude_min: 1e-3,
             amplitude_max: 0.03,
@@ -894,9 +898,20 @@ pub(crate) mod tests {
             ..QuasiLinearOptions::default()
         };
         let b = limit_cycle_branch(&model, &opts, None).unwrap();
-        eprintln!("{:?} {:?} {:?} {:?}", b.elements, b.point_a, b.point_b, b.error);
+        eprintln!(
+            "{:?} {:?} {:?} {:?}",
+            b.elements, b.point_a, b.point_b, b.error
+        );
         for pt in b.points.iter().step_by(4) {
-            eprintln!("{:.4e} {:.4} {:.4} {} {:.3e} {:?}", pt.amplitude, pt.speed, pt.frequency, pt.stable, pt.growth_slope, pt.element_amplitudes);
+            eprintln!(
+                "{:.4e} {:.4} {:.4} {} {:.3e} {:?}",
+                pt.amplitude,
+                pt.speed,
+                pt.frequency,
+                pt.stable,
+                pt.growth_slope,
+                pt.element_amplitudes
+            );
         }
     }
 }
