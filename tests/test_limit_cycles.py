@@ -128,7 +128,7 @@ def test_friction_models_are_refused_by_the_continuation() -> None:
 
 
 def test_a_stopped_branch_raises_convergence_error_with_the_partial_branch() -> None:
-    # The crossing speed rises above speed_max = 95 m/s at about 11 mm: the branch stops there.
+    # The crossing speed rises above speed_max = 95 m/s near 10 mm: the branch stops there.
     with pytest.raises(ConvergenceError, match="amplitude") as info:
         quasi_linear(flanged_wheelset(), amplitude_min=2e-3, amplitude_max=0.025, speed_max=95.0)
     partial = info.value.partial

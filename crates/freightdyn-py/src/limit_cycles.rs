@@ -5,7 +5,9 @@
 
 use crate::errors::{exception_name, run_cancellable};
 use crate::model::{parse_lin, PyCompiledModel};
-use freightdyn_core::analysis::periodic::{model_branch, PeriodicBranch, PeriodicOptions};
+use freightdyn_core::analysis::periodic::{
+    model_branch, ModelFlow, PeriodicBranch, PeriodicOptions,
+};
 use freightdyn_core::analysis::quasilinear::{
     limit_cycle_branch, reference_row, BranchPoint, QuasiLinearBranch, QuasiLinearOptions,
 };
@@ -201,9 +203,11 @@ fn model_limit_cycles_continuation<'py>(
                 reason: "must be finite and > 0 [m]",
             });
         }
+        // Refuse a model the shooting cannot take before any work.
+        ModelFlow::new(&model.compiled)?;
         let o = ql_options(
             reference.clone(),
-            (0.25 * start_amplitude).min(amplitude_step),
+            (start_amplitude - 2.0 * amplitude_step).max(0.5 * start_amplitude),
             start_amplitude,
             amplitude_step,
             speed_min,

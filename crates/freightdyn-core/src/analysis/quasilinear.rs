@@ -431,7 +431,7 @@ impl<'a> Solver<'a> {
             iterations += 1;
             if iterations > self.opts.max_iterations || (up >= hi && down <= lo) {
                 return Err(CoreError::Stopped(format!(
-                    "quasi-linear analysis: no speed in [{lo}, {hi}] m/s puts the critical pair \
+                    "no speed in [{lo}, {hi}] m/s puts the critical pair \
                      on the imaginary axis (searched from {v0:.4} m/s; Re λ = {g0:.4e} 1/s there)"
                 )));
             }
@@ -492,7 +492,7 @@ impl<'a> Solver<'a> {
             }
         }
         Err(CoreError::Stopped(format!(
-            "quasi-linear analysis: the speed solve did not converge in {} iterations \
+            "the speed solve did not converge in {} iterations \
              (bracket [{a:.6}, {b:.6}] m/s)",
             self.opts.max_iterations
         )))
@@ -525,7 +525,9 @@ impl<'a> Solver<'a> {
                 .model
                 .linearise(&self.linearization(&x, w))
                 .map_err(|e| stopped("quasi-linear analysis", amp, v, e))?;
-            let (vs, lambda) = self.solve_speed(&lin, v, near)?;
+            let (vs, lambda) = self
+                .solve_speed(&lin, v, near)
+                .map_err(|e| stopped("quasi-linear analysis", amp, v, e))?;
             let c = self.critical(&lin, vs, Some(lambda), true)?;
             let new_x = self.amplitudes(&c.shape, amp);
             let new_w = c.lambda.im;
@@ -535,7 +537,13 @@ impl<'a> Solver<'a> {
                 .map(|(a, b)| (a - b).abs() / b.abs().max(1e-300))
                 .fold((new_w - w).abs() / new_w, f64::max);
             // Relax after many iterations (an oscillating fixed point).
-            let relax = if it > 30 { 0.5 } else { 1.0 };
+            let relax = if it > 80 {
+                0.25
+            } else if it > 30 {
+                0.5
+            } else {
+                1.0
+            };
             x = x
                 .iter()
                 .zip(&new_x)
@@ -629,9 +637,11 @@ fn extremum(pts: &[&QuasiLinearPoint], sign: f64) -> Option<BranchPoint> {
     let d01 = (v1 - v0) / (a1 - a0);
     let d12 = (v2 - v1) / (a2 - a1);
     let c2 = (d12 - d01) / (a2 - a0);
-    // A plateau (a dead band's: V does not change with A) is no fold.
-    let flat = (v0 - v1).abs().max((v2 - v1).abs()) <= 1e-6 * v1.abs().max(1.0);
-    if flat {
+    // Only a strict interior extremum is a fold; a plateau (a dead band's, where V does not
+    // change with A) or its edge is not.
+    let tol = 1e-6 * v1.abs().max(1.0);
+    let strict = sign * (v1 - v0) > tol && sign * (v1 - v2) > tol;
+    if !strict {
         return Some(BranchPoint {
             speed: v1,
             amplitude: a1,
