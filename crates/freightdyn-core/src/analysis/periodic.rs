@@ -971,11 +971,9 @@ mod tests {
             ..PeriodicOptions::default()
         };
         let b = model_branch(&model, None, &start, opts, None).unwrap();
-        eprintln!(
-            "start {} {} err {:?}",
-            start.speed, start.amplitude, b.error
-        );
-        for o in &b.points {
+        assert!(b.error.is_none(), "{:?}", b.error);
+        let mut compared = 0;
+        for o in b.points.iter().filter(|o| o.stable && o.amplitude > 9.5e-3) {
             // Quasi-linear amplitude at this speed, interpolated on the branch.
             let ql_amp = ql
                 .points
@@ -986,10 +984,17 @@ mod tests {
                         + (o.parameter - w[0].speed) / (w[1].speed - w[0].speed)
                             * (w[1].amplitude - w[0].amplitude)
                 });
-            eprintln!(
-                "V {:.4} A {:.5e} T {:.5} fmax {:.5} stable {} ql {:?}",
-                o.parameter, o.amplitude, o.period, o.floquet_max, o.stable, ql_amp
-            );
+            if let Some(q) = ql_amp {
+                // Measured 0.3 to 1.8 % (docs/validation/limit_cycles.md).
+                assert!(
+                    (q - o.amplitude).abs() < 0.05 * o.amplitude,
+                    "V {}: {q} vs {}",
+                    o.parameter,
+                    o.amplitude
+                );
+                compared += 1;
+            }
         }
+        assert!(compared >= 10, "{compared} orbits compared");
     }
 }

@@ -895,33 +895,31 @@ pub(crate) mod tests {
     }
 
     #[test]
-    fn cooperrider_branch_explore() {
+    fn cooperrider_branch_rises_from_the_linear_critical_speed() {
         let model = cooperrider_bogie(&CooperriderParams::default())
             .unwrap()
             .compile()
             .unwrap();
         let opts = QuasiLinearOptions {
             amplitude_min: 1e-3,
-            amplitude_max: 0.03,
+            amplitude_max: 0.02,
             amplitude_step: 5e-4,
             speed_max: 300.0,
             ..QuasiLinearOptions::default()
         };
         let b = limit_cycle_branch(&model, &opts, None).unwrap();
-        eprintln!(
-            "{:?} {:?} {:?} {:?}",
-            b.elements, b.point_a, b.point_b, b.error
-        );
-        for pt in b.points.iter().step_by(4) {
-            eprintln!(
-                "{:.4e} {:.4} {:.4} {} {:.3e} {:?}",
-                pt.amplitude,
-                pt.speed,
-                pt.frequency,
-                pt.stable,
-                pt.growth_slope,
-                pt.element_amplitudes
-            );
+        assert!(b.error.is_none(), "{:?}", b.error);
+        // Inside the flange dead band the cycles sit at the linear critical speed (modal scan).
+        let vc = model
+            .critical_speed(&Linearization::default(), 1.0, 200.0, 1.0, 1e-6)
+            .unwrap()
+            .unwrap()
+            .speed;
+        let a = b.point_a.unwrap();
+        assert!((a.speed - vc).abs() < 1e-5 * vc, "{} vs {vc}", a.speed);
+        assert!(!a.fold);
+        for p in b.points.iter().filter(|p| p.amplitude > 1.05 * FLANGE.0) {
+            assert!(p.stable && p.speed > vc, "{p:?}");
         }
     }
 }
