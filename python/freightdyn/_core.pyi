@@ -36,6 +36,8 @@ __all__ = [
     "hertz_contact",
     "integrate_model",
     "model_critical_speed",
+    "model_limit_cycles_continuation",
+    "model_limit_cycles_quasilinear",
     "model_matrices",
     "model_modes",
     "model_plausibility",
@@ -442,4 +444,28 @@ def integrate_model(
     rtol: float = 1e-6,
     atol: float = 1e-9,
     step: float = 0.0,
+# Limit cycles (crates/freightdyn-py/src/limit_cycles.rs)
+def model_limit_cycles_quasilinear(
+    model: CompiledModel,
+    reference: str | None,
+    amplitude_min: float,
+    amplitude_max: float,
+    amplitude_step: float,
+    speed_min: float,
+    speed_max: float,
+    speed_guess: float | None,
+    linearization_json: str,
+) -> dict[str, Any]: ...
+def model_limit_cycles_continuation(
+    model: CompiledModel,
+    reference: str | None,
+    start_amplitude: float,
+    amplitude_step: float,
+    speed_min: float,
+    speed_max: float,
+    linearization_json: str,
+    steps_per_period: int,
+    max_points: int,
+    step: float,
+    direction: float,
 ) -> dict[str, Any]: ...

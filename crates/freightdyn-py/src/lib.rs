@@ -8,6 +8,7 @@ mod errors;
 mod friction;
 mod geometry;
 mod integrate;
+mod limit_cycles;
 mod model;
 mod response;
 mod track;
@@ -41,5 +42,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     track::register(m)?;
     response::register(m)?;
     integrate::register(m)?;
+    limit_cycles::register(m)?;
     Ok(())
 }

@@ -29,7 +29,7 @@ pub(crate) fn parse_lin(lin_json: &str) -> Result<Linearization, CoreError> {
 #[pyclass(name = "CompiledModel", module = "freightdyn._core", frozen)]
 pub struct PyCompiledModel {
     model: Model,
-    compiled: CompiledModel,
+    pub(crate) compiled: CompiledModel,
 }
 
 /// Plausibility warnings of a model (JSON text); `InvalidModelError` for impossible values (see

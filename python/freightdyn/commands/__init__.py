@@ -17,5 +17,6 @@ MODULES: list[str] = [
     "analyze",
     "track",
     "response",
+    "limit_cycles",
     "study",
 ]

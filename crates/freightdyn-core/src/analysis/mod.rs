@@ -5,4 +5,6 @@
 pub mod linear;
 pub mod modal;
 pub mod response;
+pub mod periodic;
+pub mod quasilinear;
 pub mod simulate;
