@@ -4,4 +4,5 @@
 
 pub mod linear;
 pub mod modal;
+pub mod run;
 pub mod simulate;

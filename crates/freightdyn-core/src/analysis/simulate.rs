@@ -23,7 +23,14 @@
 //! creep by its law). A force law that fails (a displacement beyond the geometry table, a
 //! non-finite state) makes the derivatives NaN and is kept: [`ModelSystem::take_error`] returns
 //! it, so a run can stop cleanly with its results up to there.
+//!
+//! **Runs** ([`crate::analysis::run`]) set further inputs on the system before integrating: a
+//! time-varying forward speed ([`ModelSystem::set_speed_profile`]), sampled track irregularities
+//! applied at each wheelset with its delay ([`ModelSystem::set_track`]), a sinusoidal dither of
+//! every friction break-out ([`ModelSystem::set_dither`]) and prescribed forces held over a time
+//! window ([`ModelSystem::set_forcers`], the report's hydraulic truck forcer).
 
+use crate::analysis::run::{Forcer, SpeedProfile, TrackSamples};
 use crate::elements::scalar::{ElementState, ScalarLaw};
 use crate::elements::wheel_rail::{TrackInputs, WheelRailLaw, WheelsetForces, WheelsetState};
 use crate::error::{CoreError, Result};
@@ -77,6 +84,15 @@ impl Drive {
 struct WheelRailTerms<'a> {
     rows: [Option<&'a Sparse>; 3],
     law: &'a WheelRailLaw,
+    /// Distance behind the leading wheelset \[m\] (x_max − x ≥ 0).
+    offset: f64,
+}
+
+/// Sampled track irregularities with the leading wheelset's track position at t = 0.
+struct TrackState {
+    samples: TrackSamples,
+    /// Track distance of the leading wheelset at t = 0 \[m\].
+    lead_start: f64,
 }
 
 #[derive(Default)]
@@ -91,7 +107,8 @@ struct Scratch {
     b: Vec<f64>,
     /// M⁻¹·J_sᵀ of each stuck slider, slider-major (n each).
     minv_j: Vec<f64>,
-    forces: WheelsetForces,
+    /// The last forces of each wheel/rail element, in element order.
+    forces: Vec<WheelsetForces>,
     /// The first failure of a force law in this run.
     error: Option<CoreError>,
 }
@@ -110,6 +127,11 @@ pub struct ModelSystem<'a> {
     direction: Vec<f64>,
     wheel_rail: Vec<WheelRailTerms<'a>>,
     speed: f64,
+    profile: Option<SpeedProfile>,
+    track: Option<TrackState>,
+    /// Dither of the break-outs: relative amplitude \[-\] and angular frequency \[rad/s\].
+    dither: Option<(f64, f64)>,
+    forcers: Vec<Forcer>,
     drives: Vec<Drive>,
     scratch: RefCell<Scratch>,
 }
@@ -192,6 +214,14 @@ impl<'a> ModelSystem<'a> {
         }
         let mut scalar = Vec::new();
         let mut wheel_rail = Vec::new();
+        let lead = model
+            .elements
+            .iter()
+            .filter_map(|e| match e {
+                Resolved::WheelRail { position, .. } => Some(*position),
+                _ => None,
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
         for e in &model.elements {
             match e {
                 Resolved::Scalar { coordinate, law } => scalar.push((coordinate, law)),
@@ -200,10 +230,11 @@ impl<'a> ModelSystem<'a> {
                     yaw,
                     torsion,
                     element,
-                    ..
+                    position,
                 } => wheel_rail.push(WheelRailTerms {
                     rows: [Some(lateral), Some(yaw), torsion.as_ref()],
                     law: element,
+                    offset: lead - position,
                 }),
             }
         }
@@ -224,7 +255,7 @@ impl<'a> ModelSystem<'a> {
             a: vec![0.0; k * k],
             b: vec![0.0; k],
             minv_j: vec![0.0; k * n],
-            forces: WheelsetForces::default(),
+            forces: vec![WheelsetForces::default(); wheel_rail.len()],
             error: None,
         };
         Ok(ModelSystem {
@@ -237,9 +268,142 @@ impl<'a> ModelSystem<'a> {
             direction,
             wheel_rail,
             speed,
+            profile: None,
+            track: None,
+            dither: None,
+            forcers: Vec::new(),
             drives,
             scratch: RefCell::new(scratch),
         })
+    }
+
+    /// Make the forward speed follow `profile` instead of the constant speed given to
+    /// [`ModelSystem::new`] (`None` returns to it).
+    pub fn set_speed_profile(&mut self, profile: Option<SpeedProfile>) {
+        self.profile = profile;
+    }
+
+    /// Apply the irregularities `samples` at each wheelset with its delay: the leading wheelset
+    /// is at track distance `lead_start` \[m\] at t = 0 and advances with the travelled distance
+    /// of the speed profile; a wheelset a distance d behind it sees the track at that position
+    /// minus d (for a constant speed V, the delay d/V). `None` removes the track inputs.
+    pub fn set_track(&mut self, samples: Option<TrackSamples>, lead_start: f64) {
+        self.track = samples.map(|samples| TrackState {
+            samples,
+            lead_start,
+        });
+    }
+
+    /// Modulate every friction break-out F by 1 + a·sin(ωt): relative amplitude a \[-\] and
+    /// angular frequency ω \[rad/s\] (the report's "suspension dither"); `None` removes it.
+    pub fn set_dither(&mut self, dither: Option<(f64, f64)>) {
+        self.dither = dither;
+    }
+
+    /// Prescribed forces over time windows (a truck forcer held, then released).
+    pub fn set_forcers(&mut self, forcers: Vec<Forcer>) {
+        self.forcers = forcers;
+    }
+
+    /// Forward speed at time `t` \[m/s\].
+    #[inline]
+    pub fn speed_at(&self, t: f64) -> f64 {
+        self.profile.as_ref().map_or(self.speed, |p| p.speed(t))
+    }
+
+    /// Distance travelled by time `t` \[m\].
+    #[inline]
+    pub fn distance_at(&self, t: f64) -> f64 {
+        self.profile
+            .as_ref()
+            .map_or(self.speed * t, |p| p.distance(t))
+    }
+
+    /// Distance of each wheel/rail element's axle behind the leading one \[m\], element order.
+    pub fn wheelset_offsets(&self) -> Vec<f64> {
+        self.wheel_rail.iter().map(|w| w.offset).collect()
+    }
+
+    /// Number of wheel/rail elements.
+    pub fn wheelset_count(&self) -> usize {
+        self.wheel_rail.len()
+    }
+
+    /// The wheel/rail laws, in element order.
+    pub fn wheel_rail_laws(&self) -> Vec<&WheelRailLaw> {
+        self.wheel_rail.iter().map(|w| w.law).collect()
+    }
+
+    /// The track inputs at wheelset `w` at time `t` (zero without a track).
+    #[inline]
+    fn track_inputs(&self, w: usize, t: f64) -> TrackInputs {
+        match &self.track {
+            None => TrackInputs::default(),
+            Some(tr) => {
+                let x = tr.lead_start + self.distance_at(t) - self.wheel_rail[w].offset;
+                let (values, slope) = tr.samples.at(x);
+                TrackInputs {
+                    alignment: values[0],
+                    alignment_rate: self.speed_at(t) * slope,
+                    cross_level: values[1],
+                    gauge: values[2],
+                }
+            }
+        }
+    }
+
+    /// The break-out factor of the dither at time `t` \[-\].
+    #[inline]
+    fn dither_factor(&self, t: f64) -> f64 {
+        self.dither.map_or(1.0, |(a, w)| 1.0 + a * (w * t).sin())
+    }
+
+    /// Every element's force at (t, y) into `element_forces` (model element order: a
+    /// one-coordinate element's force along its coordinate \[N\] or \[N·m\], a stuck slider's
+    /// holding force; a wheel/rail element's lateral generalised force \[N\]) and each wheel/rail
+    /// element's details into `wheels` (element order). Evaluates the system once.
+    pub fn outputs(
+        &self,
+        t: f64,
+        y: &[f64],
+        element_forces: &mut [f64],
+        wheels: &mut [WheelsetForces],
+    ) {
+        let n = self.n;
+        let mut s = self.scratch.borrow_mut();
+        self.evaluate(t, y, &mut s);
+        let (q, v) = (&y[..n], &y[n..2 * n]);
+        let dither = self.dither_factor(t);
+        let (mut slider, mut scalar, mut wr) = (0, 0, 0);
+        for (out, e) in element_forces.iter_mut().zip(&self.model.elements) {
+            match e {
+                Resolved::Scalar { .. } => {
+                    let (coord, law) = self.scalar[scalar];
+                    *out = match law {
+                        ScalarLaw::Coulomb(surface) => {
+                            let dir = self.direction[slider];
+                            let f = if dir == 0.0 {
+                                s.hold[slider]
+                            } else {
+                                dir * surface.at(q) * dither
+                            };
+                            slider += 1;
+                            f
+                        }
+                        _ => {
+                            let cap = law.friction().map_or(0.0, |sf| sf.at(q)) * dither;
+                            law.force(dot(coord, q), dot(coord, v), &self.state[scalar], cap)
+                        }
+                    };
+                    scalar += 1;
+                }
+                Resolved::WheelRail { .. } => {
+                    *out = s.forces[wr].generalised[0];
+                    wr += 1;
+                }
+            }
+        }
+        wheels.copy_from_slice(&s.forces);
     }
 
     /// The compiled model.
@@ -269,6 +433,8 @@ impl<'a> ModelSystem<'a> {
         let n = self.n;
         let (q, v) = (&y[..n], &y[n..2 * n]);
         s.q_force.iter_mut().for_each(|x| *x = 0.0);
+        let dither = self.dither_factor(t);
+        let speed = self.speed_at(t);
         let mut slider = 0;
         for (e, (coord, law)) in self.scalar.iter().enumerate() {
             let f = match law {
@@ -278,10 +444,10 @@ impl<'a> ModelSystem<'a> {
                     if dir == 0.0 {
                         continue;
                     }
-                    dir * surface.at(q)
+                    dir * surface.at(q) * dither
                 }
                 _ => {
-                    let cap = law.friction().map_or(0.0, |sf| sf.at(q));
+                    let cap = law.friction().map_or(0.0, |sf| sf.at(q)) * dither;
                     law.force(dot(coord, q), dot(coord, v), &self.state[e], cap)
                 }
             };
@@ -289,7 +455,7 @@ impl<'a> ModelSystem<'a> {
                 s.q_force[i] -= c * f;
             }
         }
-        for w in &self.wheel_rail {
+        for (k, w) in self.wheel_rail.iter().enumerate() {
             let mut x = [0.0; 6];
             for (a, row) in w.rows.iter().enumerate() {
                 if let Some(row) = row {
@@ -298,10 +464,8 @@ impl<'a> ModelSystem<'a> {
                 }
             }
             let state = WheelsetState::from_array(x);
-            let failed = w
-                .law
-                .forces(&state, self.speed, &TrackInputs::default(), &mut s.forces)
-                .err();
+            let inputs = self.track_inputs(k, t);
+            let failed = w.law.forces(&state, speed, &inputs, &mut s.forces[k]).err();
             if let Some(e) = failed {
                 s.error.get_or_insert(e);
                 s.q_force.iter_mut().for_each(|f| *f = f64::NAN);
@@ -310,7 +474,7 @@ impl<'a> ModelSystem<'a> {
             for (a, row) in w.rows.iter().enumerate() {
                 if let Some(row) = row {
                     for &(i, c) in row.iter() {
-                        s.q_force[i] += c * s.forces.generalised[a];
+                        s.q_force[i] += c * s.forces[k].generalised[a];
                     }
                 }
             }
@@ -319,6 +483,14 @@ impl<'a> ModelSystem<'a> {
             let p = d.at(t);
             for &(i, c) in &d.coordinate {
                 s.q_force[i] += c * p;
+            }
+        }
+        for f in &self.forcers {
+            let p = f.at(t);
+            if p != 0.0 {
+                for &(i, c) in &f.coordinate {
+                    s.q_force[i] += c * p;
+                }
             }
         }
         for i in 0..n {
@@ -380,12 +552,13 @@ impl<'a> ModelSystem<'a> {
         }
     }
 
-    /// Break-out of slider `k` at configuration `q` \[N\].
-    fn break_out(&self, k: usize, q: &[f64]) -> f64 {
+    /// Break-out of slider `k` at time `t` and configuration `q` \[N\] (dither included).
+    fn break_out(&self, k: usize, t: f64, q: &[f64]) -> f64 {
         self.scalar[self.sliders[k]]
             .1
             .friction()
             .map_or(0.0, |sf| sf.at(q))
+            * self.dither_factor(t)
     }
 
     fn relative_velocity(&self, k: usize, y: &[f64]) -> f64 {
@@ -407,7 +580,7 @@ impl<'a> ModelSystem<'a> {
         self.direction[k] = 0.0;
         self.project(y);
         let h = self.holding_force(k, t, y);
-        if h.abs() > self.break_out(k, &y[..self.n]) {
+        if h.abs() > self.break_out(k, t, &y[..self.n]) {
             self.direction[k] = h.signum();
         }
     }
@@ -418,7 +591,7 @@ impl<'a> ModelSystem<'a> {
     fn inspect_slider(&mut self, k: usize, t: f64, y: &mut [f64]) {
         if self.direction[k] == 0.0 {
             let h = self.holding_force(k, t, y);
-            if h.abs() > self.break_out(k, &y[..self.n]) {
+            if h.abs() > self.break_out(k, t, &y[..self.n]) {
                 self.direction[k] = h.signum();
             }
         } else if self.direction[k] * self.relative_velocity(k, y) < 0.0 {
@@ -452,7 +625,7 @@ impl SwitchedSystem for ModelSystem<'_> {
         self.evaluate(t, y, &mut s);
         for (k, value) in values.iter_mut().enumerate().take(self.sliders.len()) {
             *value = if self.direction[k] == 0.0 {
-                self.break_out(k, &y[..self.n]) - s.hold[k].abs()
+                self.break_out(k, t, &y[..self.n]) - s.hold[k].abs()
             } else {
                 self.direction[k] * self.relative_velocity(k, y)
             };
@@ -472,8 +645,12 @@ impl SwitchedSystem for ModelSystem<'_> {
         let n = self.n;
         for (e, (coord, law)) in self.scalar.iter().enumerate() {
             if let ScalarLaw::Jenkins(_, surface) = law {
-                let cap = surface.at(&y[..n]);
-                law.commit(dot(coord, &y[..n]), &mut self.state[e], cap);
+                let cap = surface.at(&y[..n]) * self.dither_factor(t);
+                let d = dot(coord, &y[..n]);
+                // A diverged state (NaN) leaves the slider where it was: the run is stopping.
+                if d.is_finite() && cap.is_finite() {
+                    law.commit(d, &mut self.state[e], cap);
+                }
             }
         }
         if inspect {

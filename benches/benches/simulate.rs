@@ -1,0 +1,65 @@
+//! Nonlinear time-domain runs (issue 15): the L&N hopper (configuration 6) with its rigid-slider
+//! friction (wedges, warp, roll, centerplate) and tabulated wheel/rail geometry, one second of
+//! simulated time at dt = 1e-4 s (RK4 with event location, every 10th step recorded), as 9, 17 and
+//! 23 DOF, from a 3 mm lateral disturbance of the front truck at 20 m/s; and a batch of four such
+//! 9-DOF runs on one thread against two threads. The real-time factor is 1 s over the time per
+//! iteration.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use freightdyn_core::analysis::run::{simulate, simulate_batch, BatchJob, Disturbance, RunSpec};
+use freightdyn_core::model::compile::CompiledModel;
+use freightdyn_core::model::vehicles::vehicle;
+use freightdyn_core::CancelToken;
+use std::hint::black_box;
+
+fn spec(model: &CompiledModel, speed: f64) -> RunSpec {
+    let mut s = RunSpec::new(speed, 1.0, 1e-4);
+    s.decimation = 10;
+    let dof = model
+        .dof_names
+        .iter()
+        .position(|d| d == "front_truck.lateral")
+        .expect("front truck");
+    s.disturbances.push(Disturbance {
+        dof,
+        displacement: 3e-3,
+        velocity: 0.0,
+    });
+    s
+}
+
+fn bench_simulate(c: &mut Criterion) {
+    let cancel = CancelToken::new();
+    let mut g = c.benchmark_group("simulate");
+    g.sample_size(10);
+    for dofs in ["9dof", "17dof", "23dof"] {
+        let model = vehicle("ln-hopper", 6, dofs)
+            .and_then(|m| m.compile())
+            .expect("benchmark model");
+        let s = spec(&model, 20.0);
+        let r = simulate(&model, &s, &cancel, None).expect("runs");
+        assert!(r.stopped_by.is_none(), "{:?}", r.stopped_by);
+        g.bench_function(format!("{dofs}_1s_dt1e-4"), |b| {
+            b.iter(|| simulate(&model, black_box(&s), &cancel, None))
+        });
+    }
+    let model = vehicle("ln-hopper", 6, "9dof")
+        .and_then(|m| m.compile())
+        .expect("benchmark model");
+    let jobs: Vec<BatchJob<'_>> = [14.0, 17.0, 20.0, 23.0]
+        .iter()
+        .map(|&v| BatchJob {
+            model: &model,
+            spec: spec(&model, v),
+        })
+        .collect();
+    for threads in [1, 2] {
+        g.bench_function(format!("9dof_batch4_threads{threads}"), |b| {
+            b.iter(|| simulate_batch(black_box(&jobs), threads, &cancel, None))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_simulate);
+criterion_main!(benches);

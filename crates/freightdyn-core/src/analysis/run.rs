@@ -1,0 +1,1201 @@
+//! Nonlinear time-domain runs of a compiled model: the digital replacement of the report's hybrid
+//! computer (Law & Cooperrider 1981, ch. 2 "Nonlinear Analysis", ch. 5 "Hybrid Computer
+//! Analysis").
+//!
+//! A [`RunSpec`] says what to run: a speed profile ([`SpeedProfile`]: constant, ramp, steps), the
+//! duration, the fixed step and method of [`crate::integrate`], an initial state and disturbances
+//! of any DOF, prescribed forces over time windows ([`Forcer`], the report's hydraulic truck
+//! forcer: a torque between truck and car body held, then released), a dither of the friction
+//! break-outs ([`Dither`], the report's "Suspension Dither": a sinusoidal variation of every
+//! break-out), sampled track irregularities ([`TrackSamples`]: alignment, cross-level and gauge,
+//! interpolated linearly at each wheelset's own track position, so a wheelset a distance d
+//! behind the leading one sees the input d/V later), the output decimation and the derailment
+//! checks ([`EventSettings`]). [`simulate`] integrates the [`ModelSystem`] and returns a
+//! [`RunResult`]: time histories of every DOF (displacements and velocities), every element force,
+//! each wheel's contact quantities ([`WHEEL_CHANNELS`]), the speed and the travelled distance, the
+//! events, and the step and method used.
+//!
+//! **Events** are checked at every recorded sample (every `decimation` steps):
+//! * Nadal's limit: a wheel's L/V above (tan δ − μ)/(1 + μ·tan δ) (δ the flange angle, μ the
+//!   friction coefficient of [`EventSettings`]) for at least `nadal_time` \[s\] — a derailment;
+//! * wheel lift: a wheel's vertical force at or below zero — a derailment (only for wheel/rail
+//!   elements with an axle load, whose normal forces are known);
+//! * divergence: a non-finite state, a force law that fails (a wheelset beyond its geometry table),
+//!   or a wheelset's lateral displacement beyond `divergence_limit`.
+//!
+//! A derailment (when `stop_on_derailment`) or a divergence stops the run: the result keeps every
+//! sample up to the last finite state and names the event that stopped it; no kept value is NaN.
+//! A cancelled run (the [`CancelToken`]) keeps its samples too and says so.
+//!
+//! **Batches** ([`simulate_batch`]) run many (model, spec) pairs on scoped threads; each run is
+//! the same deterministic computation as alone, so the results equal serial ones bit for bit.
+//!
+//! Before anything is integrated, [`check`] refuses bad input: a non-positive speed anywhere in
+//! the profile, a step above the explicit method's stability limit (estimated from the eigenvalues
+//! of the linearised model at the profile's lowest and highest speeds, rigid sliders free), a
+//! track record too short for the run, non-finite numbers.
+
+use crate::analysis::linear::Linearization;
+use crate::analysis::simulate::ModelSystem;
+use crate::cancel::CancelToken;
+use crate::elements::scalar::ScalarLaw;
+use crate::elements::wheel_rail::WheelsetForces;
+use crate::error::{CoreError, Result};
+use crate::integrate::{
+    rk4_stable_step, sie_stable_step, FixedStep, Integrator, Method, Observer, RunStats, Sample,
+};
+use crate::model::compile::{CompiledModel, Resolved, Sparse};
+use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+fn bad(name: &'static str, value: f64, reason: &'static str) -> CoreError {
+    CoreError::InvalidInput {
+        name,
+        value,
+        reason,
+    }
+}
+
+fn arg(msg: String) -> CoreError {
+    CoreError::InvalidArgument(msg)
+}
+
+/// Forward speed as a function of time.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SpeedProfile {
+    /// A constant speed \[m/s\].
+    Constant(f64),
+    /// `from` \[m/s\] until `start` \[s\], linear to `to` \[m/s\] at `end` \[s\], `to` after.
+    Ramp {
+        /// Initial speed \[m/s\].
+        from: f64,
+        /// Final speed \[m/s\].
+        to: f64,
+        /// Start of the ramp \[s\].
+        start: f64,
+        /// End of the ramp \[s\].
+        end: f64,
+    },
+    /// `speeds[i]` \[m/s\] from `times[i]` \[s\] (times[0] = 0, increasing) to the next time.
+    Steps {
+        /// Start time of each speed \[s\].
+        times: Vec<f64>,
+        /// The speeds \[m/s\].
+        speeds: Vec<f64>,
+    },
+}
+
+impl SpeedProfile {
+    /// Check the profile: finite, speeds > 0, a ramp's end after its start, step times starting
+    /// at 0 and increasing.
+    pub fn validate(&self) -> Result<()> {
+        let speed = |v: f64| -> Result<()> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(bad("speed", v, "must be finite and > 0 [m/s]"))
+            }
+        };
+        match self {
+            SpeedProfile::Constant(v) => speed(*v),
+            SpeedProfile::Ramp {
+                from,
+                to,
+                start,
+                end,
+            } => {
+                speed(*from)?;
+                speed(*to)?;
+                if !(start.is_finite() && *start >= 0.0) {
+                    return Err(bad("ramp start", *start, "must be finite and >= 0 [s]"));
+                }
+                if !(end.is_finite() && end > start) {
+                    return Err(bad(
+                        "ramp end",
+                        *end,
+                        "must be finite and after the start [s]",
+                    ));
+                }
+                Ok(())
+            }
+            SpeedProfile::Steps { times, speeds } => {
+                if times.is_empty() || times.len() != speeds.len() {
+                    return Err(arg(format!(
+                        "speed steps: {} times and {} speeds; give one start time per speed, at least one",
+                        times.len(),
+                        speeds.len()
+                    )));
+                }
+                if times[0] != 0.0 {
+                    return Err(bad("step times[0]", times[0], "must be 0 [s]"));
+                }
+                for w in times.windows(2) {
+                    if !(w[1].is_finite() && w[1] > w[0]) {
+                        return Err(bad("step time", w[1], "must be finite and increasing [s]"));
+                    }
+                }
+                speeds.iter().try_for_each(|v| speed(*v))
+            }
+        }
+    }
+
+    /// Speed at time `t` \[m/s\].
+    #[inline]
+    pub fn speed(&self, t: f64) -> f64 {
+        match self {
+            SpeedProfile::Constant(v) => *v,
+            SpeedProfile::Ramp {
+                from,
+                to,
+                start,
+                end,
+            } => {
+                if t <= *start {
+                    *from
+                } else if t >= *end {
+                    *to
+                } else {
+                    from + (to - from) * (t - start) / (end - start)
+                }
+            }
+            SpeedProfile::Steps { times, speeds } => {
+                let i = times.partition_point(|&s| s <= t).max(1) - 1;
+                speeds[i]
+            }
+        }
+    }
+
+    /// Distance travelled from t = 0 to `t` \[m\] (exact integral of the profile).
+    #[inline]
+    pub fn distance(&self, t: f64) -> f64 {
+        match self {
+            SpeedProfile::Constant(v) => v * t,
+            SpeedProfile::Ramp {
+                from,
+                to,
+                start,
+                end,
+            } => {
+                if t <= *start {
+                    from * t
+                } else {
+                    let tr = t.min(*end) - start;
+                    let a = (to - from) / (end - start);
+                    let mut d = from * start + from * tr + 0.5 * a * tr * tr;
+                    if t > *end {
+                        d += to * (t - end);
+                    }
+                    d
+                }
+            }
+            SpeedProfile::Steps { times, speeds } => {
+                let mut d = 0.0;
+                for i in 0..times.len() {
+                    let t0 = times[i];
+                    if t <= t0 {
+                        break;
+                    }
+                    let t1 = times.get(i + 1).copied().unwrap_or(f64::INFINITY).min(t);
+                    d += speeds[i] * (t1 - t0);
+                }
+                d
+            }
+        }
+    }
+
+    /// Lowest and highest speed over \[0, `duration`\] \[m/s\].
+    pub fn range(&self, duration: f64) -> (f64, f64) {
+        match self {
+            SpeedProfile::Constant(v) => (*v, *v),
+            SpeedProfile::Ramp { from, to, .. } => (from.min(*to), from.max(*to)),
+            SpeedProfile::Steps { times, speeds } => speeds
+                .iter()
+                .zip(times)
+                .filter(|(_, &t)| t <= duration)
+                .fold((f64::INFINITY, 0.0f64), |(lo, hi), (&v, _)| {
+                    (lo.min(v), hi.max(v))
+                }),
+        }
+    }
+}
+
+/// A prescribed force P along a coordinate over a time window: zero before `start`, rising
+/// linearly to P over `rise`, held until `release`, zero after (released at once) \[s\]. It adds
+/// +Jᵀ·P to the generalised forces (a torque between truck and car body: the coordinate truck
+/// yaw − body yaw).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Forcer {
+    /// The coordinate, resolved to DOF indices.
+    pub coordinate: Sparse,
+    /// Held force P \[N\] or moment \[N·m\].
+    pub force: f64,
+    /// Start of the rise \[s\].
+    pub start: f64,
+    /// Rise time \[s\] (0: a step).
+    pub rise: f64,
+    /// Release time \[s\].
+    pub release: f64,
+}
+
+impl Forcer {
+    /// The force at time `t` \[N\] or \[N·m\].
+    #[inline]
+    pub fn at(&self, t: f64) -> f64 {
+        if t < self.start || t >= self.release {
+            0.0
+        } else if self.rise > 0.0 && t < self.start + self.rise {
+            self.force * (t - self.start) / self.rise
+        } else {
+            self.force
+        }
+    }
+}
+
+/// The report's suspension dither: every friction break-out F becomes F·(1 + a·sin(2πft)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dither {
+    /// Relative amplitude a \[-\], 0 ≤ a < 1.
+    pub amplitude: f64,
+    /// Frequency f \[Hz\].
+    pub frequency: f64,
+}
+
+/// Track irregularities on a uniform distance grid starting at distance 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackSamples {
+    step: f64,
+    len: usize,
+    /// Alignment, cross-level, gauge widening \[m\]; an empty channel is zero.
+    channels: [Vec<f64>; 3],
+}
+
+impl TrackSamples {
+    /// Samples every `step` \[m\] from distance 0 of alignment, cross-level and gauge widening
+    /// \[m\] (empty slices for absent channels; the others of equal length ≥ 2).
+    pub fn new(
+        step: f64,
+        alignment: Vec<f64>,
+        cross_level: Vec<f64>,
+        gauge: Vec<f64>,
+    ) -> Result<Self> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(bad("track step", step, "must be finite and > 0 [m]"));
+        }
+        let channels = [alignment, cross_level, gauge];
+        let len = channels.iter().map(Vec::len).max().unwrap_or(0);
+        if len < 2 {
+            return Err(arg(
+                "track: at least one channel with 2 or more samples is needed".into(),
+            ));
+        }
+        for (name, c) in ["alignment", "cross_level", "gauge"].iter().zip(&channels) {
+            if !c.is_empty() && c.len() != len {
+                return Err(arg(format!(
+                    "track: channel {name} has {} samples, another has {len}; give equal lengths",
+                    c.len()
+                )));
+            }
+            if let Some((i, v)) = c.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(arg(format!(
+                    "track: {name}[{i}] = {v} m is not finite (a gap in the record?)"
+                )));
+            }
+        }
+        Ok(Self {
+            step,
+            len,
+            channels,
+        })
+    }
+
+    /// Length covered \[m\].
+    pub fn length(&self) -> f64 {
+        (self.len - 1) as f64 * self.step
+    }
+
+    /// The sampling step \[m\].
+    pub fn step(&self) -> f64 {
+        self.step
+    }
+
+    /// Values (alignment, cross-level, gauge) \[m\] at distance `x` \[m\] by linear interpolation
+    /// (held at the ends) and the alignment's slope dy_a/dx \[-\].
+    #[inline]
+    pub fn at(&self, x: f64) -> ([f64; 3], f64) {
+        let u = (x / self.step).clamp(0.0, (self.len - 1) as f64);
+        let i = (u as usize).min(self.len - 2);
+        let f = u - i as f64;
+        let mut out = [0.0; 3];
+        for (o, c) in out.iter_mut().zip(&self.channels) {
+            if !c.is_empty() {
+                *o = c[i] + f * (c[i + 1] - c[i]);
+            }
+        }
+        let a = &self.channels[0];
+        let slope = if a.is_empty() || !(0.0..=self.length()).contains(&x) {
+            0.0
+        } else {
+            (a[i + 1] - a[i]) / self.step
+        };
+        (out, slope)
+    }
+}
+
+/// An initial disturbance of one DOF.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Disturbance {
+    /// DOF index.
+    pub dof: usize,
+    /// Added displacement \[m\] or \[rad\].
+    pub displacement: f64,
+    /// Added velocity \[m/s\] or \[rad/s\].
+    pub velocity: f64,
+}
+
+/// Derailment and divergence checks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventSettings {
+    /// How long Nadal's limit must be exceeded to count as a derailment \[s\] (default 0.05 s).
+    pub nadal_time: f64,
+    /// Friction coefficient of Nadal's formula \[-\] (default 0.5).
+    pub nadal_friction: f64,
+    /// Flange angle δ of Nadal's formula \[rad\]; default the largest contact angle of the
+    /// geometry tables, else 75° (an AAR-1B-type flange).
+    pub flange_angle: Option<f64>,
+    /// Stop the run at a derailment event (Nadal, wheel lift) (default true).
+    pub stop_on_derailment: bool,
+    /// Largest |lateral displacement| of a wheelset relative to the track before the run counts
+    /// as diverged \[m\] (default none; a geometry table's end always stops it).
+    pub divergence_limit: Option<f64>,
+}
+
+impl Default for EventSettings {
+    fn default() -> Self {
+        Self {
+            nadal_time: 0.05,
+            nadal_friction: 0.5,
+            flange_angle: None,
+            stop_on_derailment: true,
+            divergence_limit: None,
+        }
+    }
+}
+
+/// Default flange angle of Nadal's limit without a geometry table \[rad\] (75°).
+pub const DEFAULT_FLANGE_ANGLE: f64 = 75.0 * PI / 180.0;
+
+/// What to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSpec {
+    /// Forward speed vs time.
+    pub speed: SpeedProfile,
+    /// Duration \[s\].
+    pub duration: f64,
+    /// Fixed step \[s\].
+    pub step: f64,
+    /// Integration method.
+    pub method: Method,
+    /// Record every `decimation`-th step (≥ 1).
+    pub decimation: usize,
+    /// Initial state \[q, q̇\] (2n values) or empty for rest in the centred position.
+    pub initial_state: Vec<f64>,
+    /// Disturbances added to the initial state.
+    pub disturbances: Vec<Disturbance>,
+    /// Prescribed forces over time windows.
+    pub forcers: Vec<Forcer>,
+    /// Dither of the friction break-outs.
+    pub dither: Option<Dither>,
+    /// Track irregularities.
+    pub track: Option<TrackSamples>,
+    /// Track distance of the leading wheelset at t = 0 \[m\]; default the largest wheelset offset
+    /// (the last wheelset starts at the record's first sample).
+    pub track_start: Option<f64>,
+    /// Derailment and divergence checks.
+    pub events: EventSettings,
+    /// Refuse a step above the estimated stability limit of the method (default true).
+    pub check_stability: bool,
+}
+
+impl RunSpec {
+    /// A run at constant `speed` \[m/s\] for `duration` \[s\] with step `step` \[s\] (RK4 with
+    /// event location, every step recorded, at rest, no inputs).
+    pub fn new(speed: f64, duration: f64, step: f64) -> Self {
+        Self {
+            speed: SpeedProfile::Constant(speed),
+            duration,
+            step,
+            method: Method::Rk4Events,
+            decimation: 1,
+            initial_state: Vec::new(),
+            disturbances: Vec::new(),
+            forcers: Vec::new(),
+            dither: None,
+            track: None,
+            track_start: None,
+            events: EventSettings::default(),
+            check_stability: true,
+        }
+    }
+
+    /// Number of steps of the run.
+    pub fn steps(&self) -> usize {
+        (self.duration / self.step).round() as usize
+    }
+}
+
+/// Kinds of event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EventKind {
+    /// Nadal's limit exceeded for the stated time (a derailment).
+    Nadal,
+    /// A wheel's vertical force at or below zero (a derailment).
+    WheelLift,
+    /// Non-finite state, a failing force law or a wheelset beyond the divergence limit.
+    Divergence,
+}
+
+impl EventKind {
+    /// Stable name: `nadal`, `wheel_lift`, `divergence`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            EventKind::Nadal => "nadal",
+            EventKind::WheelLift => "wheel_lift",
+            EventKind::Divergence => "divergence",
+        }
+    }
+}
+
+/// An event of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunEvent {
+    /// What happened.
+    pub kind: EventKind,
+    /// When \[s\].
+    pub time: f64,
+    /// Wheel/rail element (wheelset) index, if one.
+    pub wheelset: Option<usize>,
+    /// Wheel: 0 right, 1 left, if one.
+    pub wheel: Option<usize>,
+    /// The quantity that triggered it (L/V \[-\], vertical force \[N\], displacement \[m\]).
+    pub value: f64,
+    /// A sentence saying what happened.
+    pub message: String,
+}
+
+/// Per-wheel output channels (name, unit), in the order of [`RunResult::wheels`].
+pub const WHEEL_CHANNELS: [(&str, &str); 10] = [
+    ("normal_force", "N"),
+    ("lateral_force", "N"),
+    ("vertical_force", "N"),
+    ("l_over_v", "-"),
+    ("unloading", "-"),
+    ("longitudinal_creepage", "-"),
+    ("lateral_creepage", "-"),
+    ("spin_creepage", "1/m"),
+    ("contact_angle", "rad"),
+    ("flange_contact", "-"),
+];
+
+/// The results of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    /// Number of DOFs n.
+    pub dofs: usize,
+    /// Number of elements.
+    pub elements: usize,
+    /// Number of wheel/rail elements (each with two wheels).
+    pub wheelsets: usize,
+    /// Whether every wheel/rail element has an axle load (so its normal force, vertical force,
+    /// L/V and unloading channels are meaningful; they are 0 otherwise).
+    pub has_loads: bool,
+    /// Sample times \[s\].
+    pub time: Vec<f64>,
+    /// States \[q, q̇\] per sample, sample-major (rows × 2n).
+    pub state: Vec<f64>,
+    /// Forward speed per sample \[m/s\].
+    pub speed: Vec<f64>,
+    /// Travelled distance per sample \[m\].
+    pub distance: Vec<f64>,
+    /// Element forces per sample (rows × elements; see [`ModelSystem::outputs`]).
+    pub element_forces: Vec<f64>,
+    /// Wheel channels per sample: rows × wheelsets × 2 (right, left) × [`WHEEL_CHANNELS`].
+    pub wheels: Vec<f64>,
+    /// Each wheel/rail element's lateral coordinate y (its wheelset's lateral displacement) per
+    /// sample, rows × wheelsets \[m\].
+    pub wheelset_lateral: Vec<f64>,
+    /// Every event, in time order.
+    pub events: Vec<RunEvent>,
+    /// The event that stopped the run, if one did.
+    pub stopped_by: Option<RunEvent>,
+    /// Whether the run was cancelled before its end.
+    pub cancelled: bool,
+    /// The method.
+    pub method: Method,
+    /// The step \[s\].
+    pub step: f64,
+    /// The estimated stability limit of the method \[s\], if computed.
+    pub stable_step: Option<f64>,
+    /// Integration counts.
+    pub stats: RunStats,
+}
+
+impl RunResult {
+    /// Number of recorded samples.
+    pub fn rows(&self) -> usize {
+        self.time.len()
+    }
+}
+
+/// The estimated largest stable step of `method` \[s\] for `model` at speed `speed` \[m/s\]:
+/// the smallest over the eigenvalues λ of the linearised model (default linearisation, rigid
+/// sliders free, i.e. their equivalent damping zero) of RK4's limit |R(hλ)| ≤ 1
+/// ([`rk4_stable_step`]) or the semi-implicit Euler limit of the equivalent oscillator
+/// ω² = |λ|², c/m = −2 Re λ ([`sie_stable_step`]). `None` when no eigenvalue limits it.
+pub fn stable_step(model: &CompiledModel, speed: f64, method: Method) -> Result<Option<f64>> {
+    let mut lin = Linearization::default();
+    for (name, e) in model.element_names.iter().zip(&model.elements) {
+        if let Resolved::Scalar {
+            law: ScalarLaw::Coulomb(_),
+            ..
+        } = e
+        {
+            lin.overrides.insert(format!("{name}.damping"), 0.0);
+        }
+    }
+    let modes = model.modes(&[speed], &lin, None)?;
+    let mut limit = f64::INFINITY;
+    for z in &modes.eigenvalues {
+        let h = match method {
+            Method::Rk4 | Method::Rk4Events => rk4_stable_step(z.re, z.im),
+            Method::SemiImplicitEuler => sie_stable_step(1.0, (-2.0 * z.re).max(0.0), z.norm_sqr()),
+        };
+        limit = limit.min(h);
+    }
+    Ok(limit.is_finite().then_some(limit))
+}
+
+/// What [`check`] found: the resolved settings of a valid run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checked {
+    /// Steps to integrate.
+    pub steps: usize,
+    /// Initial state \[q, q̇\].
+    pub initial: Vec<f64>,
+    /// Estimated stability limit \[s\] (when checked).
+    pub stable_step: Option<f64>,
+    /// Track distance of the leading wheelset at t = 0 \[m\].
+    pub track_start: f64,
+    /// Flange angle of Nadal's limit \[rad\].
+    pub flange_angle: f64,
+}
+
+fn largest_table_angle(model: &CompiledModel) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for e in &model.elements {
+        if let Resolved::WheelRail { element, .. } = e {
+            if let Some(g) = &element.geometry {
+                for side in [&g.right, &g.left].into_iter().flatten() {
+                    for a in &side.contact_angle {
+                        best = Some(best.map_or(a.abs(), |b: f64| b.max(a.abs())));
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
+/// Check `spec` for `model` before any time is spent (see the module documentation).
+pub fn check(model: &CompiledModel, spec: &RunSpec) -> Result<Checked> {
+    spec.speed.validate()?;
+    let n = model.n();
+    if !(spec.duration.is_finite() && spec.duration > 0.0) {
+        return Err(bad("duration", spec.duration, "must be finite and > 0 [s]"));
+    }
+    if !(spec.step.is_finite() && spec.step > 0.0 && spec.step <= spec.duration) {
+        return Err(bad(
+            "step",
+            spec.step,
+            "must be finite, > 0 and not above the duration [s]",
+        ));
+    }
+    let steps = spec.steps();
+    if steps as f64 > 1e10 {
+        return Err(bad("duration/step", steps as f64, "more than 1e10 steps"));
+    }
+    if spec.decimation == 0 {
+        return Err(bad("decimation", 0.0, "must be >= 1"));
+    }
+    let mut initial = if spec.initial_state.is_empty() {
+        vec![0.0; 2 * n]
+    } else if spec.initial_state.len() == 2 * n {
+        spec.initial_state.clone()
+    } else {
+        return Err(arg(format!(
+            "initial_state has {} values; the model has {n} DOFs, so 2n = {} (displacements, then velocities)",
+            spec.initial_state.len(),
+            2 * n
+        )));
+    };
+    for d in &spec.disturbances {
+        if d.dof >= n {
+            return Err(arg(format!(
+                "disturbance of DOF index {}: the model has {n} DOFs",
+                d.dof
+            )));
+        }
+        initial[d.dof] += d.displacement;
+        initial[n + d.dof] += d.velocity;
+    }
+    if let Some(v) = initial.iter().find(|v| !v.is_finite()) {
+        return Err(bad("initial state", *v, "must be finite"));
+    }
+    for f in &spec.forcers {
+        if f.coordinate.iter().any(|&(i, _)| i >= n) {
+            return Err(arg("a forcer names a DOF index beyond the model".into()));
+        }
+        for (name, v) in [
+            ("forcer force", f.force),
+            ("forcer start", f.start),
+            ("forcer rise", f.rise),
+            ("forcer release", f.release),
+        ] {
+            if !v.is_finite() {
+                return Err(bad(name, v, "must be finite"));
+            }
+        }
+        if f.rise < 0.0 || f.release < f.start + f.rise {
+            return Err(bad(
+                "forcer release",
+                f.release,
+                "must come after start + rise, with rise >= 0 [s]",
+            ));
+        }
+    }
+    if let Some(d) = spec.dither {
+        if !(d.amplitude.is_finite() && (0.0..1.0).contains(&d.amplitude)) {
+            return Err(bad(
+                "dither amplitude",
+                d.amplitude,
+                "must be in [0, 1) [-]",
+            ));
+        }
+        if !(d.frequency.is_finite() && d.frequency >= 0.0) {
+            return Err(bad(
+                "dither frequency",
+                d.frequency,
+                "must be finite and >= 0 [Hz]",
+            ));
+        }
+    }
+    let ev = &spec.events;
+    if !(ev.nadal_time.is_finite() && ev.nadal_time >= 0.0) {
+        return Err(bad(
+            "nadal_time",
+            ev.nadal_time,
+            "must be finite and >= 0 [s]",
+        ));
+    }
+    if !(ev.nadal_friction.is_finite() && ev.nadal_friction >= 0.0) {
+        return Err(bad(
+            "nadal_friction",
+            ev.nadal_friction,
+            "must be finite and >= 0 [-]",
+        ));
+    }
+    let flange_angle = ev
+        .flange_angle
+        .or_else(|| largest_table_angle(model))
+        .unwrap_or(DEFAULT_FLANGE_ANGLE);
+    if !(flange_angle > 0.0 && flange_angle < 0.5 * PI) {
+        return Err(bad(
+            "flange_angle",
+            flange_angle,
+            "must be in (0, pi/2) [rad]",
+        ));
+    }
+    if let Some(l) = ev.divergence_limit {
+        if !(l.is_finite() && l > 0.0) {
+            return Err(bad("divergence_limit", l, "must be finite and > 0 [m]"));
+        }
+    }
+    // Wheelset offsets behind the leading one.
+    let positions: Vec<f64> = model
+        .elements
+        .iter()
+        .filter_map(|e| match e {
+            Resolved::WheelRail { position, .. } => Some(*position),
+            _ => None,
+        })
+        .collect();
+    let lead = positions.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let spread = positions.iter().map(|p| lead - p).fold(0.0f64, f64::max);
+    let track_start = spec.track_start.unwrap_or(spread);
+    if let Some(track) = &spec.track {
+        if !track_start.is_finite() || track_start - spread < -1e-9 {
+            return Err(bad(
+                "track_start",
+                track_start,
+                "must leave every wheelset on the record: at least the distance from the leading to the last wheelset [m]",
+            ));
+        }
+        let needed = track_start + spec.speed.distance(spec.duration);
+        if needed > track.length() * (1.0 + 1e-12) + 1e-9 {
+            return Err(arg(format!(
+                "track: the record covers {:.6} m but the run needs {:.6} m (leading wheelset from {:.6} m, {:.6} m travelled); give a longer track or a shorter run",
+                track.length(),
+                needed,
+                track_start,
+                spec.speed.distance(spec.duration)
+            )));
+        }
+    }
+    let stable = if spec.check_stability {
+        let (lo, hi) = spec.speed.range(spec.duration);
+        let a = stable_step(model, lo, spec.method)?;
+        let b = if hi != lo {
+            stable_step(model, hi, spec.method)?
+        } else {
+            a
+        };
+        let limit = match (a, b) {
+            (Some(x), Some(y)) => Some(x.min(y)),
+            (x, None) => x,
+            (None, y) => y,
+        };
+        if let Some(limit) = limit {
+            if spec.step > limit {
+                return Err(CoreError::StepTooLarge {
+                    step: spec.step,
+                    limit,
+                    method: spec.method.name(),
+                });
+            }
+        }
+        limit
+    } else {
+        None
+    };
+    Ok(Checked {
+        steps,
+        initial,
+        stable_step: stable,
+        track_start,
+        flange_angle,
+    })
+}
+
+/// Records samples, computes the outputs and checks the events.
+struct Recorder<'a> {
+    decimation: usize,
+    result: RunResult,
+    forces: Vec<f64>,
+    wheels: Vec<WheelsetForces>,
+    lateral_rows: Vec<&'a Sparse>,
+    static_wheel_load: Vec<f64>,
+    nadal_limit: f64,
+    settings: EventSettings,
+    /// Start time of a running Nadal exceedance per wheel.
+    nadal_since: Vec<Option<f64>>,
+    lifted: Vec<bool>,
+    /// The last finite state and its time.
+    last_good: Option<(f64, Vec<f64>)>,
+    last_recorded: f64,
+    steps: usize,
+    stop: CancelToken,
+    user: &'a CancelToken,
+    progress: Option<&'a AtomicUsize>,
+    unreported: usize,
+}
+
+impl<'a> Recorder<'a> {
+    fn finish_stop(&mut self, event: RunEvent) {
+        if self.result.stopped_by.is_none() {
+            self.result.events.push(event.clone());
+            self.result.stopped_by = Some(event);
+            self.stop.cancel();
+        }
+    }
+
+    /// Record a sample; false when its outputs were not finite (nothing kept).
+    fn record(&mut self, t: f64, y: &[f64], sys: &ModelSystem<'_>) -> bool {
+        sys.outputs(t, y, &mut self.forces, &mut self.wheels);
+        let nw = self.wheels.len();
+        let mut row = Vec::with_capacity(nw * 2 * WHEEL_CHANNELS.len());
+        for (w, f) in self.wheels.iter().enumerate() {
+            for d in [&f.right, &f.left] {
+                let load = self.static_wheel_load[w];
+                let known = load > 0.0;
+                let unloading = if known {
+                    1.0 - d.vertical_force / load
+                } else {
+                    0.0
+                };
+                let k = |v: f64| if known { v } else { 0.0 };
+                row.extend_from_slice(&[
+                    k(d.normal_force),
+                    d.lateral_force,
+                    k(d.vertical_force),
+                    k(d.l_over_v),
+                    unloading,
+                    d.creepage.longitudinal,
+                    d.creepage.lateral,
+                    d.creepage.spin,
+                    d.contact_angle,
+                    if d.flange { 1.0 } else { 0.0 },
+                ]);
+            }
+        }
+        if !(self.forces.iter().all(|v| v.is_finite()) && row.iter().all(|v| v.is_finite())) {
+            return false;
+        }
+        let r = &mut self.result;
+        r.time.push(t);
+        r.state.extend_from_slice(y);
+        r.speed.push(sys.speed_at(t));
+        r.distance.push(sys.distance_at(t));
+        r.element_forces.extend_from_slice(&self.forces);
+        r.wheels.extend_from_slice(&row);
+        for lat in &self.lateral_rows {
+            r.wheelset_lateral
+                .push(lat.iter().map(|&(i, a)| a * y[i]).sum());
+        }
+        self.last_recorded = t;
+        self.check_events(t, y, &row);
+        true
+    }
+
+    fn check_events(&mut self, t: f64, y: &[f64], row: &[f64]) {
+        let c = WHEEL_CHANNELS.len();
+        let nw = self.wheels.len();
+        for w in 0..nw {
+            if let Some(limit) = self.settings.divergence_limit {
+                let yw: f64 = self.lateral_rows[w].iter().map(|&(i, a)| a * y[i]).sum();
+                if yw.abs() > limit {
+                    self.finish_stop(RunEvent {
+                        kind: EventKind::Divergence,
+                        time: t,
+                        wheelset: Some(w),
+                        wheel: None,
+                        value: yw,
+                        message: format!(
+                            "wheelset {w} lateral displacement {yw:.6} m beyond the divergence limit {limit} m at t = {t:.6} s"
+                        ),
+                    });
+                    return;
+                }
+            }
+            if self.static_wheel_load[w] <= 0.0 {
+                continue;
+            }
+            for side in 0..2 {
+                let k = w * 2 + side;
+                let base = k * c;
+                let (vertical, lv) = (row[base + 2], row[base + 3]);
+                let wheel_name = if side == 0 { "right" } else { "left" };
+                if vertical <= 0.0 {
+                    if !self.lifted[k] {
+                        self.lifted[k] = true;
+                        let e = RunEvent {
+                            kind: EventKind::WheelLift,
+                            time: t,
+                            wheelset: Some(w),
+                            wheel: Some(side),
+                            value: vertical,
+                            message: format!(
+                                "wheel lift: wheelset {w} {wheel_name} wheel vertical force {vertical:.6} N at t = {t:.6} s"
+                            ),
+                        };
+                        if self.settings.stop_on_derailment {
+                            self.finish_stop(e);
+                            return;
+                        }
+                        self.result.events.push(e);
+                    }
+                } else {
+                    self.lifted[k] = false;
+                }
+                if lv > self.nadal_limit {
+                    let since = *self.nadal_since[k].get_or_insert(t);
+                    if t - since >= self.settings.nadal_time {
+                        self.nadal_since[k] = None;
+                        let e = RunEvent {
+                            kind: EventKind::Nadal,
+                            time: t,
+                            wheelset: Some(w),
+                            wheel: Some(side),
+                            value: lv,
+                            message: format!(
+                                "derailment: wheelset {w} {wheel_name} wheel L/V {lv:.4} above Nadal's limit {:.4} for {:.4} s (from t = {since:.6} s)",
+                                self.nadal_limit,
+                                t - since
+                            ),
+                        };
+                        if self.settings.stop_on_derailment {
+                            self.finish_stop(e);
+                            return;
+                        }
+                        self.result.events.push(e);
+                    }
+                } else {
+                    self.nadal_since[k] = None;
+                }
+            }
+        }
+    }
+}
+
+impl Observer<ModelSystem<'_>> for Recorder<'_> {
+    fn sample(&mut self, kind: Sample, t: f64, y: &[f64], sys: &ModelSystem<'_>) {
+        if self.result.stopped_by.is_some() || kind == Sample::Event {
+            return;
+        }
+        if kind == Sample::Step {
+            self.steps += 1;
+            self.unreported += 1;
+            if self.unreported >= 1024 {
+                if let Some(p) = self.progress {
+                    p.fetch_add(self.unreported, Ordering::Relaxed);
+                }
+                self.unreported = 0;
+                if self.user.is_cancelled() {
+                    self.stop.cancel();
+                }
+            }
+        }
+        if !y.iter().all(|v| v.is_finite()) {
+            let why = sys.take_error().map_or_else(
+                || "the state became non-finite".to_string(),
+                |e| e.to_string(),
+            );
+            self.finish_stop(RunEvent {
+                kind: EventKind::Divergence,
+                time: t,
+                wheelset: None,
+                wheel: None,
+                value: f64::NAN,
+                message: format!("divergence at t = {t:.6} s: {why}"),
+            });
+            return;
+        }
+        match &mut self.last_good {
+            Some((lt, ly)) => {
+                *lt = t;
+                ly.copy_from_slice(y);
+            }
+            None => self.last_good = Some((t, y.to_vec())),
+        }
+        if kind == Sample::Start || self.steps % self.decimation == 0 {
+            let _ = self.record(t, y, sys);
+        }
+    }
+}
+
+/// Integrate one run of `model` as `spec` says; `cancel` stops it (the result then keeps its
+/// samples and has `cancelled` set); `progress`, if given, is advanced by the completed steps.
+///
+/// # Errors
+/// Bad input from [`check`]; a model the simulator cannot build (a singular mass matrix).
+pub fn simulate(
+    model: &CompiledModel,
+    spec: &RunSpec,
+    cancel: &CancelToken,
+    progress: Option<&AtomicUsize>,
+) -> Result<RunResult> {
+    let checked = check(model, spec)?;
+    simulate_checked(model, spec, &checked, cancel, progress)
+}
+
+fn simulate_checked(
+    model: &CompiledModel,
+    spec: &RunSpec,
+    checked: &Checked,
+    cancel: &CancelToken,
+    progress: Option<&AtomicUsize>,
+) -> Result<RunResult> {
+    let n = model.n();
+    let mut system = ModelSystem::new(model, spec.speed.speed(0.0), Vec::new())?;
+    system.set_speed_profile(Some(spec.speed.clone()));
+    system.set_track(spec.track.clone(), checked.track_start);
+    system.set_dither(spec.dither.map(|d| (d.amplitude, 2.0 * PI * d.frequency)));
+    system.set_forcers(spec.forcers.clone());
+    let mut settings = FixedStep::new(spec.method, spec.step)?;
+    settings.chunk_steps = 256;
+    let mut integrator = Integrator::new(settings, &system)?;
+    let nw = system.wheelset_count();
+    let laws = system.wheel_rail_laws();
+    let static_wheel_load: Vec<f64> = laws.iter().map(|l| 0.5 * l.axle_load).collect();
+    let has_loads = nw > 0 && static_wheel_load.iter().all(|&w| w > 0.0);
+    let lateral_rows: Vec<&Sparse> = model
+        .elements
+        .iter()
+        .filter_map(|e| match e {
+            Resolved::WheelRail { lateral, .. } => Some(lateral),
+            _ => None,
+        })
+        .collect();
+    let tan = checked.flange_angle.tan();
+    let mu = spec.events.nadal_friction;
+    let rows_hint = checked.steps / spec.decimation + 2;
+    let m = model.elements.len();
+    let result = RunResult {
+        dofs: n,
+        elements: m,
+        wheelsets: nw,
+        has_loads,
+        time: Vec::with_capacity(rows_hint),
+        state: Vec::with_capacity(rows_hint * 2 * n),
+        speed: Vec::with_capacity(rows_hint),
+        distance: Vec::with_capacity(rows_hint),
+        element_forces: Vec::with_capacity(rows_hint * m),
+        wheels: Vec::with_capacity(rows_hint * nw * 2 * WHEEL_CHANNELS.len()),
+        wheelset_lateral: Vec::with_capacity(rows_hint * nw),
+        events: Vec::new(),
+        stopped_by: None,
+        cancelled: false,
+        method: spec.method,
+        step: spec.step,
+        stable_step: checked.stable_step,
+        stats: RunStats::default(),
+    };
+    let mut rec = Recorder {
+        decimation: spec.decimation,
+        result,
+        forces: vec![0.0; m],
+        wheels: vec![WheelsetForces::default(); nw],
+        lateral_rows,
+        static_wheel_load,
+        nadal_limit: (tan - mu) / (1.0 + mu * tan),
+        settings: spec.events,
+        nadal_since: vec![None; 2 * nw],
+        lifted: vec![false; 2 * nw],
+        last_good: None,
+        last_recorded: f64::NEG_INFINITY,
+        steps: 0,
+        stop: CancelToken::new(),
+        user: cancel,
+        progress,
+        unreported: 0,
+    };
+    let mut y = checked.initial.clone();
+    let stop = rec.stop.clone();
+    let outcome = integrator.run(&mut system, 0.0, &mut y, checked.steps, &stop, &mut rec);
+    if let Some(p) = progress {
+        p.fetch_add(rec.unreported, Ordering::Relaxed);
+    }
+    // Keep the last finite state when it was not a recorded sample.
+    if let Some((t, ly)) = rec.last_good.take() {
+        if t > rec.last_recorded && (rec.result.stopped_by.is_some() || outcome.is_err()) {
+            let _ = rec.record(t, &ly, &system);
+        }
+    }
+    let mut result = rec.result;
+    match outcome {
+        Ok(stats) => result.stats = stats,
+        Err(CoreError::Cancelled { completed }) => {
+            result.stats.steps = completed;
+            if result.stopped_by.is_none() {
+                result.cancelled = true;
+            }
+        }
+        Err(CoreError::NonFinite { time, value }) => {
+            if result.stopped_by.is_none() {
+                let e = RunEvent {
+                    kind: EventKind::Divergence,
+                    time,
+                    wheelset: None,
+                    wheel: None,
+                    value,
+                    message: format!("divergence: the state became non-finite by t = {time:.6} s"),
+                };
+                result.events.push(e.clone());
+                result.stopped_by = Some(e);
+            }
+        }
+        Err(e) => return Err(e),
+    }
+    if result.stats.steps == 0 {
+        result.stats.steps = rec.steps;
+    }
+    Ok(result)
+}
+
+/// One run of a batch: a model and what to run.
+#[derive(Debug, Clone)]
+pub struct BatchJob<'a> {
+    /// The model.
+    pub model: &'a CompiledModel,
+    /// The run.
+    pub spec: RunSpec,
+}
+
+/// Run every job on up to `threads` threads (0: the available cores). Every job is checked
+/// first (the first bad one is the error, before anything runs). Each result is the same as
+/// [`simulate`] of that job alone, bit for bit. On cancellation the finished runs are kept,
+/// running ones end early with `cancelled` set and jobs not started give
+/// [`CoreError::Cancelled`].
+pub fn simulate_batch(
+    jobs: &[BatchJob<'_>],
+    threads: usize,
+    cancel: &CancelToken,
+    progress: Option<&AtomicUsize>,
+) -> Result<Vec<Result<RunResult>>> {
+    let mut checked = Vec::with_capacity(jobs.len());
+    for (i, j) in jobs.iter().enumerate() {
+        checked.push(check(j.model, &j.spec).map_err(|e| match e {
+            CoreError::InvalidArgument(m) => CoreError::InvalidArgument(format!("run {i}: {m}")),
+            other => other,
+        })?);
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let threads = if threads == 0 { cores } else { threads }
+        .min(jobs.len())
+        .max(1);
+    let next = AtomicUsize::new(0);
+    let mut slots: Vec<Option<Result<RunResult>>> = (0..jobs.len()).map(|_| None).collect();
+    let work = |out: &mut Vec<(usize, Result<RunResult>)>| loop {
+        let i = next.fetch_add(1, Ordering::Relaxed);
+        if i >= jobs.len() {
+            break;
+        }
+        let r = if cancel.is_cancelled() {
+            Err(CoreError::Cancelled { completed: 0 })
+        } else {
+            simulate_checked(jobs[i].model, &jobs[i].spec, &checked[i], cancel, progress)
+        };
+        out.push((i, r));
+    };
+    if threads == 1 {
+        let mut out = Vec::new();
+        work(&mut out);
+        for (i, r) in out {
+            slots[i] = Some(r);
+        }
+    } else {
+        let parts: Vec<Vec<(usize, Result<RunResult>)>> = std::thread::scope(|s| {
+            let handles: Vec<_> = (0..threads)
+                .map(|_| {
+                    s.spawn(|| {
+                        let mut out = Vec::new();
+                        work(&mut out);
+                        out
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_default())
+                .collect()
+        });
+        for (i, r) in parts.into_iter().flatten() {
+            slots[i] = Some(r);
+        }
+    }
+    Ok(slots
+        .into_iter()
+        .map(|s| s.unwrap_or(Err(CoreError::Cancelled { completed: 0 })))
+        .collect())
+}
+
+#[cfg(test)]
+mod tests;

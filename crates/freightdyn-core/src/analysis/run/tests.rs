@@ -1,0 +1,382 @@
+use super::*;
+use crate::analysis::linear::Linearization;
+use crate::model::vehicles::{build_car, car_params, vehicle};
+
+/// The L&N hopper (configuration 6) as `dofs`, with conical wheels (the table removed, its
+/// numbers kept) and every friction element (rigid and Jenkins sliders) replaced by a viscous
+/// damper and a spring in parallel with the friction's sinusoidal describing function at
+/// 3.175 mm and 2 Hz: a linear model.
+fn viscous_hopper(dofs: &str) -> CompiledModel {
+    let mut p = car_params("ln-hopper", 6).unwrap();
+    p.wheelset.geometry = None;
+    let mut compiled = build_car(&p, dofs).unwrap().compile().unwrap();
+    let omega = 2.0 * PI * 2.0;
+    let mut springs = Vec::new();
+    for (name, e) in compiled.element_names.iter().zip(&mut compiled.elements) {
+        if let Resolved::Scalar { law, coordinate } = e {
+            if law.friction().is_some() {
+                let (k, c) = law.sinusoidal_df(3.175e-3, omega).unwrap();
+                *law = ScalarLaw::Damper(c);
+                springs.push((format!("{name}.equivalent_spring"), coordinate.clone(), k));
+            }
+        }
+    }
+    for (name, coordinate, k) in springs {
+        compiled.element_names.push(name);
+        compiled.elements.push(Resolved::Scalar {
+            coordinate,
+            law: ScalarLaw::Spring(k),
+        });
+    }
+    compiled
+}
+
+/// Upward zero crossings (interpolated) and peaks (parabolic interpolation) of a record.
+fn crossings_and_peaks(t: &[f64], x: &[f64]) -> (Vec<f64>, Vec<(f64, f64)>) {
+    let mut up = Vec::new();
+    let mut peaks = Vec::new();
+    for i in 1..x.len() - 1 {
+        if x[i - 1] < 0.0 && x[i] >= 0.0 {
+            let f = x[i - 1] / (x[i - 1] - x[i]);
+            up.push(t[i - 1] + f * (t[i] - t[i - 1]));
+        }
+        if x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.0 {
+            let (a, b, c) = (x[i - 1], x[i], x[i + 1]);
+            let d = 0.5 * (a - c) / (a - 2.0 * b + c);
+            let h = t[i] - t[i - 1];
+            peaks.push((t[i] + d * h, b - 0.25 * (a - c) * d));
+        }
+    }
+    (up, peaks)
+}
+
+/// Linear check: started in the real part of the least-damped mode, the simulated record's
+/// frequency (from its zero crossings) and decay rate (from its peaks) agree with the eigenvalue.
+fn linear_check(dofs: &str, speed: f64) -> (f64, f64) {
+    let compiled = viscous_hopper(dofs);
+    let lin = Linearization::default();
+    let lambda = compiled.rightmost_eigenvalue(speed, &lin).unwrap();
+    let modes = compiled.modes(&[speed], &lin, None).unwrap();
+    let m = modes.m;
+    let j = (0..m)
+        .filter(|&j| modes.eigenvalues[j].im > 0.0)
+        .min_by(|&a, &b| {
+            (modes.eigenvalues[a] - lambda)
+                .norm()
+                .total_cmp(&(modes.eigenvalues[b] - lambda).norm())
+        })
+        .unwrap();
+    let lambda = modes.eigenvalues[j];
+    assert!(
+        lambda.im > 0.0,
+        "an oscillatory least-damped mode: {lambda}"
+    );
+    let v: Vec<_> = (0..m).map(|r| modes.eigenvectors[r * m + j]).collect();
+    // The DOF with the largest displacement entry, scaled to 0.1 mm.
+    let n = m / 2;
+    let k = (0..n)
+        .max_by(|&a, &b| v[a].norm().total_cmp(&v[b].norm()))
+        .unwrap();
+    let scale = 1e-4 / v[k].norm();
+    let rot = v[k].conj() / v[k].norm();
+    let initial: Vec<f64> = v.iter().map(|z| (z * rot).re * scale).collect();
+    let period = 2.0 * PI / lambda.im;
+    let duration = 6.0 * period;
+    let mut spec = RunSpec::new(speed, duration, 1e-4);
+    spec.method = Method::Rk4;
+    spec.initial_state = initial;
+    let r = simulate(&compiled, &spec, &CancelToken::new(), None).unwrap();
+    assert!(r.stopped_by.is_none());
+    let x: Vec<f64> = (0..r.rows()).map(|i| r.state[i * 2 * n + k]).collect();
+    let (up, peaks) = crossings_and_peaks(&r.time, &x);
+    let freq = (up.len() - 1) as f64 / (up[up.len() - 1] - up[0]) * 2.0 * PI;
+    let (p0, p1) = (peaks[0], peaks[peaks.len() - 1]);
+    let sigma = (p1.1 / p0.1).ln() / (p1.0 - p0.0);
+    let ef = (freq - lambda.im) / lambda.im;
+    let es = (sigma - lambda.re) / lambda.re;
+    (ef, es)
+}
+
+#[test]
+fn linear_check_9dof_matches_the_eigen_analysis() {
+    let (ef, es) = linear_check("9dof", 20.0);
+    assert!(
+        ef.abs() < 0.01 && es.abs() < 0.01,
+        "frequency {ef:e}, decay {es:e}"
+    );
+}
+
+#[test]
+fn linear_check_17dof_matches_the_eigen_analysis() {
+    let (ef, es) = linear_check("17dof", 20.0);
+    assert!(
+        ef.abs() < 0.01 && es.abs() < 0.01,
+        "frequency {ef:e}, decay {es:e}"
+    );
+}
+
+#[test]
+fn speed_profiles_integrate_exactly() {
+    // The travelled distance against a fine trapezoidal sum of the speed.
+    let profiles = [
+        SpeedProfile::Constant(12.0),
+        SpeedProfile::Ramp {
+            from: 30.0,
+            to: 20.0,
+            start: 1.0,
+            end: 4.0,
+        },
+        SpeedProfile::Steps {
+            times: vec![0.0, 1.5, 2.5],
+            speeds: vec![10.0, 14.0, 9.0],
+        },
+    ];
+    for p in &profiles {
+        p.validate().unwrap();
+        let n = 600_000;
+        let t_end = 6.0;
+        let mut sum = 0.0;
+        for i in 0..n {
+            let (a, b) = (
+                i as f64 * t_end / n as f64,
+                (i + 1) as f64 * t_end / n as f64,
+            );
+            sum += 0.5 * (p.speed(a) + p.speed(b)) * (b - a);
+        }
+        assert!((p.distance(t_end) - sum).abs() < 1e-4, "{p:?}");
+    }
+    assert!(SpeedProfile::Constant(-1.0).validate().is_err());
+    assert!(SpeedProfile::Steps {
+        times: vec![0.0, 0.0],
+        speeds: vec![1.0, 2.0]
+    }
+    .validate()
+    .is_err());
+}
+
+#[test]
+fn track_samples_interpolate_linearly_and_refuse_gaps() {
+    let t = TrackSamples::new(0.5, vec![0.0, 1.0, 3.0], vec![], vec![]).unwrap();
+    let (v, slope) = t.at(0.75);
+    assert!(
+        (v[0] - 2.0).abs() < 1e-15 && (slope - 4.0).abs() < 1e-15,
+        "{v:?} {slope}"
+    );
+    assert!(TrackSamples::new(0.5, vec![0.0, f64::NAN], vec![], vec![]).is_err());
+    assert!(TrackSamples::new(0.5, vec![0.0, 1.0], vec![0.0], vec![]).is_err());
+}
+
+#[test]
+fn a_track_input_reaches_each_wheelset_with_its_delay() {
+    // Rigid truck (two wheelsets at ±b): a pure alignment sine moves the wheelsets; with the
+    // input delayed by 2b/V at the trailing wheelset, its response equals the leading one's
+    // shifted by the delay (the truck is symmetric only in that sense for the inputs, so check
+    // the inputs themselves through the system).
+    let compiled = vehicle("rigid-truck", 1, "").unwrap().compile().unwrap();
+    let mut sys = ModelSystem::new(&compiled, 10.0, Vec::new()).unwrap();
+    let step = 0.01;
+    let alignment: Vec<f64> = (0..5000).map(|i| (i as f64 * step).sin() * 1e-3).collect();
+    sys.set_track(
+        Some(TrackSamples::new(step, alignment, vec![], vec![]).unwrap()),
+        5.0,
+    );
+    let offsets = sys.wheelset_offsets();
+    assert_eq!(offsets.len(), 2);
+    let spread = offsets.iter().copied().fold(0.0f64, f64::max);
+    assert!(spread > 1.0, "wheelbase {spread}");
+    // At time t the leading wheelset is at 5 + V t, the trailing one at 5 + V t − spread.
+    let n = compiled.n();
+    let y = vec![0.0; 2 * n];
+    let mut forces = vec![0.0; compiled.elements.len()];
+    let mut wheels = vec![WheelsetForces::default(); 2];
+    let t = 0.37;
+    sys.outputs(t, &y, &mut forces, &mut wheels);
+    // The lateral creepage of each wheelset at rest: η = (ẏ − V ψ)/V with the contact's own
+    // track position; the gravitational/creep response is the element's, so compare the force
+    // of the trailing wheelset at t with that of the leading one at t − spread/V.
+    let lead = offsets.iter().position(|&o| o == 0.0).unwrap();
+    let trail = 1 - lead;
+    let f_trail = forces_of(&compiled, &sys, t, trail);
+    let f_lead = forces_of(&compiled, &sys, t - spread / 10.0, lead);
+    assert!(
+        (f_trail - f_lead).abs() <= 1e-9 * f_lead.abs().max(1.0),
+        "{f_trail} vs {f_lead}"
+    );
+    assert!(f_lead.abs() > 0.0);
+}
+
+fn forces_of(compiled: &CompiledModel, sys: &ModelSystem<'_>, t: f64, w: usize) -> f64 {
+    let n = compiled.n();
+    let y = vec![0.0; 2 * n];
+    let mut forces = vec![0.0; compiled.elements.len()];
+    let mut wheels = vec![WheelsetForces::default(); 2];
+    sys.outputs(t, &y, &mut forces, &mut wheels);
+    wheels[w].generalised[1]
+}
+
+fn hopper() -> CompiledModel {
+    vehicle("ln-hopper", 6, "9dof").unwrap().compile().unwrap()
+}
+
+#[test]
+fn batches_equal_serial_runs_bit_for_bit() {
+    let compiled = hopper();
+    let step = 0.05;
+    let alignment: Vec<f64> = (0..20_000)
+        .map(|i| 2e-3 * ((i as f64 * step * 0.3).sin() + 0.5 * (i as f64 * step * 1.7).cos()))
+        .collect();
+    let track = TrackSamples::new(step, alignment, vec![], vec![]).unwrap();
+    let specs: Vec<RunSpec> = [12.0, 15.0, 18.0, 21.0]
+        .iter()
+        .map(|&v| {
+            let mut s = RunSpec::new(v, 1.0, 1e-3);
+            s.track = Some(track.clone());
+            s.dither = Some(Dither {
+                amplitude: 0.2,
+                frequency: 10.0,
+            });
+            s.decimation = 5;
+            s
+        })
+        .collect();
+    let cancel = CancelToken::new();
+    let serial: Vec<RunResult> = specs
+        .iter()
+        .map(|s| simulate(&compiled, s, &cancel, None).unwrap())
+        .collect();
+    let jobs: Vec<BatchJob<'_>> = specs
+        .iter()
+        .map(|s| BatchJob {
+            model: &compiled,
+            spec: s.clone(),
+        })
+        .collect();
+    let progress = AtomicUsize::new(0);
+    let batched = simulate_batch(&jobs, 2, &cancel, Some(&progress)).unwrap();
+    for (a, b) in serial.iter().zip(&batched) {
+        let b = b.as_ref().unwrap();
+        assert_eq!(a, b);
+        assert!(a.state.iter().any(|&v| v != 0.0));
+    }
+    assert_eq!(progress.load(Ordering::Relaxed), 4 * 1000);
+}
+
+#[test]
+fn a_cancelled_batch_keeps_what_finished() {
+    let compiled = hopper();
+    let cancel = CancelToken::new();
+    cancel.cancel();
+    let jobs = vec![
+        BatchJob {
+            model: &compiled,
+            spec: RunSpec::new(15.0, 0.5, 1e-3),
+        };
+        3
+    ];
+    let out = simulate_batch(&jobs, 2, &cancel, None).unwrap();
+    assert!(out
+        .iter()
+        .all(|r| matches!(r, Err(CoreError::Cancelled { .. }))));
+    // A run cancelled while running keeps its samples.
+    let token = CancelToken::new();
+    let t2 = token.clone();
+    let progress = AtomicUsize::new(0);
+    let spec = RunSpec::new(15.0, 200.0, 1e-3);
+    let r = std::thread::scope(|s| {
+        let h = s.spawn(|| simulate(&compiled, &spec, &token, Some(&progress)).unwrap());
+        while progress.load(Ordering::Relaxed) < 5000 {
+            std::thread::yield_now();
+        }
+        t2.cancel();
+        h.join().unwrap()
+    });
+    assert!(r.cancelled && r.rows() > 5000 && r.rows() < 200_000);
+    assert!(r.state.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn bad_input_is_refused_before_running() {
+    let compiled = hopper();
+    let mut spec = RunSpec::new(15.0, 1.0, 0.05);
+    let e = check(&compiled, &spec).unwrap_err();
+    assert!(matches!(e, CoreError::StepTooLarge { .. }), "{e}");
+    spec.step = 1e-3;
+    spec.speed = SpeedProfile::Constant(-3.0);
+    assert!(check(&compiled, &spec).is_err());
+    spec.speed = SpeedProfile::Constant(15.0);
+    spec.track = Some(TrackSamples::new(0.1, vec![0.0; 50], vec![], vec![]).unwrap());
+    let e = check(&compiled, &spec).unwrap_err();
+    assert!(e.to_string().contains("record covers"), "{e}");
+    spec.track = None;
+    spec.initial_state = vec![0.0; 3];
+    assert!(check(&compiled, &spec).is_err());
+}
+
+#[test]
+fn a_run_beyond_the_geometry_table_stops_cleanly() {
+    // The hopper's tables span ±15 mm: a large lateral forcer on the front truck pushes the
+    // wheelsets beyond them; the run stops with a divergence event and keeps only finite results.
+    let compiled = hopper();
+    let lateral = compiled
+        .dof_names
+        .iter()
+        .position(|d| d == "front_truck.lateral")
+        .unwrap();
+    let mut spec = RunSpec::new(15.0, 3.0, 1e-3);
+    spec.forcers.push(Forcer {
+        coordinate: vec![(lateral, 1.0)],
+        force: 6e6,
+        start: 0.0,
+        rise: 0.2,
+        release: 3.0,
+    });
+    let r = simulate(&compiled, &spec, &CancelToken::new(), None).unwrap();
+    let stop = r.stopped_by.as_ref().expect("stopped");
+    assert_eq!(stop.kind, EventKind::Divergence, "{}", stop.message);
+    assert!(
+        stop.message.contains("table") || stop.message.contains("beyond"),
+        "{}",
+        stop.message
+    );
+    assert!(r.rows() > 10 && r.time[r.rows() - 1] < 3.0);
+    assert!(r
+        .state
+        .iter()
+        .chain(&r.element_forces)
+        .chain(&r.wheels)
+        .all(|v| v.is_finite()));
+}
+
+/// The simulator's right-hand side at rest, differentiated by finite differences, is the linear
+/// state matrix of the eigen analysis (the linear 9-DOF car of [`viscous_hopper`]).
+#[test]
+fn the_right_hand_side_linearises_to_the_state_matrix() {
+    use crate::integrate::SwitchedSystem;
+    let compiled = viscous_hopper("9dof");
+    let lin = Linearization::default();
+    let a = compiled
+        .linearise(&lin)
+        .unwrap()
+        .state_matrix(20.0)
+        .unwrap();
+    let sys = ModelSystem::new(&compiled, 20.0, Vec::new()).unwrap();
+    let m = 2 * compiled.n();
+    let mut d0 = vec![0.0; m];
+    let mut d1 = vec![0.0; m];
+    let y0 = vec![0.0; m];
+    sys.rhs(0.0, &y0, &mut d0);
+    for j in 0..m {
+        let mut y = y0.clone();
+        let h = 1e-7;
+        y[j] = h;
+        sys.rhs(0.0, &y, &mut d1);
+        for i in 0..m {
+            let num = (d1[i] - d0[i]) / h;
+            let lin = a[i * m + j];
+            assert!(
+                (num - lin).abs() <= 1e-5 * (num.abs() + lin.abs()) + 1e-6,
+                "A[{i}][{j}]: finite difference {num:e}, state matrix {lin:e}"
+            );
+        }
+    }
+}
