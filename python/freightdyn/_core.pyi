@@ -10,6 +10,8 @@ from numpy.typing import NDArray
 __all__ = [
     "LINEARIZATION_DEFAULT_AMPLITUDE",
     "LINEARIZATION_DEFAULT_FREQUENCY",
+    "SIMULATION_WHEEL_CHANNELS",
+    "SIMULATION_WHEEL_UNITS",
     "CompiledModel",
     "CreepTable",
     "TrackSpectrum",
@@ -43,6 +45,8 @@ __all__ = [
     "profile_parse",
     "profile_read",
     "profile_smooth",
+    "simulate_runs",
+    "simulation_stable_step",
     "spring_slider_complex_stiffness",
     "track_modes",
     "track_synthesize",
@@ -396,3 +400,15 @@ def track_synthesize(
     correlation: list[float] | None = None,
 ) -> dict[str, Any]: ...
 def model_plausibility(model_json: str) -> list[str]: ...
+
+# -- nonlinear time-domain simulation (crates/freightdyn-py/src/simulate.rs) --
+SIMULATION_WHEEL_CHANNELS: list[str]
+SIMULATION_WHEEL_UNITS: list[str]
+
+def simulate_runs(
+    models: list[CompiledModel],
+    specs: list[str],
+    threads: int = 0,
+    progress: Any | None = None,
+) -> list[dict[str, Any] | None]: ...
+def simulation_stable_step(model: CompiledModel, speed: float, method: str) -> float | None: ...

@@ -8,6 +8,7 @@ mod errors;
 mod friction;
 mod geometry;
 mod model;
+mod simulate;
 mod track;
 mod vehicles;
 mod wheel_rail;
@@ -37,5 +38,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     vehicles::register(m)?;
     wheel_rail::register(m)?;
     track::register(m)?;
+    simulate::register(m)?;
     Ok(())
 }

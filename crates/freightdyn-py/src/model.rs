@@ -43,6 +43,11 @@ fn model_plausibility(py: Python<'_>, model_json: &str) -> PyResult<Vec<String>>
 }
 
 impl PyCompiledModel {
+    /// The compiled model (for the other binding modules).
+    pub(crate) fn compiled(&self) -> &CompiledModel {
+        &self.compiled
+    }
+
     fn build(model: Model) -> Result<PyCompiledModel, CoreError> {
         let compiled = model.compile()?;
         Ok(PyCompiledModel { model, compiled })

@@ -16,4 +16,6 @@ MODULES: list[str] = [
     "init",
     "analyze",
     "track",
+    "simulate",
+    "hunting",
 ]
