@@ -60,7 +60,7 @@ def test_files_round_trip(hopper: Model, tmp_path: Path) -> None:
 
 
 def test_batches_equal_serial_runs_bit_for_bit(hopper: Model) -> None:
-    x = np.arange(4000) * 0.25
+    x = np.arange(4000, dtype=np.float64) * 0.25
     track = TrackIrregularities(x, {"alignment": 3e-3 * np.sin(2 * np.pi * x / 37.0)}, 0.25)
     specs = [RunSpec(speed=v, duration=0.5, step=1e-3, track=track, decimation=5) for v in (12.0, 16.0, 20.0)]
     batch = simulate_batch([(hopper, s) for s in specs], threads=2)
@@ -85,7 +85,7 @@ def test_bad_input_is_refused_before_running(hopper: Model) -> None:
         simulate(hopper, 20.0, duration=1.0, step=0.05)
     with pytest.raises(InvalidInputError, match="unknown DOF"):
         simulate(hopper, 20.0, duration=1.0, initial={"nope": 1.0})
-    short = TrackIrregularities(np.arange(10) * 0.5, {"alignment": np.zeros(10)}, 0.5)
+    short = TrackIrregularities(np.arange(10, dtype=np.float64) * 0.5, {"alignment": np.zeros(10)}, 0.5)
     with pytest.raises(InvalidInputError, match="record covers"):
         simulate(hopper, 20.0, duration=1.0, step=1e-3, track=short)
     gap = TrackIrregularities(np.array([0.0, 0.5, 2.0]), {"alignment": np.zeros(3)}, 0.5)

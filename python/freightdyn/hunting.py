@@ -8,9 +8,10 @@ computer held each speed; the sliders restart stuck and switch at once where the
 demands it), or from a lateral disturbance ``initial_amplitude`` of the leading wheelset when the
 sweep starts or the previous speed derailed or diverged. Over the final ``window`` seconds:
 
-* ``amplitude``: the largest |y − ȳ| of the leading wheelset's lateral displacement [m];
+* ``amplitude``: the largest |y| of the leading wheelset's lateral displacement [m];
 * ``frequency``: from its zero up-crossings [Hz] (NaN with fewer than two);
-* ``hunting``: amplitude ≥ ``threshold`` **and** sustained: the largest |y − ȳ| in the window's
+* ``hunting``: amplitude ≥ ``threshold`` **and** sustained: the largest |y − ȳ| (ȳ the window's
+  mean) in the window's
   last third is at least ``sustain`` times that of its first third (a decaying transient fails).
 
 Point A is the lowest speed of the sweep that hunts (the lowest speed that sustains hunting, the
@@ -83,7 +84,7 @@ def window_measures(
     if yy.size < 6:
         raise InvalidInputError(f"the window has {yy.size} samples; at least 6 are needed")
     x = yy - yy.mean()
-    amp = float(np.abs(x).max())
+    amp = float(np.abs(yy).max())
     up = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0))
     tz = tt[up] + (tt[up + 1] - tt[up]) * (-x[up]) / (x[up + 1] - x[up])
     freq = (tz.size - 1) / float(tz[-1] - tz[0]) if tz.size >= 2 else math.nan

@@ -256,28 +256,28 @@ class RunSpec:
                     "release": finite("forcer release", f.release, "s"),
                 }
             )
-        track = None
+        track: dict[str, Any] | None = None
         if self.track is not None:
             chans = {
-                c: v for c, v in self.track.channels.items() if c in ("alignment", "cross_level", "gauge")
+                c: s for c, s in self.track.channels.items() if c in ("alignment", "cross_level", "gauge")
             }
             if not chans:
                 raise InvalidInputError(
                     "the track has none of alignment, cross_level, gauge (profile alone does not "
                     "excite the lateral models)"
                 )
-            d = np.asarray(self.track.distance, dtype=np.float64)
-            if d.size >= 2 and not np.allclose(np.diff(d), self.track.step, rtol=1e-6, atol=1e-12):
+            grid = np.asarray(self.track.distance, dtype=np.float64)
+            if grid.size >= 2 and not np.allclose(np.diff(grid), self.track.step, rtol=1e-6, atol=1e-12):
                 raise InvalidInputError(
                     "the track's distance is not uniform with its step (a gap?); "
                     "resample it with TrackIrregularities.resample"
                 )
             track = {"step": positive("track step", self.track.step, "m")}
-            for c, v in chans.items():
-                a = np.asarray(v, dtype=np.float64)
-                if not np.isfinite(a).all():
+            for c, series in chans.items():
+                arr = np.asarray(series, dtype=np.float64)
+                if not np.isfinite(arr).all():
                     raise InvalidInputError(f"the track's {c} has non-finite samples (a gap in the record?)")
-                track[c] = a.tolist()
+                track[c] = arr.tolist()
         spec = {
             "speed": speed,
             "duration": positive("duration", self.duration, "s"),
@@ -577,11 +577,15 @@ def simulate_batch(
     except FreightDynError as exc:
         partial = getattr(exc, "partial", None)
         if partial is not None:
-            exc.partial = [
-                None if r is None else _result(c, r) for c, r in zip(compiled, partial, strict=True)
-            ]  # type: ignore[attr-defined]
+            kept = [None if r is None else _result(c, r) for c, r in zip(compiled, partial, strict=True)]
+            setattr(exc, "partial", kept)  # noqa: B010
         raise
-    return [_result(c, r) for c, r in zip(compiled, raw, strict=True)]
+    out = []
+    for c, r in zip(compiled, raw, strict=True):
+        if r is None:  # only a cancelled batch leaves runs out, and that raised above
+            raise FreightDynError("internal error (please report): a run of the batch has no result")
+        out.append(_result(c, r))
+    return out
 
 
 def simulate(

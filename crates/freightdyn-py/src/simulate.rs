@@ -270,6 +270,7 @@ fn simulate_runs<'py>(
     let done = AtomicUsize::new(0);
     let mut interrupt: Option<PyErr> = None;
     let mut callback_error: Option<PyErr> = None;
+    let callback: Option<Py<PyAny>> = progress.as_ref().map(|b| b.clone().unbind());
     let outcome = py.detach(|| {
         std::thread::scope(|scope| {
             let worker = scope.spawn(|| {
@@ -289,9 +290,9 @@ fn simulate_runs<'py>(
                         }
                     }
                     if polls % PROGRESS_EVERY == 0 && callback_error.is_none() {
-                        if let Some(cb) = &progress {
+                        if let Some(cb) = &callback {
                             let d = done.load(Ordering::Relaxed).min(total);
-                            if let Err(e) = cb.call1((d, total)) {
+                            if let Err(e) = cb.bind(py).call1((d, total)) {
                                 cancel.cancel();
                                 callback_error = Some(e);
                             }

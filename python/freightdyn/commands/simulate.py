@@ -136,9 +136,9 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--longest-wavelength",
         type=_args.cli_positive,
-        default=None,
-        help="longest wavelength synthesised [m] (default: the spectrum's validity, at most the track "
-        "length)",
+        default=60.0,
+        help="longest wavelength synthesised [m] (longer ones are followed quasi-statically but their "
+        "offsets would start the car beyond its flange clearance)",
     )
     g = p.add_argument_group("derailment and divergence")
     g.add_argument(
