@@ -289,7 +289,7 @@ fn simulate_runs<'py>(
                             interrupt = Some(e);
                         }
                     }
-                    if polls % PROGRESS_EVERY == 0 && callback_error.is_none() {
+                    if polls.is_multiple_of(PROGRESS_EVERY) && callback_error.is_none() {
                         if let Some(cb) = &callback {
                             let d = done.load(Ordering::Relaxed).min(total);
                             if let Err(e) = cb.bind(py).call1((d, total)) {

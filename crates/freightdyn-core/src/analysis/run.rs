@@ -753,7 +753,8 @@ pub fn check(model: &CompiledModel, spec: &RunSpec) -> Result<Checked> {
     let stable = if spec.check_stability {
         let (lo, hi) = spec.speed.range(spec.duration);
         let a = stable_step(model, lo, spec.method)?;
-        let b = if hi != lo {
+        // The same speed gives the same limit: skip the second eigen analysis.
+        let b = if hi.to_bits() != lo.to_bits() {
             stable_step(model, hi, spec.method)?
         } else {
             a
@@ -985,7 +986,7 @@ impl Observer<ModelSystem<'_>> for Recorder<'_> {
             }
             None => self.last_good = Some((t, y.to_vec())),
         }
-        if kind == Sample::Start || self.steps % self.decimation == 0 {
+        if kind == Sample::Start || self.steps.is_multiple_of(self.decimation) {
             let _ = self.record(t, y, sys);
         }
     }
