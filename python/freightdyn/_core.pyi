@@ -11,6 +11,8 @@ __all__ = [
     "LINEARIZATION_DEFAULT_AMPLITUDE",
     "LINEARIZATION_DEFAULT_FREQUENCY",
     "VERTICAL_VEHICLES",
+    "SIMULATION_WHEEL_CHANNELS",
+    "SIMULATION_WHEEL_UNITS",
     "CompiledModel",
     "CreepTable",
     "TrackSpectrum",
@@ -52,6 +54,8 @@ __all__ = [
     "response_transfer",
     "shaping_filter_psd",
     "solve_lyapunov",
+    "simulate_runs",
+    "simulation_stable_step",
     "spring_slider_complex_stiffness",
     "track_modes",
     "track_synthesize",
@@ -469,3 +473,14 @@ def model_limit_cycles_continuation(
     step: float,
     direction: float,
 ) -> dict[str, Any]: ...
+# -- nonlinear time-domain simulation (crates/freightdyn-py/src/simulate.rs) --
+SIMULATION_WHEEL_CHANNELS: list[str]
+SIMULATION_WHEEL_UNITS: list[str]
+
+def simulate_runs(
+    models: list[CompiledModel],
+    specs: list[str],
+    threads: int = 0,
+    progress: Any | None = None,
+) -> list[dict[str, Any] | None]: ...
+def simulation_stable_step(model: CompiledModel, speed: float, method: str) -> float | None: ...

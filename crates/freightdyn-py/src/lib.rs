@@ -11,6 +11,7 @@ mod integrate;
 mod limit_cycles;
 mod model;
 mod response;
+mod simulate;
 mod track;
 mod vehicles;
 mod wheel_rail;
@@ -43,5 +44,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     response::register(m)?;
     integrate::register(m)?;
     limit_cycles::register(m)?;
+    simulate::register(m)?;
     Ok(())
 }

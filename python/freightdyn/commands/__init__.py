@@ -16,6 +16,8 @@ MODULES: list[str] = [
     "init",
     "analyze",
     "track",
+    "simulate",
+    "hunting",
     "response",
     "limit_cycles",
     "study",

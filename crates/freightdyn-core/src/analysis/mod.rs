@@ -7,4 +7,5 @@ pub mod modal;
 pub mod response;
 pub mod periodic;
 pub mod quasilinear;
+pub mod run;
 pub mod simulate;
