@@ -10,9 +10,9 @@ from numpy.typing import NDArray
 __all__ = [
     "LINEARIZATION_DEFAULT_AMPLITUDE",
     "LINEARIZATION_DEFAULT_FREQUENCY",
-    "VERTICAL_VEHICLES",
     "SIMULATION_WHEEL_CHANNELS",
     "SIMULATION_WHEEL_UNITS",
+    "VERTICAL_VEHICLES",
     "CompiledModel",
     "CreepTable",
     "TrackSpectrum",
@@ -53,9 +53,9 @@ __all__ = [
     "response_output_psd",
     "response_transfer",
     "shaping_filter_psd",
-    "solve_lyapunov",
     "simulate_runs",
     "simulation_stable_step",
+    "solve_lyapunov",
     "spring_slider_complex_stiffness",
     "track_modes",
     "track_synthesize",
@@ -448,6 +448,8 @@ def integrate_model(
     rtol: float = 1e-6,
     atol: float = 1e-9,
     step: float = 0.0,
+) -> dict[str, Any]: ...
+
 # Limit cycles (crates/freightdyn-py/src/limit_cycles.rs)
 def model_limit_cycles_quasilinear(
     model: CompiledModel,
@@ -473,6 +475,7 @@ def model_limit_cycles_continuation(
     step: float,
     direction: float,
 ) -> dict[str, Any]: ...
+
 # -- nonlinear time-domain simulation (crates/freightdyn-py/src/simulate.rs) --
 SIMULATION_WHEEL_CHANNELS: list[str]
 SIMULATION_WHEEL_UNITS: list[str]

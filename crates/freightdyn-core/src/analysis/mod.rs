@@ -4,8 +4,8 @@
 
 pub mod linear;
 pub mod modal;
-pub mod response;
 pub mod periodic;
 pub mod quasilinear;
+pub mod response;
 pub mod run;
 pub mod simulate;

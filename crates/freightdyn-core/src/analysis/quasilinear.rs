@@ -459,6 +459,7 @@ impl<'a> Solver<'a> {
             }
             step *= 1.6;
         }
+        #[allow(clippy::float_cmp)] // b is v0 itself when the bracket never moved
         if gb == 0.0 && b == v0 {
             let c = self.critical(lin, v0, near0, false)?;
             return Ok((v0, c.lambda));
