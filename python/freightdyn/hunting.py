@@ -8,9 +8,9 @@ computer held each speed; the sliders restart stuck and switch at once where the
 demands it), or from a lateral disturbance ``initial_amplitude`` of the leading wheelset when the
 sweep starts or the previous speed derailed or diverged. Over the final ``window`` seconds:
 
-* ``amplitude``: the largest |y| of the leading wheelset's lateral displacement [m];
+* ``amplitude``: the largest ``|y|`` of the leading wheelset's lateral displacement [m];
 * ``frequency``: from its zero up-crossings [Hz] (NaN with fewer than two);
-* ``hunting``: amplitude ≥ ``threshold`` **and** sustained: the largest |y − ȳ| (ȳ the window's
+* ``hunting``: amplitude ≥ ``threshold`` **and** sustained: the largest ``|y − ȳ|`` (ȳ the window's
   mean) in the window's
   last third is at least ``sustain`` times that of its first third (a decaying transient fails).
 

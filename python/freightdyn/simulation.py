@@ -628,7 +628,7 @@ def stable_step(model: Model | _core.CompiledModel, speed: float, method: str = 
     """The estimated largest stable step [s] of ``method`` at ``speed`` [m/s] (None: no limit).
 
     From the eigenvalues λ of the linearised model (default linearisation, rigid sliders free):
-    RK4 needs |R(hλ)| ≤ 1 for every λ, semi-implicit Euler h²|λ|² − 4h·Re λ ≤ 4.
+    RK4 needs ``|R(hλ)| ≤ 1`` for every λ, semi-implicit Euler ``h²|λ|² − 4h·Re λ ≤ 4``.
     """
     if method not in METHODS:
         raise InvalidInputError(f"method = {method!r}: expected one of {', '.join(METHODS)}")

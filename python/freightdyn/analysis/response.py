@@ -341,7 +341,7 @@ def response_psd(
     ----------
     response : FrequencyResponse
         Transfer functions (frequencies > 0).
-    spectrum : Spectrum | Mapping[str, Spectrum]
+    spectrum : freightdyn.track.Spectrum | Mapping[str, freightdyn.track.Spectrum]
         A :class:`freightdyn.track.Spectrum` for every input channel, or one per input name.
     cross : Mapping[tuple[str, str], ArrayLike] | None
         One-sided temporal cross-spectra S_jk(f) = E[U_j U_k*] [m²/Hz] between two inputs at each
@@ -381,7 +381,7 @@ class ShapingFilter:
     """A rational track spectrum as a shaping filter in distance.
 
     dz/dx = A z + b w, u = c·z with white noise w of unit intensity, so the one-sided spectrum is
-    S(Ω) = |c (iΩ − A)⁻¹ b|²/π [m²/(rad/m)].
+    ``S(Ω) = |c (iΩ − A)⁻¹ b|²/π`` [m²/(rad/m)].
 
     Attributes
     ----------

@@ -13,7 +13,7 @@ and an upward step
 with, for **Wk** (vertical, z): f₃ = f₄ = 12.5 Hz, Q₄ = 0.63, f₅ = 2.37 Hz, Q₅ = 0.91, f₆ = 3.35 Hz,
 Q₆ = 0.91; for **Wd** (horizontal, x and y): f₃ = f₄ = 2 Hz, Q₄ = 0.63 and no upward step.
 
-The weighted RMS acceleration a_w = √∫|W(f)|² S_a(f) df, the vibration total value
+The weighted RMS acceleration a_w = ``√∫|W(f)|² S_a(f) df``, the vibration total value
 a_v = √(Σ k² a_w²) (ISO 2631-1 §8.2, comfort: k = 1 on every axis), and the standard's indicative
 comfort reactions (Annex C.2.3) for a_v are the ride index here. EN 12299's N_MV comfort index needs
 95th percentiles of 5 s RMS values, which a linear PSD does not give; it is not computed.
@@ -54,7 +54,7 @@ _F1, _F2 = 0.4, 100.0
 
 
 def weighting(name: str, frequency: npt.ArrayLike) -> FloatArray:
-    """|W(f)| of weighting ``name`` (``"Wk"`` or ``"Wd"``) at frequencies f [Hz]."""
+    """``|W(f)|`` of weighting ``name`` (``"Wk"`` or ``"Wd"``) at frequencies f [Hz]."""
     if name not in WEIGHTINGS:
         raise InvalidInputError(f"unknown weighting {name!r}; expected one of {', '.join(WEIGHTINGS)}")
     f3, f4, q4, f5, q5, f6, q6 = WEIGHTINGS[name]
