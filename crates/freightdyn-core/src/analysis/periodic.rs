@@ -414,7 +414,7 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
         Ok(x)
     }
 
-    /// Residual R = φ_T(x₀) − x₀ and the Jacobian rows [M − I, f(φ), ∂φ/∂p; ℓ, 0, 0] at z,
+    /// Residual R = φ_T(x₀) − x₀ and the Jacobian rows \[M − I, f(φ), ∂φ/∂p; ℓ, 0, 0\] at z,
     /// the finite-difference steps scaled by `w`.
     fn residual_jacobian(&self, z: &[f64], w: &[f64]) -> Result<(Vec<f64>, DMatrix<f64>)> {
         let d = self.d();
@@ -449,7 +449,7 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
         Ok((r, jac))
     }
 
-    /// Newton on [R; ℓ·x₀; extra(z)] where `extra` is either p = p_fixed (None) or the arclength
+    /// Newton on \[R; ℓ·x₀; extra(z)\] where `extra` is either p = p_fixed (None) or the arclength
     /// condition τ·(z − z_k)/w = Δs.
     fn newton(
         &self,
@@ -523,7 +523,7 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
         ))
     }
 
-    /// The orbit of the solved unknowns: multipliers from M = J[:d, :d] + I, the amplitude from
+    /// The orbit of the solved unknowns: multipliers from M = J\[:d, :d\] + I, the amplitude from
     /// one sampled period.
     fn orbit(&self, s: &Solved) -> Result<PeriodicOrbit> {
         let d = self.d();

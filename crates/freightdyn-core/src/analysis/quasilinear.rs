@@ -400,7 +400,7 @@ impl<'a> Solver<'a> {
         Ok(Critical { lambda, shape })
     }
 
-    /// Speed in [speed_min, speed_max] nearest `guess` where the critical pair of `lin` has zero
+    /// Speed in \[speed_min, speed_max\] nearest `guess` where the critical pair of `lin` has zero
     /// real part, and that pair.
     fn solve_speed(
         &mut self,

@@ -32,7 +32,7 @@
 //! for the spatial spectra of [`crate::track`]) the output PSD is S_y = H·S_u·Hᴴ and its variance
 //! ∫ S_y dω. For a rational spectrum given as a shaping filter dz/dx = A z + b w, u = c·z
 //! (white noise of unit intensity in distance; one-sided S(Ω) = |c(iΩ − A)⁻¹b|²/π), in time
-//! dz/dt = V·A z + √V·b w̃ and the covariance P of the augmented state [q, q̇, z] solves
+//! dz/dt = V·A z + √V·b w̃ and the covariance P of the augmented state \[q, q̇, z\] solves
 //! F P + P Fᵀ + L Lᵀ = 0 ([`lyapunov`], Bartels–Stewart on the complex Schur form). Delays are
 //! not finite-dimensional, so the covariance path takes inputs acting at one position only.
 

@@ -76,7 +76,7 @@ pub enum SpeedProfile {
         /// End of the ramp \[s\].
         end: f64,
     },
-    /// `speeds[i]` \[m/s\] from `times[i]` \[s\] (times[0] = 0, increasing) to the next time.
+    /// `speeds[i]` \[m/s\] from `times[i]` \[s\] (`times[0]` = 0, increasing) to the next time.
     Steps {
         /// Start time of each speed \[s\].
         times: Vec<f64>,
