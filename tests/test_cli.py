@@ -58,3 +58,21 @@ def test_closed_pipe_ends_quietly(monkeypatch: pytest.MonkeyPatch, tmp_path: Pat
     monkeypatch.setattr(sys, "stdout", ClosedPipe())
     assert main(["critical-speed", "--vehicle", "wickens-wheelset"]) == 141
     sink.close()
+
+
+def test_command_line_starts_without_scipy() -> None:
+    # Every command module is imported to build the parser; the heavy analysis modules (scipy
+    # through freightdyn.signals) must load only when a command runs, so that start-up stays fast
+    # and Ctrl-C during start-up is rare.
+    import subprocess
+    import sys
+
+    code = (
+        "import importlib, sys\n"
+        "import freightdyn.cli\n"
+        "from freightdyn.commands import MODULES\n"
+        "for m in MODULES: importlib.import_module('freightdyn.commands.' + m)\n"
+        "print(sorted(k for k in sys.modules if k == 'scipy' or k.startswith('scipy.'))[:3])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout

@@ -28,7 +28,6 @@ from freightdyn.commands.simulate import (
     run_options,
 )
 from freightdyn.errors import InvalidInputError
-from freightdyn.hunting import limit_cycle_branch
 
 __all__ = ["register", "sweep"]
 
@@ -73,6 +72,10 @@ def _run(args: argparse.Namespace) -> int:
             if done >= total:
                 sys.stderr.write("\n")
             sys.stderr.flush()
+
+    # Imported here: freightdyn.hunting pulls in scipy (through freightdyn.signals), which would
+    # slow every command's start by more than a second.
+    from freightdyn.hunting import limit_cycle_branch
 
     branch = limit_cycle_branch(
         model,
