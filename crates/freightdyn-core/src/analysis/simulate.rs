@@ -673,43 +673,6 @@ mod tests {
     use crate::testsystems::wheelset::{BenchWheelset, Forcing, WheelsetParams};
     use crate::CancelToken;
 
-    /// The benchmark wheelset of `testsystems::wheelset` (hand-written equations) as a model.
-    const BENCH_WHEELSET: &str = r#"
-name = "benchmark wheelset"
-
-[[bodies]]
-name = "ws"
-dofs = [{ kind = "lateral", inertia = 1250.0 }, { kind = "yaw", inertia = 700.0 }]
-
-[[elements]]
-type = "spring"
-name = "ky"
-deflection = { "ws.lateral" = 1.0 }
-stiffness = 2.0e6
-
-[[elements]]
-type = "spring"
-name = "kpsi"
-deflection = { "ws.yaw" = 1.0 }
-stiffness = 5.0e6
-
-[[elements]]
-type = "coulomb_friction"
-name = "slider"
-deflection = { "ws.lateral" = 1.0 }
-break_out = 5.0e3
-
-[[elements]]
-type = "wheel_rail"
-name = "contact"
-lateral = { "ws.lateral" = 1.0 }
-yaw = { "ws.yaw" = 1.0 }
-creep = { f11 = 10.0e6, f22 = 10.0e6 }
-conicity = 0.05
-rolling_radius = 0.4572
-contact_half_spacing = 0.7525
-"#;
-
     fn run<S: SwitchedSystem>(system: &mut S, y: &mut [f64], method: Method, steps: usize) {
         let mut it = Integrator::new(FixedStep::new(method, 2e-4).unwrap(), system).unwrap();
         it.run(system, 0.0, y, steps, &CancelToken::new(), &mut Discard)
@@ -720,7 +683,10 @@ contact_half_spacing = 0.7525
     fn the_model_reproduces_the_hand_written_benchmark_wheelset() {
         // Two independent sets of equations of one system: the hand-written benchmark and the
         // model through its elements' force laws, the slider's stick/slip found by each.
-        let compiled = Model::from_toml(BENCH_WHEELSET).unwrap().compile().unwrap();
+        let compiled = Model::from_toml(crate::testsystems::wheelset::BENCH_WHEELSET_TOML)
+            .unwrap()
+            .compile()
+            .unwrap();
         for (forcing, shape) in [
             (Forcing::Triangle, DriveShape::Triangle),
             (Forcing::Cosine, DriveShape::Cosine),

@@ -256,3 +256,42 @@ mod tests {
         );
     }
 }
+
+/// The benchmark wheelset (its default parameters, a lateral rigid slider and linear creep) as a
+/// model description, for the tests that run it through the compiled model.
+#[cfg(test)]
+pub(crate) const BENCH_WHEELSET_TOML: &str = r#"
+name = "benchmark wheelset"
+
+[[bodies]]
+name = "ws"
+dofs = [{ kind = "lateral", inertia = 1250.0 }, { kind = "yaw", inertia = 700.0 }]
+
+[[elements]]
+type = "spring"
+name = "ky"
+deflection = { "ws.lateral" = 1.0 }
+stiffness = 2.0e6
+
+[[elements]]
+type = "spring"
+name = "kpsi"
+deflection = { "ws.yaw" = 1.0 }
+stiffness = 5.0e6
+
+[[elements]]
+type = "coulomb_friction"
+name = "slider"
+deflection = { "ws.lateral" = 1.0 }
+break_out = 5.0e3
+
+[[elements]]
+type = "wheel_rail"
+name = "contact"
+lateral = { "ws.lateral" = 1.0 }
+yaw = { "ws.yaw" = 1.0 }
+creep = { f11 = 10.0e6, f22 = 10.0e6 }
+conicity = 0.05
+rolling_radius = 0.4572
+contact_half_spacing = 0.7525
+"#;

@@ -280,46 +280,9 @@ fn slider_with_stops_agrees_with_fixed_step_rk4_events() {
     assert!(stats.rhs_evaluations < steps, "{stats:?}");
 }
 
-/// A wheelset with a lateral rigid slider, linear wheel/rail element and a lateral drive.
-const SLIDER_WHEELSET: &str = r#"
-name = "wheelset with a slider"
-
-[[bodies]]
-name = "ws"
-dofs = [{ kind = "lateral", inertia = 1250.0 }, { kind = "yaw", inertia = 700.0 }]
-
-[[elements]]
-type = "spring"
-name = "ky"
-deflection = { "ws.lateral" = 1.0 }
-stiffness = 2.0e6
-
-[[elements]]
-type = "spring"
-name = "kpsi"
-deflection = { "ws.yaw" = 1.0 }
-stiffness = 5.0e6
-
-[[elements]]
-type = "coulomb_friction"
-name = "slider"
-deflection = { "ws.lateral" = 1.0 }
-break_out = 5.0e3
-
-[[elements]]
-type = "wheel_rail"
-name = "contact"
-lateral = { "ws.lateral" = 1.0 }
-yaw = { "ws.yaw" = 1.0 }
-creep = { f11 = 10.0e6, f22 = 10.0e6 }
-conicity = 0.05
-rolling_radius = 0.4572
-contact_half_spacing = 0.7525
-"#;
-
 #[test]
 fn model_system_with_rigid_slider_agrees_with_rk4_events() {
-    let compiled = Model::from_toml(SLIDER_WHEELSET)
+    let compiled = Model::from_toml(crate::testsystems::wheelset::BENCH_WHEELSET_TOML)
         .unwrap()
         .compile()
         .unwrap();
