@@ -221,42 +221,6 @@ impl SwitchedSystem for BenchWheelset {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::integrate::{FixedStep, Integrator, Method, Sample};
-    use crate::CancelToken;
-
-    #[test]
-    fn slider_sticks_and_slips_every_forcing_cycle() {
-        let mut w = BenchWheelset::default();
-        let h = 2e-4;
-        let mut it =
-            Integrator::new(FixedStep::new(Method::Rk4Events, h).expect("valid"), &w).expect("ok");
-        let mut y = [0.0; 4];
-        let mut sticks = 0usize;
-        let mut last = SlipState::Stick;
-        let mut obs = |_k: Sample, _t: f64, _y: &[f64], s: &BenchWheelset| {
-            let now = s.slider().state();
-            if now == SlipState::Stick && last != SlipState::Stick {
-                sticks += 1;
-            }
-            last = now;
-        };
-        // Two seconds: four forcing cycles, two sticks per cycle.
-        let stats = it
-            .run(&mut w, 0.0, &mut y, 10_000, &CancelToken::new(), &mut obs)
-            .expect("runs");
-        assert!(sticks >= 6, "sticks {sticks}, events {}", stats.events);
-        assert!(y.iter().all(|v| v.is_finite()));
-        assert!(
-            y[0].abs() < 0.05,
-            "lateral displacement stays small: {}",
-            y[0]
-        );
-    }
-}
-
 /// The benchmark wheelset (its default parameters, a lateral rigid slider and linear creep) as a
 /// model description, for the tests that run it through the compiled model.
 #[cfg(test)]
@@ -295,3 +259,39 @@ conicity = 0.05
 rolling_radius = 0.4572
 contact_half_spacing = 0.7525
 "#;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::{FixedStep, Integrator, Method, Sample};
+    use crate::CancelToken;
+
+    #[test]
+    fn slider_sticks_and_slips_every_forcing_cycle() {
+        let mut w = BenchWheelset::default();
+        let h = 2e-4;
+        let mut it =
+            Integrator::new(FixedStep::new(Method::Rk4Events, h).expect("valid"), &w).expect("ok");
+        let mut y = [0.0; 4];
+        let mut sticks = 0usize;
+        let mut last = SlipState::Stick;
+        let mut obs = |_k: Sample, _t: f64, _y: &[f64], s: &BenchWheelset| {
+            let now = s.slider().state();
+            if now == SlipState::Stick && last != SlipState::Stick {
+                sticks += 1;
+            }
+            last = now;
+        };
+        // Two seconds: four forcing cycles, two sticks per cycle.
+        let stats = it
+            .run(&mut w, 0.0, &mut y, 10_000, &CancelToken::new(), &mut obs)
+            .expect("runs");
+        assert!(sticks >= 6, "sticks {sticks}, events {}", stats.events);
+        assert!(y.iter().all(|v| v.is_finite()));
+        assert!(
+            y[0].abs() < 0.05,
+            "lateral displacement stays small: {}",
+            y[0]
+        );
+    }
+}
