@@ -653,3 +653,21 @@ impl WheelRailLaw {
         Ok(q)
     }
 }
+
+/// The hook of the creep describing function ([`super::creep_df`]): kept apart from the force
+/// law's hot path.
+impl WheelRailLaw {
+    /// Each wheel's creep coefficients, ellipse semi-axes \[m\] (NaN when unknown) and normal force
+    /// \[N\] at the centred position, right wheel first: what the force law gives the creep law
+    /// there.
+    ///
+    /// # Errors
+    /// Errors of the geometry at the centred position or of the Hertz ellipse.
+    pub(super) fn centred_wheels(&self) -> Result<[(CreepCoefficients, [f64; 2], f64); 2]> {
+        let pose = self.pose(0.0, 0.0, 0.0)?;
+        let (nr, nl) = self.loads(&pose.wheels);
+        let (fr, abr) = self.coefficients(&pose.wheels[0], nr)?;
+        let (fl, abl) = self.coefficients(&pose.wheels[1], nl)?;
+        Ok([(fr, abr, nr), (fl, abl, nl)])
+    }
+}

@@ -4,11 +4,13 @@
 //! linear gains ([`wheel_rail_gains`], the force law's derivatives at the centred position).
 
 pub mod creep;
+pub mod creep_df;
 pub mod geometry;
 pub mod inputs;
 pub mod law;
 
 pub use creep::{vermeulen_johnson, ResolvedCreepLaw};
+pub use creep_df::{wheel_rail_gains_saturated, CreepGains, CreepMotion, WheelCreepGain};
 pub use geometry::{geometry_gains, GeometryGains, WheelContact};
 pub use inputs::{InputGains, LATERAL_INPUTS};
 pub use law::{ContactDetail, TrackInputs, WheelRailLaw, WheelsetForces, WheelsetState};
