@@ -27,6 +27,8 @@ from freightdyn.errors import ConvergenceError
 from freightdyn.models import Model
 from freightdyn.models.builders import cooperrider_bogie
 
+IMG = Path(__file__).resolve().parents[2] / "docs" / "validation" / "img"
+
 
 def vj_bogie() -> Model:
     """The builder's Cooperrider bogie with the refdata's Vermeulen–Johnson creep law."""
@@ -66,6 +68,85 @@ def run_continuation(m: Model) -> dict[str, list[float]]:
     return out
 
 
+def compare(ql: object, cont: dict[str, list[float]], vc: float) -> dict[str, float]:
+    """Print and return the comparison numbers (differences relative to the continuation)."""
+    from freightdyn.analysis.limit_cycles import LimitCycleBranch
+
+    assert isinstance(ql, LimitCycleBranch)
+    assert ql.point_a is not None
+    fold_amp = ql.point_a.amplitude
+    v = np.asarray(cont["speed"])
+    a = np.asarray(cont["amplitude"])
+    st = np.asarray(cont["stable"]) > 0.5
+    out: dict[str, float] = {}
+    for label, part, sel in (
+        ("stable", ql.stable & (ql.amplitude > fold_amp), st),
+        ("unstable", ~ql.stable & (ql.amplitude < fold_amp), ~st),
+    ):
+        order = np.argsort(ql.speed[part])
+        vq, aq = ql.speed[part][order], ql.amplitude[part][order]
+        inside = sel & (v >= vq.min()) & (v <= vq.max())
+        interp = np.interp(v[inside], vq, aq)
+        err = (interp - a[inside]) / a[inside]
+        print(f"{label} branch: {inside.sum()} orbits in {vq.min():.3f}..{vq.max():.3f} m/s (quasi-linear range)")
+        for vv, aa, qq, ee in sorted(zip(v[inside], a[inside], interp, err, strict=True)):
+            print(f"   V {vv:8.4f}  exact {aa * 1e3:8.4f} mm  quasi-linear {qq * 1e3:8.4f} mm  {100 * ee:+6.2f} %")
+        k = int(np.argmax(np.abs(err)))
+        print(
+            f"   max |diff| {100 * abs(err[k]):.2f} % at {v[inside][k]:.3f} m/s, "
+            f"median {100 * np.median(np.abs(err)):.2f} %"
+        )
+        out[f"{label}_max"] = float(np.max(np.abs(err)))
+        out[f"{label}_vmax"] = float(vq.max())
+        out[f"{label}_count"] = float(inside.sum())
+    folds = [f for f in cont["folds"] if f[1] > 5e-3]  # type: ignore[index]
+    fold = min(folds, key=lambda f: f[0])  # type: ignore[index]
+    out["fold_speed"], out["fold_amplitude"] = float(fold[0]), float(fold[1])  # type: ignore[index]
+    out["ql_a_speed"], out["ql_a_amplitude"] = ql.point_a.speed, ql.point_a.amplitude
+    print(
+        f"point A: quasi-linear {ql.point_a.speed:.4f} m/s at {ql.point_a.amplitude * 1e3:.3f} mm, continuation "
+        f"fold {fold[0]:.4f} m/s at {fold[1] * 1e3:.3f} mm: {100 * (ql.point_a.speed / fold[0] - 1):+.3f} % in speed"  # type: ignore[index]
+    )
+    small = int(np.argmin(a))
+    out["hopf_ql"] = float(ql.speed[0])
+    print(
+        f"Hopf end: quasi-linear {ql.speed[0]:.4f} m/s at {ql.amplitude[0] * 1e3:.3f} mm, linear critical speed "
+        f"{vc:.4f} m/s, continuation's smallest orbit {v[small]:.4f} m/s at {a[small] * 1e3:.4f} mm"
+    )
+    return out
+
+
+def figure(ql: object, cont: dict[str, list[float]], vc: float, path: Path) -> None:
+    from freightdyn._plotting import pyplot
+    from freightdyn.analysis.limit_cycles import LimitCycleBranch
+
+    assert isinstance(ql, LimitCycleBranch)
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for stable_part, style, label in ((True, "-", "stable"), (False, "--", "unstable")):
+        y = np.where(ql.stable == stable_part, ql.amplitude * 1e3, np.nan)
+        ax.plot(ql.speed, y, style, color="C0", label=f"quasi-linear (creep DF), {label}")
+    v = np.asarray(cont["speed"])
+    a = np.asarray(cont["amplitude"]) * 1e3
+    st = np.asarray(cont["stable"]) > 0.5
+    ax.plot(v[st], a[st], "o", ms=3.5, color="C1", label="continuation, stable")
+    ax.plot(v[~st], a[~st], "o", ms=3.5, mfc="none", color="C1", label="continuation, unstable")
+    if ql.point_a is not None:
+        ax.plot(ql.point_a.speed, ql.point_a.amplitude * 1e3, "s", color="C0")
+        ax.annotate("A", (ql.point_a.speed, ql.point_a.amplitude * 1e3), textcoords="offset points", xytext=(-12, 4))
+    ax.axvline(vc, color="0.5", lw=0.8, ls=":")
+    ax.annotate("V_c", (vc, 0.5), textcoords="offset points", xytext=(3, 0), color="0.4")
+    ax.axhline(9.1, color="0.7", lw=0.8, ls=":")
+    ax.set_xlabel("speed [m/s]")
+    ax.set_ylabel("leading wheelset lateral amplitude [mm]")
+    ax.set_title("Cooperrider bogie, Vermeulen-Johnson creep (mu = 0.15), dead-band flange")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    print(f"wrote {path}")
+
+
 def main() -> None:
     m = vj_bogie()
     cache = Path(sys.argv[sys.argv.index("--cache") + 1]) if "--cache" in sys.argv else None
@@ -75,16 +156,17 @@ def main() -> None:
         cont = run_continuation(m)
         if cache is not None:
             cache.write_text(json.dumps(cont))
-    for v, a, s in sorted(zip(cont["speed"], cont["amplitude"], cont["stable"], strict=True)):
-        print(f"   {v:9.4f} m/s {a * 1e3:9.4f} mm {'stable' if s else 'unstable'}")
     if "--continuation-only" in sys.argv:
         return
     cs = critical_speed(m, v_min=1.0, v_max=200.0, step=1.0, tolerance=1e-6)
     assert cs is not None
     t0 = time.perf_counter()
-    ql = quasi_linear(m, amplitude_min=5e-5, amplitude_max=0.016, amplitude_step=2.5e-4, speed_min=30.0, speed_max=150.0)
+    ql = quasi_linear(
+        m, amplitude_min=5e-5, amplitude_max=0.013, amplitude_step=1e-4, speed_min=30.0, speed_max=150.0
+    )
     print(f"quasi-linear: {len(ql)} points in {time.perf_counter() - t0:.3f} s; A {ql.point_a}, B {ql.point_b}")
-    print(f"linear critical speed {cs.speed:.4f} m/s")
+    compare(ql, cont, cs.speed)
+    figure(ql, cont, cs.speed, IMG / "limit_cycles_cooperrider_vj.png")
 
 
 if __name__ == "__main__":

@@ -39,7 +39,11 @@
 //!
 //! The state is x = \[q, q̇\] and ẋ = A x with A = \[\[0, I\], \[−M⁻¹K, −M⁻¹C\]\].
 
-use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailLaw, WheelRailParams};
+use crate::elements::wheel_rail::{
+    wheel_rail_gains, wheel_rail_gains_saturated, CreepGains, CreepMotion, WheelRailLaw,
+    WheelRailParams,
+};
+use super::modal::C64;
 use crate::error::{CoreError, Result};
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
 use nalgebra::DMatrix;
@@ -391,6 +395,11 @@ pub struct Linearizer<'a> {
     /// Per element: (amplitude, frequency) bits and the gains there.
     cache: Vec<Option<(u64, u64, CachedGains)>>,
     ops: Vec<(f64, f64)>,
+    /// Per element: the sinusoidal motion \[(y, ψ, ϑ) complex amplitudes, speed\] of a wheel/rail
+    /// element for the describing function of its creep saturation, if set
+    /// ([`Self::set_creep_motion`]), and the gains of the last linearisation there.
+    creep: Vec<Option<([C64; 3], f64)>>,
+    creep_gains: Vec<Option<CreepGains>>,
 }
 
 impl<'a> Linearizer<'a> {
@@ -445,7 +454,36 @@ impl<'a> Linearizer<'a> {
             chol,
             cache: vec![None; model.elements.len()],
             ops: Vec::new(),
+            creep: vec![None; model.elements.len()],
+            creep_gains: vec![None; model.elements.len()],
         })
+    }
+
+    /// Set (or clear, `None`) the sinusoidal motion of wheel/rail element `index` for the
+    /// describing function of its creep saturation: the complex amplitudes of its (y, ψ, ϑ)
+    /// \[m, rad, rad\] and the forward speed \[m/s\] (the frequency is the element's operating
+    /// frequency of each [`Self::linearise`]). With a motion set, an element with a saturating
+    /// creep law is linearised with [`WheelRailLaw::creep_gains`] and
+    /// [`wheel_rail_gains_saturated`]; without one (the default), with its linear creep
+    /// coefficients. Other elements ignore it.
+    ///
+    /// # Errors
+    /// `InvalidArgument` for an element index out of range.
+    pub fn set_creep_motion(&mut self, index: usize, motion: Option<([C64; 3], f64)>) -> Result<()> {
+        let n = self.creep.len();
+        let slot = self.creep.get_mut(index).ok_or_else(|| {
+            CoreError::InvalidArgument(format!(
+                "linearisation: element index {index} out of range (the model has {n} elements)"
+            ))
+        })?;
+        *slot = motion;
+        Ok(())
+    }
+
+    /// The creep gains of element `index` at the last [`Self::linearise`] (`None` when it was
+    /// linearised with its linear creep coefficients).
+    pub fn creep_gains(&self, index: usize) -> Option<CreepGains> {
+        self.creep_gains.get(index).copied().flatten()
     }
 
     /// The linear model with the default frequency `frequency` \[rad/s\] (in place of the
@@ -516,8 +554,10 @@ impl<'a> Linearizer<'a> {
                     element,
                     ..
                 } => {
+                    let motion = self.creep[i].filter(|_| element.creep_law.saturates());
+                    self.creep_gains[i] = None;
                     let (kw, cw) = match cached {
-                        Some(CachedGains::WheelRail(kw, cw)) => (kw, cw),
+                        Some(CachedGains::WheelRail(kw, cw)) if motion.is_none() => (kw, cw),
                         _ => {
                             if !element.is_linear() {
                                 check_operating(name, amp, freq)?;
@@ -534,10 +574,28 @@ impl<'a> Linearizer<'a> {
                                 roll_slope: ov[3].unwrap_or(p.roll_slope),
                                 ..p
                             };
-                            // K does not depend on V and C is C₁/V: the gains at V = 1 give C₁.
-                            let (kw, cw) = wheel_rail_gains(&p, 1.0);
-                            self.cache[i] = Some((key.0, key.1, CachedGains::WheelRail(kw, cw)));
-                            (kw, cw)
+                            // K does not depend on V and C is C₁/V: the gains at V = 1 give C₁
+                            // (with creep saturation too, its gains G fixed at the motion's V).
+                            if let Some((coordinates, speed)) = motion {
+                                let m = CreepMotion {
+                                    coordinates,
+                                    frequency: freq,
+                                    speed,
+                                };
+                                let g = element.creep_gains(&p, &m).map_err(|e| {
+                                    CoreError::InvalidModel(format!(
+                                        "linearisation of {name}: creep describing function: {e}"
+                                    ))
+                                })?;
+                                self.creep_gains[i] = Some(g);
+                                self.cache[i] = None;
+                                wheel_rail_gains_saturated(&p, 1.0, &g)
+                            } else {
+                                let (kw, cw) = wheel_rail_gains(&p, 1.0);
+                                self.cache[i] =
+                                    Some((key.0, key.1, CachedGains::WheelRail(kw, cw)));
+                                (kw, cw)
+                            }
                         }
                     };
                     let rows: [Option<&Sparse>; 3] = [Some(lateral), Some(yaw), torsion.as_ref()];

@@ -11,7 +11,12 @@
 //!   Re λ(V; X, ω) = 0,    X_e = A · |J_e v| / |J_r v|,    ω = Im λ
 //! ```
 //!
-//! with J_e the element's coordinate row (the lateral row of a wheel/rail element). At a given A
+//! with J_e the element's coordinate row (the lateral row of a wheel/rail element). A wheel/rail
+//! element with a saturating creep law is tracked too: its creep forces are replaced by the
+//! describing function of their saturation ([`crate::elements::wheel_rail::creep_df`]) under the
+//! creepages of the mode — the complex amplitudes A·J v of its lateral, yaw and torsion rows at
+//! the cycle's frequency and speed — and those amplitudes and the speed join the fixed point
+//! (iterated to the same tolerance; at the first point of a branch the creep starts linear). At a given A
 //! the equations are solved by a fixed-point iteration on (X, ω), each step solving the speed V
 //! at which the critical pair has zero real part, until the amplitudes change by less than the
 //! tolerance. The speed solve follows the critical eigenpair by Newton's method on the bordered
@@ -157,6 +162,9 @@ struct Tracked {
     /// Index of the element in the compiled model.
     index: usize,
     row: Sparse,
+    /// A wheel/rail element with a saturating creep law: its (lateral, yaw, torsion) rows, whose
+    /// complex amplitudes in the mode shape drive the describing function of creep saturation.
+    creep_rows: Option<[Option<Sparse>; 3]>,
 }
 
 fn row_amplitude(row: &Sparse, v: &[C64]) -> f64 {
@@ -221,6 +229,13 @@ struct Solver<'a> {
     linearizer: Option<Linearizer<'a>>,
     /// (element index, amplitude, frequency) of the tracked elements, for the linearizer.
     operating: Vec<(usize, f64, f64)>,
+    /// Per tracked element with creep saturation: the complex amplitudes of its (y, ψ, ϑ) in the
+    /// current iterate \[m, rad\] (`None`: linear creep), and the speed of their describing
+    /// function \[m/s\].
+    motion: Vec<Option<[C64; 3]>>,
+    motion_speed: f64,
+    /// The mode shape of the last accepted branch point (the creepages' start at the next).
+    accepted_shape: Option<Vec<C64>>,
 }
 
 /// The reference coordinate and the nonlinear elements of a model: (name, row), tracked.
@@ -232,13 +247,21 @@ fn reference_and_tracked(
     let mut first_lateral = None;
     let mut named = None;
     for (index, (name, e)) in model.element_names.iter().zip(&model.elements).enumerate() {
-        let (row, linear) = match e {
-            Resolved::Scalar { coordinate, law } => (coordinate, law.is_linear()),
+        let (row, linear, creep_rows) = match e {
+            Resolved::Scalar { coordinate, law } => (coordinate, law.is_linear(), None),
             Resolved::WheelRail {
-                lateral, element, ..
+                lateral,
+                yaw,
+                torsion,
+                element,
+                ..
             } => {
                 first_lateral.get_or_insert_with(|| (name.clone(), lateral.clone()));
-                (lateral, element.is_linear())
+                // Creep saturation is a nonlinearity of the element too: its describing function
+                // follows the mode's creepages.
+                let saturates = element.creep_law.saturates();
+                let rows = saturates.then(|| [Some(lateral.clone()), Some(yaw.clone()), torsion.clone()]);
+                (lateral, element.is_linear() && !saturates, rows)
             }
         };
         if reference == Some(name.as_str()) {
@@ -249,6 +272,7 @@ fn reference_and_tracked(
                 name: name.clone(),
                 index,
                 row: row.clone(),
+                creep_rows,
             });
         }
     }
@@ -339,6 +363,7 @@ impl<'a> Solver<'a> {
         check_options(opts)?;
         let ((reference_name, reference), tracked) =
             reference_and_tracked(model, opts.reference.as_deref())?;
+        let tracked_len = tracked.len();
         Ok(Solver {
             model,
             opts,
@@ -357,7 +382,41 @@ impl<'a> Solver<'a> {
             res: Vec::new(),
             linearizer: None,
             operating: Vec::new(),
+            motion: vec![None; tracked_len],
+            motion_speed: f64::NAN,
+            accepted_shape: None,
         })
+    }
+
+    /// The complex amplitudes of the creep-saturating elements' (y, ψ, ϑ) in the mode `shape`
+    /// (reference entry 1) at reference amplitude `amp` \[m\].
+    fn motion_of(&self, shape: &[C64], amp: f64) -> Vec<Option<[C64; 3]>> {
+        let z = |row: &Option<Sparse>| {
+            row.as_ref().map_or(C64::new(0.0, 0.0), |r| {
+                r.iter().fold(C64::new(0.0, 0.0), |s, &(i, c)| s + shape[i] * c) * amp
+            })
+        };
+        self.tracked
+            .iter()
+            .map(|t| t.creep_rows.as_ref().map(|r| [z(&r[0]), z(&r[1]), z(&r[2])]))
+            .collect()
+    }
+
+    /// Relative change from the current motion to `new` (largest over the elements of the
+    /// largest entry change over the largest entry) \[-\].
+    fn motion_change(&self, new: &[Option<[C64; 3]>]) -> f64 {
+        self.motion
+            .iter()
+            .zip(new)
+            .map(|(a, b)| match (a, b) {
+                (Some(a), Some(b)) => {
+                    let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max).max(1e-300);
+                    a.iter().zip(b).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max) / scale
+                }
+                (None, Some(_)) => f64::INFINITY,
+                _ => 0.0,
+            })
+            .fold(0.0, f64::max)
     }
 
     /// The linear model with element amplitudes `x` at frequency `w`: the base linearisation
@@ -372,7 +431,14 @@ impl<'a> Solver<'a> {
         self.operating
             .extend(self.tracked.iter().zip(x).map(|(t, &xe)| (t.index, xe, w)));
         match self.linearizer.as_mut() {
-            Some(l) => l.linearise(w, &self.operating),
+            Some(l) => {
+                for (t, m) in self.tracked.iter().zip(&self.motion) {
+                    if t.creep_rows.is_some() {
+                        l.set_creep_motion(t.index, m.map(|z| (z, self.motion_speed)))?;
+                    }
+                }
+                l.linearise(w, &self.operating)
+            }
             None => unreachable!("made above"),
         }
     }
@@ -638,6 +704,12 @@ impl<'a> Solver<'a> {
             None => vec![amp; self.tracked.len()],
         };
         let (mut v, mut near) = (v, near);
+        // The creepages start from the last accepted cycle's mode shape, else linear creep.
+        self.motion = match self.accepted_shape.clone() {
+            Some(shape) => self.motion_of(&shape, amp),
+            None => vec![None; self.tracked.len()],
+        };
+        self.motion_speed = v;
         // Follow the start pair when it is the one asked for.
         self.pair = match (near, &self.accepted) {
             (Some(z), Some(p)) if p.lambda == z => Some(p.clone()),
@@ -672,11 +744,18 @@ impl<'a> Solver<'a> {
             let vs = v;
             let new_x = self.amplitudes(&c.shape, amp);
             let new_w = c.lambda.im;
+            let new_motion = self.motion_of(&c.shape, amp);
             let change = x
                 .iter()
                 .zip(&new_x)
                 .map(|(a, b)| (a - b).abs() / b.abs().max(1e-300))
-                .fold((new_w - w).abs() / new_w, f64::max);
+                .fold((new_w - w).abs() / new_w, f64::max)
+                .max(self.motion_change(&new_motion))
+                .max(if self.motion.iter().any(Option::is_some) {
+                    (vs - self.motion_speed).abs() / vs
+                } else {
+                    0.0
+                });
             // Relax after many iterations (an oscillating fixed point).
             let relax = if it > 80 {
                 0.25
@@ -691,6 +770,16 @@ impl<'a> Solver<'a> {
                 .map(|(a, b)| a + relax * (b - a))
                 .collect();
             w += relax * (new_w - w);
+            self.motion = self
+                .motion
+                .iter()
+                .zip(new_motion)
+                .map(|(a, b)| match (a, b) {
+                    (Some(a), Some(b)) => Some([0, 1, 2].map(|k| a[k] + (b[k] - a[k]) * relax)),
+                    (_, b) => b,
+                })
+                .collect();
+            self.motion_speed = vs;
             v = vs;
             near = Some(c.lambda);
             if change < self.opts.tolerance {
@@ -723,11 +812,16 @@ impl<'a> Solver<'a> {
         ))
     }
 
-    /// ∂Re λ/∂A at fixed speed, mode shape and frequency (central difference, ±0.1 %).
+    /// ∂Re λ/∂A at fixed speed, mode shape and frequency (central difference, ±0.1 %; the
+    /// creepage amplitudes scaled with A).
     fn growth_slope(&mut self, amp: f64, x: &[f64], w: f64, v: f64, near: C64) -> Result<f64> {
         let h = 1e-3;
         let mut re = [0.0; 2];
+        let motion = self.motion.clone();
+        let motion_speed = self.motion_speed;
         for (k, f) in [1.0 + h, 1.0 - h].into_iter().enumerate() {
+            self.motion = motion.iter().map(|m| m.map(|z| z.map(|c| c * f))).collect();
+            self.motion_speed = v;
             let xs: Vec<f64> = x.iter().map(|xe| xe * f).collect();
             let lin = self
                 .linearise(&xs, w)
@@ -742,6 +836,8 @@ impl<'a> Solver<'a> {
                 _ => self.critical(&lin, v, Some(near), false)?.lambda.re,
             };
         }
+        self.motion = motion;
+        self.motion_speed = motion_speed;
         Ok((re[0] - re[1]) / (2.0 * h * amp))
     }
 
@@ -908,6 +1004,7 @@ fn branch_with(
     };
     let (first, mut lambda) = s.point(o.amplitude_min, guess, None, None)?;
     s.accepted = s.pair.take().filter(|q| q.lambda == lambda);
+    s.accepted_shape = Some(first.mode_shape.clone());
     let mut points = vec![first];
     let h_min = o.amplitude_step / 64.0;
     let h_max = 2.0 * o.amplitude_step;
@@ -953,6 +1050,7 @@ fn branch_with(
         match outcome {
             Ok((p, l)) if (p.speed - last.speed).abs() <= 0.05 * span || h <= h_min => {
                 let easy = p.iterations <= 6 && (p.speed - v_pred).abs() < 0.005 * span;
+                s.accepted_shape = Some(p.mode_shape.clone());
                 points.push(p);
                 lambda = l;
                 s.accepted = s.pair.take().filter(|q| q.lambda == l);
@@ -1141,6 +1239,69 @@ pub(crate) mod tests {
             ..QuasiLinearOptions::default()
         };
         assert_follow_matches_full(&model, &opts);
+    }
+
+    /// The Cooperrider bogie with the refdata's Vermeulen–Johnson creep (μ = 0.15, axle load
+    /// 133.64 kN) in both wheel/rail elements.
+    pub(crate) fn vj_cooperrider() -> Model {
+        let mut m = cooperrider_bogie(&CooperriderParams::default()).unwrap();
+        for e in &mut m.elements {
+            if let Element::WheelRail { contact, .. } = e {
+                *contact = Some(Box::new(WheelRailContact {
+                    creep_law: crate::model::CreepLaw::VermeulenJohnson,
+                    friction_coefficient: Some(0.15),
+                    axle_load: Some(2.0 * 6.682e4),
+                    ..WheelRailContact::default()
+                }));
+            }
+        }
+        m
+    }
+
+    /// With creep saturation the branch leaves the linear critical speed towards lower speed
+    /// (a subcritical Hopf point: unstable cycles), turns at a fold (point A) once the flange
+    /// stiffens the motion, and rises as a stable branch. The continuation's fold is at
+    /// 53.255 m/s, 9.45 mm (docs/validation/limit_cycles.md).
+    #[test]
+    fn vj_cooperrider_branch_is_subcritical_with_a_fold() {
+        let model = vj_cooperrider().compile().unwrap();
+        let opts = QuasiLinearOptions {
+            amplitude_min: 5e-5,
+            amplitude_max: 0.013,
+            amplitude_step: 1e-4,
+            speed_min: 30.0,
+            speed_max: 150.0,
+            ..QuasiLinearOptions::default()
+        };
+        let b = limit_cycle_branch(&model, &opts, None).unwrap();
+        assert!(b.error.is_none(), "{:?}", b.error);
+        assert_eq!(b.elements.len(), 4, "{:?}", b.elements);
+        // At small amplitude the creep gains tend to 1: the linear critical speed (modal scan).
+        let vc = model
+            .critical_speed(&Linearization::default(), 1.0, 200.0, 1.0, 1e-8)
+            .unwrap()
+            .unwrap()
+            .speed;
+        let first = &b.points[0];
+        assert!((first.speed - vc).abs() < 2e-4 * vc, "{} vs {vc}", first.speed);
+        assert!(first.speed < vc && !first.stable, "{first:?}");
+        // Subcritical: V falls with A and the cycles are unstable up to the flange clearance.
+        let inner: Vec<_> = b.points.iter().filter(|p| p.amplitude < FLANGE.0).collect();
+        assert!(inner.len() > 20);
+        for w in inner.windows(2) {
+            assert!(w[1].speed < w[0].speed && !w[1].stable, "{:?}", w[1]);
+        }
+        // Point A: a fold within 5 % of the continuation's (53.255 m/s, 9.45 mm), then stable
+        // cycles at rising speed.
+        let a = b.point_a.unwrap();
+        eprintln!("point A {a:?}, B {:?}, {} points", b.point_b, b.points.len());
+        assert!(a.fold && (a.speed - 53.255).abs() < 0.05 * 53.255, "{a:?}");
+        assert!((a.amplitude - 9.45e-3).abs() < 0.1 * 9.45e-3, "{a:?}");
+        let outer: Vec<_> = b.points.iter().filter(|p| p.amplitude > 1.02 * a.amplitude).collect();
+        assert!(outer.len() > 5);
+        for w in outer.windows(2) {
+            assert!(w[1].speed > w[0].speed && w[1].stable, "{:?}", w[1]);
+        }
     }
 
     #[test]

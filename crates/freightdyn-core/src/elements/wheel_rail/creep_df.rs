@@ -292,6 +292,142 @@ where
     }
 }
 
+/// Rings (radial Simpson intervals, even) and spokes of the Gaussian quadrature of
+/// [`wheel_gain_gaussian`].
+pub const GAUSSIAN_RINGS: usize = 600;
+/// Spokes (phases) of the Gaussian quadrature.
+pub const GAUSSIAN_SPOKES: usize = 256;
+/// Radius of the Gaussian quadrature in standard deviations (the mass beyond is e^{−40.5}).
+const GAUSSIAN_RADIUS: f64 = 9.0;
+
+/// One wheel's statistical-linearisation gain of creep saturation, the Gaussian counterpart of
+/// [`wheel_gain`] for [`crate::analysis::statlin`]: for zero-mean jointly Gaussian creepages
+/// (ξ, η) with covariance `cov` \[-\]² (spin zero), the real 2×2 matrix G on the linear creep
+/// force F_lin = −(f11 ξ, f22 η) that minimises the mean-square error of G·F_lin against the law's
+/// force F (Booton's rule for a vector input):
+///
+/// ```text
+///   G = E[F F_linᵀ] · E[F_lin F_linᵀ]⁻¹
+/// ```
+///
+/// Both expectations by quadrature in the principal axes of the force covariance, polar
+/// coordinates (ρ, θ) of the standard normal: Simpson's rule on `rings` intervals of
+/// ρ ∈ \[0, 9\], the trapezoidal rule on `spokes` phases. A rank-one covariance (one direction
+/// only) gets a minor axis of [`MINOR_AXIS_FLOOR`] times the major one, as the sinusoidal case.
+/// The moment gain is 1 (no spin).
+///
+/// # Errors
+/// `InvalidInput` for a covariance that is not finite, symmetric and positive semi-definite, for
+/// odd or too few rings or too few spokes; the errors of `law`.
+pub fn wheel_gain_gaussian<L>(
+    f: &CreepCoefficients,
+    cov: [[f64; 2]; 2],
+    rings: usize,
+    spokes: usize,
+    mut law: L,
+) -> Result<WheelCreepGain>
+where
+    L: FnMut(&Creepage) -> Result<CreepForces>,
+{
+    if rings < 8 || rings % 2 != 0 || spokes < 8 {
+        return Err(CoreError::InvalidInput {
+            name: "rings",
+            value: rings as f64,
+            reason: "the Gaussian quadrature needs an even number >= 8 of rings and >= 8 spokes",
+        });
+    }
+    let (sxx, sxy, syy) = (cov[0][0], cov[0][1], cov[1][1]);
+    let ok = [sxx, sxy, syy, cov[1][0]].iter().all(|v| v.is_finite())
+        && sxx >= 0.0
+        && syy >= 0.0
+        && (cov[1][0] - sxy).abs() <= 1e-12 * (sxx + syy)
+        && sxx * syy - sxy * sxy >= -1e-12 * (sxx + syy).powi(2);
+    if !ok {
+        return Err(CoreError::InvalidInput {
+            name: "cov",
+            value: sxy,
+            reason: "the creepage covariance must be finite, symmetric and positive semi-definite [-]^2",
+        });
+    }
+    // Covariance of the linear force (F_x, F_y) = −(f11 ξ, f22 η).
+    let (px, py) = (f.f11, f.f22);
+    if !(px > 0.0 && py > 0.0) {
+        return Err(CoreError::InvalidInput {
+            name: "f11",
+            value: px.min(py),
+            reason: "the Gaussian creep gain needs f11 > 0 and f22 > 0 [N]",
+        });
+    }
+    let (axx, axy, ayy) = (px * px * sxx, px * py * sxy, py * py * syy);
+    if axx + ayy == 0.0 {
+        return Ok(WheelCreepGain::IDENTITY);
+    }
+    // Principal axes of the force covariance: eigenvalues l1 >= l2, unit eigenvectors e1, e2.
+    let mean = 0.5 * (axx + ayy);
+    let rad = (0.25 * (axx - ayy).powi(2) + axy * axy).sqrt();
+    let l1 = mean + rad;
+    let l2 = (mean - rad).max(MINOR_AXIS_FLOOR * MINOR_AXIS_FLOOR * l1);
+    let t = 0.5 * (2.0 * axy).atan2(axx - ayy);
+    let e1 = [t.cos(), t.sin()];
+    let e2 = [-t.sin(), t.cos()];
+    let (s1, s2) = (l1.sqrt(), l2.sqrt());
+    let h = GAUSSIAN_RADIUS / rings as f64;
+    let mut ffl = [[0.0; 2]; 2];
+    let mut flfl = [[0.0; 2]; 2];
+    for i in 0..=rings {
+        let rho = i as f64 * h;
+        let w_simpson = if i == 0 || i == rings {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        // (1/2π) e^{−ρ²/2} ρ dρ dθ
+        let w = w_simpson * h / 3.0 * rho * (-0.5 * rho * rho).exp() / spokes as f64;
+        if w == 0.0 {
+            continue;
+        }
+        for k in 0..spokes {
+            let th = 2.0 * PI * (k as f64 + 0.5) / spokes as f64;
+            let (sn, cs) = th.sin_cos();
+            let (z1, z2) = (rho * cs * s1, rho * sn * s2);
+            let fl = [z1 * e1[0] + z2 * e2[0], z1 * e1[1] + z2 * e2[1]];
+            let c = creepage([-fl[0] / px, -fl[1] / py, 0.0]);
+            let force = law(&c)?;
+            let fv = [force.fx, force.fy];
+            for a in 0..2 {
+                for b in 0..2 {
+                    ffl[a][b] += w * fv[a] * fl[b];
+                    flfl[a][b] += w * fl[a] * fl[b];
+                }
+            }
+        }
+    }
+    let det = flfl[0][0] * flfl[1][1] - flfl[0][1] * flfl[1][0];
+    let inv = [
+        [flfl[1][1] / det, -flfl[0][1] / det],
+        [-flfl[1][0] / det, flfl[0][0] / det],
+    ];
+    let mut g = [[0.0; 2]; 2];
+    for a in 0..2 {
+        for b in 0..2 {
+            g[a][b] = ffl[a][0] * inv[0][b] + ffl[a][1] * inv[1][b];
+        }
+    }
+    let out = WheelCreepGain {
+        force: g,
+        moment: 1.0,
+    };
+    if g.iter().flatten().all(|v| v.is_finite()) {
+        Ok(out)
+    } else {
+        Err(CoreError::Stopped(format!(
+            "creep statistical linearisation: non-finite gain {out:?} for covariance {cov:?}"
+        )))
+    }
+}
+
 impl WheelRailLaw {
     /// The describing function of this element's creep law under `motion`, with the element's
     /// linear parameters `p` at its operating point (the geometry's describing functions and any
@@ -594,5 +730,80 @@ mod tests {
         let f = coeffs(1.0, 1.0, 0.0, 0.0);
         let z = C64::new(1.0, 0.0);
         assert!(wheel_gain(&f, [z, z, z], 4, |c| Ok(linear_forces(&f, c))).is_err());
+    }
+    fn vj_gauss(f: &CreepCoefficients, cov: [[f64; 2]; 2]) -> WheelCreepGain {
+        wheel_gain_gaussian(f, cov, GAUSSIAN_RINGS, GAUSSIAN_SPOKES, |c| {
+            Ok(vermeulen_johnson(f, c, 66_820.0, 0.15))
+        })
+        .unwrap()
+    }
+
+    /// Simpson's rule of `g` on [0, b] with n (even) intervals.
+    fn simpson(g: impl Fn(f64) -> f64, b: f64, n: usize) -> f64 {
+        let h = b / n as f64;
+        let s: f64 = (0..=n)
+            .map(|i| {
+                let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+                w * g(i as f64 * h)
+            })
+            .sum();
+        s * h / 3.0
+    }
+
+    #[test]
+    fn gaussian_one_component_is_booton_gain() {
+        // ξ alone with force RMS σ = U μN: N = E[F x]/σ² = 2∫₀^∞ μN s(x/μN) x φ_σ(x) dx / σ².
+        let f = coeffs(6.73e6, 6.12e6, 0.0, 0.0);
+        for u in [0.01, 0.4, 1.0, 3.0, 10.0] {
+            let sigma = u * MU_N;
+            let expect = 2.0
+                * simpson(
+                    |x| {
+                        MU_N * vj_s(x / MU_N) * x * (-0.5 * (x / sigma).powi(2)).exp()
+                            / (sigma * (2.0 * PI).sqrt())
+                    },
+                    12.0 * sigma,
+                    200_000,
+                )
+                / (sigma * sigma);
+            let s_xi = sigma / f.f11;
+            let g = vj_gauss(&f, [[s_xi * s_xi, 0.0], [0.0, 0.0]]);
+            assert!((g.force[0][0] - expect).abs() < 1e-8, "U = {u}: {} vs {expect}", g.force[0][0]);
+            assert!(g.force[1][0].abs() < 1e-8, "{g:?}");
+            let s_eta = sigma / f.f22;
+            let g = vj_gauss(&f, [[0.0, 0.0], [0.0, s_eta * s_eta]]);
+            assert!((g.force[1][1] - expect).abs() < 1e-8, "U = {u}: {} vs {expect}", g.force[1][1]);
+        }
+    }
+
+    #[test]
+    fn gaussian_isotropic_gain_is_the_rayleigh_average() {
+        // Equal force RMS σ in x and y, uncorrelated: |F_lin| is Rayleigh(σ) and
+        // G = E[s(r) r]/(2σ²)·I.
+        let f = coeffs(6.73e6, 6.12e6, 0.0, 0.0);
+        for u in [0.3, 1.5, 6.0] {
+            let sigma = u * MU_N;
+            let e = simpson(
+                |r| MU_N * vj_s(r / MU_N) * r * r / (sigma * sigma) * (-0.5 * (r / sigma).powi(2)).exp(),
+                12.0 * sigma,
+                200_000,
+            );
+            let expect = e / (2.0 * sigma * sigma);
+            let cov = [[(sigma / f.f11).powi(2), 0.0], [0.0, (sigma / f.f22).powi(2)]];
+            let g = vj_gauss(&f, cov);
+            let d = g.force.iter().flatten().zip([expect, 0.0, 0.0, expect]).map(|(a, b)| (a - b).abs());
+            assert!(d.fold(0.0, f64::max) < 1e-8, "U = {u}: {g:?} vs {expect}");
+        }
+    }
+
+    #[test]
+    fn gaussian_small_rms_gives_the_linear_coefficients_and_bad_input_is_refused() {
+        let f = coeffs(6.73e6, 6.12e6, 0.0, 0.0);
+        let g = vj_gauss(&f, [[1e-30, 3e-31], [3e-31, 2e-30]]);
+        let d = g.force.iter().flatten().zip([1.0, 0.0, 0.0, 1.0]).map(|(a, b)| (a - b).abs());
+        assert!(d.fold(0.0, f64::max) < 1e-10, "{g:?}");
+        let lin = |c: &Creepage| Ok(linear_forces(&f, c));
+        assert!(wheel_gain_gaussian(&f, [[1.0, 2.0], [2.0, 1.0]], 600, 64, lin).is_err());
+        assert!(wheel_gain_gaussian(&f, [[1.0, 0.0], [0.0, 1.0]], 7, 64, lin).is_err());
     }
 }

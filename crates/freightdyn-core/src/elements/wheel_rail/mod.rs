@@ -10,7 +10,10 @@ pub mod inputs;
 pub mod law;
 
 pub use creep::{vermeulen_johnson, ResolvedCreepLaw};
-pub use creep_df::{wheel_rail_gains_saturated, CreepGains, CreepMotion, WheelCreepGain};
+pub use creep_df::{
+    wheel_gain, wheel_gain_gaussian, wheel_rail_gains_saturated, CreepGains, CreepMotion,
+    WheelCreepGain,
+};
 pub use geometry::{geometry_gains, GeometryGains, WheelContact};
 pub use inputs::{InputGains, LATERAL_INPUTS};
 pub use law::{ContactDetail, TrackInputs, WheelRailLaw, WheelsetForces, WheelsetState};

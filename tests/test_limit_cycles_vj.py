@@ -1,0 +1,110 @@
+"""Quasi-linear limit cycles with creep saturation: the Cooperrider bogie with Vermeulen–Johnson creep.
+
+The quasi-linear curve (the describing function of creep saturation, ``creep_df.rs``) against the
+linear eigen analysis at small amplitude and against the periodic-orbit continuation (shooting with
+Floquet multipliers on the nonlinear model) — issue 17, acceptance item 1: amplitude within 10 % on
+the stable branch, points A and B within 5 % in speed. See docs/validation/limit_cycles.md,
+"Cooperrider bogie with Vermeulen–Johnson creep".
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from freightdyn.analysis import critical_speed
+from freightdyn.analysis.limit_cycles import LimitCycleBranch, continuation, quasi_linear
+from freightdyn.errors import ConvergenceError
+from freightdyn.models import Model
+from freightdyn.models.builders import cooperrider_bogie
+
+FLANGE_CLEARANCE = 9.1e-3  # [m], the builder's dead band
+
+
+def vj_bogie() -> Model:
+    """The builder's bogie with the refdata's creep law (μ = 0.15, N = 66.82 kN per wheel)."""
+    d = cooperrider_bogie().to_dict()
+    for e in d["elements"]:
+        if e["type"] == "wheel_rail":
+            e["contact"] = {
+                "creep_law": {"law": "vermeulen_johnson"},
+                "friction_coefficient": 0.15,
+                "axle_load": 2 * 6.682e4,
+            }
+    return Model.from_dict(d)
+
+
+@pytest.fixture(scope="module")
+def model() -> Model:
+    return vj_bogie()
+
+
+@pytest.fixture(scope="module")
+def ql(model: Model) -> LimitCycleBranch:
+    return quasi_linear(
+        model, amplitude_min=5e-5, amplitude_max=0.013, amplitude_step=1e-4, speed_min=30.0, speed_max=150.0
+    )
+
+
+def test_small_amplitudes_end_at_the_linear_critical_speed(model: Model, ql: LimitCycleBranch) -> None:
+    # Independent: the linear eigen analysis of the same model (linear creep coefficients).
+    cs = critical_speed(model, v_min=1.0, v_max=200.0, step=1.0, tolerance=1e-8)
+    assert cs is not None
+    assert abs(ql.speed[0] - cs.speed) < 2e-4 * cs.speed
+    # The describing function lowers the speed as the creep forces saturate: subcritical.
+    inner = ql.amplitude < FLANGE_CLEARANCE
+    assert np.all(np.diff(ql.speed[inner]) < 0.0)
+    assert not ql.stable[inner].any()
+
+
+def test_linear_creep_is_unchanged_by_the_creep_describing_function() -> None:
+    # The built-in bogie (linear creep): its branch sits on the linear critical speed inside the
+    # dead band, as before (no creep describing function is applied to a linear law).
+    m = cooperrider_bogie()
+    cs = critical_speed(m, v_min=1.0, v_max=200.0, step=1.0, tolerance=1e-8)
+    assert cs is not None
+    b = quasi_linear(m, amplitude_min=1e-3, amplitude_max=8e-3, amplitude_step=1e-3, speed_max=200.0)
+    assert np.allclose(b.speed, cs.speed, rtol=1e-6)
+
+
+@pytest.mark.slow
+def test_quasi_linear_against_the_continuation(model: Model, ql: LimitCycleBranch) -> None:
+    orbits = []
+    for direction, points in ((-1, 40), (1, 16)):
+        try:
+            b = continuation(
+                model,
+                start_amplitude=0.0115,
+                speed_min=40.0,
+                speed_max=100.0,
+                max_points=points,
+                directions=(direction,),
+            )
+        except ConvergenceError as exc:  # keep what was found
+            assert isinstance(exc.partial, LimitCycleBranch)
+            b = exc.partial
+        orbits.append(b)
+    down, up = orbits
+    # Point A: the continuation's fold (lowest speed of the branch) against the quasi-linear fold.
+    assert ql.point_a is not None and ql.point_a.fold
+    folds = [f for f in down.folds if f[1] > 5e-3]
+    assert folds, down.folds
+    fold_speed = min(f[0] for f in folds)
+    assert abs(ql.point_a.speed - fold_speed) < 0.05 * fold_speed
+    # Stable branch: quasi-linear amplitude at the stable orbits' speeds within 10 %.
+    v = np.concatenate([down.speed, up.speed])
+    a = np.concatenate([down.amplitude, up.amplitude])
+    st = np.concatenate([down.stable, up.stable])
+    part = ql.stable & (ql.amplitude > ql.point_a.amplitude)
+    order = np.argsort(ql.speed[part])
+    vq, aq = ql.speed[part][order], ql.amplitude[part][order]
+    sel = st & (v >= vq.min()) & (v <= vq.max())
+    assert sel.sum() >= 10
+    err = np.abs(np.interp(v[sel], vq, aq) - a[sel]) / a[sel]
+    assert err.max() < 0.10, (v[sel], err)
+    # Unstable branch down to the Hopf point (point B's side of the hysteresis loop): the
+    # quasi-linear curve's small-amplitude end against the continuation's smallest orbit.
+    uns = ~st & (a < ql.point_a.amplitude)
+    assert uns.sum() >= 5
+    k = int(np.argmin(a[uns]))
+    assert abs(ql.speed[0] - v[uns][k]) < 0.05 * v[uns][k]
