@@ -39,11 +39,11 @@
 //!
 //! The state is x = \[q, q̇\] and ẋ = A x with A = \[\[0, I\], \[−M⁻¹K, −M⁻¹C\]\].
 
+use super::modal::C64;
 use crate::elements::wheel_rail::{
     wheel_rail_gains, wheel_rail_gains_saturated, CreepGains, CreepMotion, WheelRailLaw,
     WheelRailParams,
 };
-use super::modal::C64;
 use crate::error::{CoreError, Result};
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
 use nalgebra::DMatrix;
@@ -469,7 +469,11 @@ impl<'a> Linearizer<'a> {
     ///
     /// # Errors
     /// `InvalidArgument` for an element index out of range.
-    pub fn set_creep_motion(&mut self, index: usize, motion: Option<([C64; 3], f64)>) -> Result<()> {
+    pub fn set_creep_motion(
+        &mut self,
+        index: usize,
+        motion: Option<([C64; 3], f64)>,
+    ) -> Result<()> {
         let n = self.creep.len();
         let slot = self.creep.get_mut(index).ok_or_else(|| {
             CoreError::InvalidArgument(format!(

@@ -260,7 +260,8 @@ fn reference_and_tracked(
                 // Creep saturation is a nonlinearity of the element too: its describing function
                 // follows the mode's creepages.
                 let saturates = element.creep_law.saturates();
-                let rows = saturates.then(|| [Some(lateral.clone()), Some(yaw.clone()), torsion.clone()]);
+                let rows =
+                    saturates.then(|| [Some(lateral.clone()), Some(yaw.clone()), torsion.clone()]);
                 (lateral, element.is_linear() && !saturates, rows)
             }
         };
@@ -393,12 +394,18 @@ impl<'a> Solver<'a> {
     fn motion_of(&self, shape: &[C64], amp: f64) -> Vec<Option<[C64; 3]>> {
         let z = |row: &Option<Sparse>| {
             row.as_ref().map_or(C64::new(0.0, 0.0), |r| {
-                r.iter().fold(C64::new(0.0, 0.0), |s, &(i, c)| s + shape[i] * c) * amp
+                r.iter()
+                    .fold(C64::new(0.0, 0.0), |s, &(i, c)| s + shape[i] * c)
+                    * amp
             })
         };
         self.tracked
             .iter()
-            .map(|t| t.creep_rows.as_ref().map(|r| [z(&r[0]), z(&r[1]), z(&r[2])]))
+            .map(|t| {
+                t.creep_rows
+                    .as_ref()
+                    .map(|r| [z(&r[0]), z(&r[1]), z(&r[2])])
+            })
             .collect()
     }
 
@@ -411,7 +418,11 @@ impl<'a> Solver<'a> {
             .map(|(a, b)| match (a, b) {
                 (Some(a), Some(b)) => {
                     let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max).max(1e-300);
-                    a.iter().zip(b).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max) / scale
+                    a.iter()
+                        .zip(b)
+                        .map(|(x, y)| (x - y).norm())
+                        .fold(0.0, f64::max)
+                        / scale
                 }
                 (None, Some(_)) => f64::INFINITY,
                 _ => 0.0,
@@ -1283,7 +1294,11 @@ pub(crate) mod tests {
             .unwrap()
             .speed;
         let first = &b.points[0];
-        assert!((first.speed - vc).abs() < 2e-4 * vc, "{} vs {vc}", first.speed);
+        assert!(
+            (first.speed - vc).abs() < 2e-4 * vc,
+            "{} vs {vc}",
+            first.speed
+        );
         assert!(first.speed < vc && !first.stable, "{first:?}");
         // Subcritical: V falls with A and the cycles are unstable up to the flange clearance.
         let inner: Vec<_> = b.points.iter().filter(|p| p.amplitude < FLANGE.0).collect();
@@ -1294,10 +1309,18 @@ pub(crate) mod tests {
         // Point A: a fold within 5 % of the continuation's (53.255 m/s, 9.45 mm), then stable
         // cycles at rising speed.
         let a = b.point_a.unwrap();
-        eprintln!("point A {a:?}, B {:?}, {} points", b.point_b, b.points.len());
+        eprintln!(
+            "point A {a:?}, B {:?}, {} points",
+            b.point_b,
+            b.points.len()
+        );
         assert!(a.fold && (a.speed - 53.255).abs() < 0.05 * 53.255, "{a:?}");
         assert!((a.amplitude - 9.45e-3).abs() < 0.1 * 9.45e-3, "{a:?}");
-        let outer: Vec<_> = b.points.iter().filter(|p| p.amplitude > 1.02 * a.amplitude).collect();
+        let outer: Vec<_> = b
+            .points
+            .iter()
+            .filter(|p| p.amplitude > 1.02 * a.amplitude)
+            .collect();
         assert!(outer.len() > 5);
         for w in outer.windows(2) {
             assert!(w[1].speed > w[0].speed && w[1].stable, "{:?}", w[1]);

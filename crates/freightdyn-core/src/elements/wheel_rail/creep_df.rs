@@ -292,11 +292,12 @@ where
     }
 }
 
-/// Rings (radial Simpson intervals, even) and spokes of the Gaussian quadrature of
-/// [`wheel_gain_gaussian`].
+/// Rings (radial Simpson intervals, even) of the Gaussian quadrature of [`wheel_gain_gaussian`]
+/// (with 1024 spokes its error against an independent quadrature is below 1e-9 on the
+/// Vermeulen–Johnson law, rank-one covariances included, whose |cos θ|³ kink sets the spokes).
 pub const GAUSSIAN_RINGS: usize = 600;
 /// Spokes (phases) of the Gaussian quadrature.
-pub const GAUSSIAN_SPOKES: usize = 256;
+pub const GAUSSIAN_SPOKES: usize = 1024;
 /// Radius of the Gaussian quadrature in standard deviations (the mass beyond is e^{−40.5}).
 const GAUSSIAN_RADIUS: f64 = 9.0;
 
@@ -346,7 +347,8 @@ where
         return Err(CoreError::InvalidInput {
             name: "cov",
             value: sxy,
-            reason: "the creepage covariance must be finite, symmetric and positive semi-definite [-]^2",
+            reason:
+                "the creepage covariance must be finite, symmetric and positive semi-definite [-]^2",
         });
     }
     // Covariance of the linear force (F_x, F_y) = −(f11 ξ, f22 η).
@@ -453,7 +455,11 @@ impl WheelRailLaw {
                 reason: "must be finite and >= 0 [rad/s]",
             });
         }
-        if let Some(z) = motion.coordinates.iter().find(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        if let Some(z) = motion
+            .coordinates
+            .iter()
+            .find(|z| !(z.re.is_finite() && z.im.is_finite()))
+        {
             return Err(CoreError::InvalidInput {
                 name: "coordinates",
                 value: z.re + z.im,
@@ -493,11 +499,7 @@ pub fn wheel_rail_gains_saturated(
     gains: &CreepGains,
 ) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
     let c = p.creep;
-    let fm = [
-        [c.f11, 0.0, 0.0],
-        [0.0, c.f22, c.f23],
-        [0.0, -c.f23, c.f33],
-    ];
+    let fm = [[c.f11, 0.0, 0.0], [0.0, c.f22, c.f23], [0.0, -c.f23, c.f33]];
     let (l, r0) = (p.contact_half_spacing, p.rolling_radius);
     let mut k = [[0.0; 3]; 3];
     let mut d = [[0.0; 3]; 3];
@@ -508,7 +510,11 @@ pub fn wheel_rail_gains_saturated(
             [0.0, 0.0, g.moment],
         ];
         // Generalised forces of the wheel's (F_x, F_y, M_z).
-        let t = [[0.0, 1.0, 0.0], [-s * l, 0.0, 1.0], [-0.5 * s * r0, 0.0, 0.0]];
+        let t = [
+            [0.0, 1.0, 0.0],
+            [-s * l, 0.0, 1.0],
+            [-0.5 * s * r0, 0.0, 0.0],
+        ];
         let (sm, dm) = kinematics(p, s);
         let tgf = mul(&mul(&t, &gm), &fm);
         let ks = mul(&tgf, &sm);
@@ -604,7 +610,10 @@ mod tests {
     }
 
     fn vj_gain(f: &CreepCoefficients, c: [C64; 3]) -> WheelCreepGain {
-        wheel_gain(f, c, DF_NODES, |cr| Ok(vermeulen_johnson(f, cr, 66_820.0, 0.15))).unwrap()
+        wheel_gain(f, c, DF_NODES, |cr| {
+            Ok(vermeulen_johnson(f, cr, 66_820.0, 0.15))
+        })
+        .unwrap()
     }
 
     #[test]
@@ -617,8 +626,18 @@ mod tests {
                 for j in 0..3 {
                     let tk = 1e-12 * k0.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
                     let td = 1e-12 * d0.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
-                    assert!((k0[i][j] - k1[i][j]).abs() <= tk, "K[{i}][{j}] {} {}", k0[i][j], k1[i][j]);
-                    assert!((d0[i][j] - d1[i][j]).abs() <= td, "C[{i}][{j}] {} {}", d0[i][j], d1[i][j]);
+                    assert!(
+                        (k0[i][j] - k1[i][j]).abs() <= tk,
+                        "K[{i}][{j}] {} {}",
+                        k0[i][j],
+                        k1[i][j]
+                    );
+                    assert!(
+                        (d0[i][j] - d1[i][j]).abs() <= td,
+                        "C[{i}][{j}] {} {}",
+                        d0[i][j],
+                        d1[i][j]
+                    );
                 }
             }
         }
@@ -627,9 +646,18 @@ mod tests {
     #[test]
     fn the_linear_law_has_unit_gain() {
         let f = coeffs(6.73e6, 6.12e6, 1.2e3, 21.0);
-        let c = [C64::new(1e-3, -2e-4), C64::new(3e-4, 7e-4), C64::new(0.01, 0.002)];
+        let c = [
+            C64::new(1e-3, -2e-4),
+            C64::new(3e-4, 7e-4),
+            C64::new(0.01, 0.002),
+        ];
         let g = wheel_gain(&f, c, 64, |cr| Ok(linear_forces(&f, cr))).unwrap();
-        let e = g.force.iter().flatten().zip([1.0, 0.0, 0.0, 1.0]).map(|(a, b)| (a - b).abs());
+        let e = g
+            .force
+            .iter()
+            .flatten()
+            .zip([1.0, 0.0, 0.0, 1.0])
+            .map(|(a, b)| (a - b).abs());
         assert!(e.fold(0.0, f64::max) < 1e-13, "{g:?}");
         assert!((g.moment - 1.0).abs() < 1e-13);
     }
@@ -643,12 +671,23 @@ mod tests {
             let amp = u * MU_N / f.f11;
             let z = C64::new(0.6, -0.8) * amp;
             let g = vj_gain(&f, [z, C64::new(0.0, 0.0), C64::new(0.0, 0.0)]);
-            assert!((g.force[0][0] - expect).abs() < 1e-8, "U = {u}: {} vs {expect}", g.force[0][0]);
+            assert!(
+                (g.force[0][0] - expect).abs() < 1e-8,
+                "U = {u}: {} vs {expect}",
+                g.force[0][0]
+            );
             assert!(g.force[1][0].abs() < 1e-8, "{g:?}");
             // η alone.
             let amp = u * MU_N / f.f22;
-            let g = vj_gain(&f, [C64::new(0.0, 0.0), C64::new(0.0, amp), C64::new(0.0, 0.0)]);
-            assert!((g.force[1][1] - expect).abs() < 1e-8, "U = {u}: {} vs {expect}", g.force[1][1]);
+            let g = vj_gain(
+                &f,
+                [C64::new(0.0, 0.0), C64::new(0.0, amp), C64::new(0.0, 0.0)],
+            );
+            assert!(
+                (g.force[1][1] - expect).abs() < 1e-8,
+                "U = {u}: {} vs {expect}",
+                g.force[1][1]
+            );
             assert!(g.force[0][1].abs() < 1e-8, "{g:?}");
         }
     }
@@ -656,9 +695,18 @@ mod tests {
     #[test]
     fn small_amplitude_gives_the_linear_coefficients() {
         let f = coeffs(6.73e6, 6.12e6, 0.0, 0.0);
-        let c = [C64::new(1e-15, 3e-16), C64::new(-2e-16, 9e-16), C64::new(0.0, 0.0)];
+        let c = [
+            C64::new(1e-15, 3e-16),
+            C64::new(-2e-16, 9e-16),
+            C64::new(0.0, 0.0),
+        ];
         let g = vj_gain(&f, c);
-        let e = g.force.iter().flatten().zip([1.0, 0.0, 0.0, 1.0]).map(|(a, b)| (a - b).abs());
+        let e = g
+            .force
+            .iter()
+            .flatten()
+            .zip([1.0, 0.0, 0.0, 1.0])
+            .map(|(a, b)| (a - b).abs());
         // G − I = O(u), u ≈ 1e-12 here.
         assert!(e.fold(0.0, f64::max) < 1e-11, "{g:?}");
     }
@@ -675,7 +723,12 @@ mod tests {
             ];
             let g = vj_gain(&f, c);
             let s = vj_s(u) / u;
-            let e = g.force.iter().flatten().zip([s, 0.0, 0.0, s]).map(|(a, b)| (a - b).abs());
+            let e = g
+                .force
+                .iter()
+                .flatten()
+                .zip([s, 0.0, 0.0, s])
+                .map(|(a, b)| (a - b).abs());
             assert!(e.fold(0.0, f64::max) < 1e-12, "U = {u}: {g:?} vs {s}");
         }
     }
@@ -685,19 +738,33 @@ mod tests {
     #[test]
     fn elliptic_gain_reproduces_an_independent_first_harmonic() {
         let f = coeffs(6.73e6, 6.12e6, 0.0, 0.0);
-        let c = [C64::new(8e-4, 3e-4), C64::new(-2e-4, 9e-4), C64::new(0.0, 0.0)];
+        let c = [
+            C64::new(8e-4, 3e-4),
+            C64::new(-2e-4, 9e-4),
+            C64::new(0.0, 0.0),
+        ];
         let g = vj_gain(&f, c);
         let n = 200_000;
         let h = 2.0 * PI / n as f64;
         let mut b = [C64::new(0.0, 0.0); 2];
         for k in 0..=n {
             let th = k as f64 * h;
-            let w = if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if k == 0 || k == n {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             let (sn, cs) = th.sin_cos();
             let x = -f.f11 * (c[0].re * cs - c[0].im * sn);
             let y = -f.f22 * (c[1].re * cs - c[1].im * sn);
             let lin = x.hypot(y);
-            let k_sat = if lin > 0.0 { MU_N * vj_s(lin / MU_N) / lin } else { 1.0 };
+            let k_sat = if lin > 0.0 {
+                MU_N * vj_s(lin / MU_N) / lin
+            } else {
+                1.0
+            };
             let e = C64::new(cs, -sn) * (w * h / 3.0 / PI);
             b[0] += e * (k_sat * x);
             b[1] += e * (k_sat * y);
@@ -706,7 +773,11 @@ mod tests {
         let scale = a[0].norm().max(a[1].norm());
         for i in 0..2 {
             let ga = a[0] * g.force[i][0] + a[1] * g.force[i][1];
-            assert!((ga - b[i]).norm() < 1e-8 * scale, "row {i}: {ga} vs {}", b[i]);
+            assert!(
+                (ga - b[i]).norm() < 1e-8 * scale,
+                "row {i}: {ga} vs {}",
+                b[i]
+            );
         }
         // Saturation: the gains lie below 1 and G is not the identity.
         assert!(g.force[0][0] < 0.9 && g.force[1][1] < 0.9, "{g:?}");
@@ -720,8 +791,16 @@ mod tests {
         for eps in [1e-7, 1e-5, 1e-4] {
             let c = [base[0], base[1] + C64::new(0.0, eps * 5e-4), base[2]];
             let g = vj_gain(&f, c);
-            let d = g.force.iter().flatten().zip(g0.force.iter().flatten()).map(|(a, b)| (a - b).abs());
-            assert!(d.fold(0.0, f64::max) < 1e-3 + 50.0 * eps, "eps {eps}: {g:?} vs {g0:?}");
+            let d = g
+                .force
+                .iter()
+                .flatten()
+                .zip(g0.force.iter().flatten())
+                .map(|(a, b)| (a - b).abs());
+            assert!(
+                d.fold(0.0, f64::max) < 1e-3 + 50.0 * eps,
+                "eps {eps}: {g:?} vs {g0:?}"
+            );
         }
     }
 
@@ -743,7 +822,13 @@ mod tests {
         let h = b / n as f64;
         let s: f64 = (0..=n)
             .map(|i| {
-                let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+                let w = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
                 w * g(i as f64 * h)
             })
             .sum();
@@ -756,23 +841,30 @@ mod tests {
         let f = coeffs(6.73e6, 6.12e6, 0.0, 0.0);
         for u in [0.01, 0.4, 1.0, 3.0, 10.0] {
             let sigma = u * MU_N;
-            let expect = 2.0
-                * simpson(
+            let expect =
+                2.0 * simpson(
                     |x| {
                         MU_N * vj_s(x / MU_N) * x * (-0.5 * (x / sigma).powi(2)).exp()
                             / (sigma * (2.0 * PI).sqrt())
                     },
                     12.0 * sigma,
                     200_000,
-                )
-                / (sigma * sigma);
+                ) / (sigma * sigma);
             let s_xi = sigma / f.f11;
             let g = vj_gauss(&f, [[s_xi * s_xi, 0.0], [0.0, 0.0]]);
-            assert!((g.force[0][0] - expect).abs() < 1e-8, "U = {u}: {} vs {expect}", g.force[0][0]);
+            assert!(
+                (g.force[0][0] - expect).abs() < 1e-8,
+                "U = {u}: {} vs {expect}",
+                g.force[0][0]
+            );
             assert!(g.force[1][0].abs() < 1e-8, "{g:?}");
             let s_eta = sigma / f.f22;
             let g = vj_gauss(&f, [[0.0, 0.0], [0.0, s_eta * s_eta]]);
-            assert!((g.force[1][1] - expect).abs() < 1e-8, "U = {u}: {} vs {expect}", g.force[1][1]);
+            assert!(
+                (g.force[1][1] - expect).abs() < 1e-8,
+                "U = {u}: {} vs {expect}",
+                g.force[1][1]
+            );
         }
     }
 
@@ -784,14 +876,25 @@ mod tests {
         for u in [0.3, 1.5, 6.0] {
             let sigma = u * MU_N;
             let e = simpson(
-                |r| MU_N * vj_s(r / MU_N) * r * r / (sigma * sigma) * (-0.5 * (r / sigma).powi(2)).exp(),
+                |r| {
+                    MU_N * vj_s(r / MU_N) * r * r / (sigma * sigma)
+                        * (-0.5 * (r / sigma).powi(2)).exp()
+                },
                 12.0 * sigma,
                 200_000,
             );
             let expect = e / (2.0 * sigma * sigma);
-            let cov = [[(sigma / f.f11).powi(2), 0.0], [0.0, (sigma / f.f22).powi(2)]];
+            let cov = [
+                [(sigma / f.f11).powi(2), 0.0],
+                [0.0, (sigma / f.f22).powi(2)],
+            ];
             let g = vj_gauss(&f, cov);
-            let d = g.force.iter().flatten().zip([expect, 0.0, 0.0, expect]).map(|(a, b)| (a - b).abs());
+            let d = g
+                .force
+                .iter()
+                .flatten()
+                .zip([expect, 0.0, 0.0, expect])
+                .map(|(a, b)| (a - b).abs());
             assert!(d.fold(0.0, f64::max) < 1e-8, "U = {u}: {g:?} vs {expect}");
         }
     }
@@ -800,7 +903,12 @@ mod tests {
     fn gaussian_small_rms_gives_the_linear_coefficients_and_bad_input_is_refused() {
         let f = coeffs(6.73e6, 6.12e6, 0.0, 0.0);
         let g = vj_gauss(&f, [[1e-30, 3e-31], [3e-31, 2e-30]]);
-        let d = g.force.iter().flatten().zip([1.0, 0.0, 0.0, 1.0]).map(|(a, b)| (a - b).abs());
+        let d = g
+            .force
+            .iter()
+            .flatten()
+            .zip([1.0, 0.0, 0.0, 1.0])
+            .map(|(a, b)| (a - b).abs());
         assert!(d.fold(0.0, f64::max) < 1e-10, "{g:?}");
         let lin = |c: &Creepage| Ok(linear_forces(&f, c));
         assert!(wheel_gain_gaussian(&f, [[1.0, 2.0], [2.0, 1.0]], 600, 64, lin).is_err());
