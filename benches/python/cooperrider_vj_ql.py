@@ -18,11 +18,12 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from freightdyn.analysis import critical_speed
-from freightdyn.analysis.limit_cycles import continuation, quasi_linear
+from freightdyn.analysis.limit_cycles import LimitCycleBranch, continuation, quasi_linear
 from freightdyn.errors import ConvergenceError
 from freightdyn.models import Model
 from freightdyn.models.builders import cooperrider_bogie
@@ -43,8 +44,9 @@ def vj_bogie() -> Model:
     return Model.from_dict(d)
 
 
-def run_continuation(m: Model) -> dict[str, list[float]]:
-    out: dict[str, list[float]] = {"speed": [], "amplitude": [], "frequency": [], "stable": [], "folds": []}
+def run_continuation(m: Model) -> dict[str, Any]:
+    """The continuation down from an 11.5 mm cycle (through the fold to the Hopf point) and up."""
+    out: dict[str, Any] = {"speed": [], "amplitude": [], "frequency": [], "stable": [], "folds": []}
     for direction, points in ((-1, 70), (1, 40)):
         t0 = time.perf_counter()
         try:
@@ -58,21 +60,20 @@ def run_continuation(m: Model) -> dict[str, list[float]]:
             )
         except ConvergenceError as exc:
             print(f"continuation ({direction:+d}) stopped: {exc}")
+            assert isinstance(exc.partial, LimitCycleBranch)
             b = exc.partial
-        print(f"continuation ({direction:+d}): {len(b)} orbits in {time.perf_counter() - t0:.1f} s, folds {b.folds}")
+        dt = time.perf_counter() - t0
+        print(f"continuation ({direction:+d}): {len(b)} orbits in {dt:.1f} s, folds {b.folds}")
         out["speed"] += b.speed.tolist()
         out["amplitude"] += b.amplitude.tolist()
         out["frequency"] += b.frequency.tolist()
         out["stable"] += [float(s) for s in b.stable]
-        out["folds"] += [list(f) for f in b.folds]  # type: ignore[misc]
+        out["folds"] += [list(f) for f in b.folds]
     return out
 
 
-def compare(ql: object, cont: dict[str, list[float]], vc: float) -> dict[str, float]:
+def compare(ql: LimitCycleBranch, cont: dict[str, Any], vc: float) -> dict[str, float]:
     """Print and return the comparison numbers (differences relative to the continuation)."""
-    from freightdyn.analysis.limit_cycles import LimitCycleBranch
-
-    assert isinstance(ql, LimitCycleBranch)
     assert ql.point_a is not None
     fold_amp = ql.point_a.amplitude
     v = np.asarray(cont["speed"])
@@ -88,9 +89,12 @@ def compare(ql: object, cont: dict[str, list[float]], vc: float) -> dict[str, fl
         inside = sel & (v >= vq.min()) & (v <= vq.max())
         interp = np.interp(v[inside], vq, aq)
         err = (interp - a[inside]) / a[inside]
-        print(f"{label} branch: {inside.sum()} orbits in {vq.min():.3f}..{vq.max():.3f} m/s (quasi-linear range)")
+        print(f"{label} branch: {inside.sum()} orbits in {vq.min():.3f}..{vq.max():.3f} m/s (quasi-linear)")
         for vv, aa, qq, ee in sorted(zip(v[inside], a[inside], interp, err, strict=True)):
-            print(f"   V {vv:8.4f}  exact {aa * 1e3:8.4f} mm  quasi-linear {qq * 1e3:8.4f} mm  {100 * ee:+6.2f} %")
+            print(
+                f"   V {vv:8.4f}  exact {aa * 1e3:8.4f} mm  quasi-linear {qq * 1e3:8.4f} mm"
+                f"  {100 * ee:+6.2f} %"
+            )
         k = int(np.argmax(np.abs(err)))
         print(
             f"   max |diff| {100 * abs(err[k]):.2f} % at {v[inside][k]:.3f} m/s, "
@@ -99,28 +103,29 @@ def compare(ql: object, cont: dict[str, list[float]], vc: float) -> dict[str, fl
         out[f"{label}_max"] = float(np.max(np.abs(err)))
         out[f"{label}_vmax"] = float(vq.max())
         out[f"{label}_count"] = float(inside.sum())
-    folds = [f for f in cont["folds"] if f[1] > 5e-3]  # type: ignore[index]
-    fold = min(folds, key=lambda f: f[0])  # type: ignore[index]
-    out["fold_speed"], out["fold_amplitude"] = float(fold[0]), float(fold[1])  # type: ignore[index]
+    folds = [f for f in cont["folds"] if f[1] > 5e-3]
+    fold = min(folds, key=lambda f: f[0])
+    out["fold_speed"], out["fold_amplitude"] = float(fold[0]), float(fold[1])
     out["ql_a_speed"], out["ql_a_amplitude"] = ql.point_a.speed, ql.point_a.amplitude
     print(
-        f"point A: quasi-linear {ql.point_a.speed:.4f} m/s at {ql.point_a.amplitude * 1e3:.3f} mm, continuation "
-        f"fold {fold[0]:.4f} m/s at {fold[1] * 1e3:.3f} mm: {100 * (ql.point_a.speed / fold[0] - 1):+.3f} % in speed"  # type: ignore[index]
+        f"point A: quasi-linear {ql.point_a.speed:.4f} m/s at {ql.point_a.amplitude * 1e3:.3f} mm, "
+        f"continuation fold {fold[0]:.4f} m/s at {fold[1] * 1e3:.3f} mm: "
+        f"{100 * (ql.point_a.speed / fold[0] - 1):+.3f} % in speed"
     )
     small = int(np.argmin(a))
     out["hopf_ql"] = float(ql.speed[0])
     print(
-        f"Hopf end: quasi-linear {ql.speed[0]:.4f} m/s at {ql.amplitude[0] * 1e3:.3f} mm, linear critical speed "
-        f"{vc:.4f} m/s, continuation's smallest orbit {v[small]:.4f} m/s at {a[small] * 1e3:.4f} mm"
+        f"Hopf end: quasi-linear {ql.speed[0]:.4f} m/s at {ql.amplitude[0] * 1e3:.3f} mm, "
+        f"linear critical speed {vc:.4f} m/s, continuation's smallest orbit {v[small]:.4f} m/s "
+        f"at {a[small] * 1e3:.4f} mm"
     )
     return out
 
 
-def figure(ql: object, cont: dict[str, list[float]], vc: float, path: Path) -> None:
+def figure(ql: LimitCycleBranch, cont: dict[str, Any], vc: float, path: Path) -> None:
+    """Quasi-linear curve (lines) and continuation orbits (markers), point A, V_c, the flange clearance."""
     from freightdyn._plotting import pyplot
-    from freightdyn.analysis.limit_cycles import LimitCycleBranch
 
-    assert isinstance(ql, LimitCycleBranch)
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for stable_part, style, label in ((True, "-", "stable"), (False, "--", "unstable")):
@@ -133,7 +138,8 @@ def figure(ql: object, cont: dict[str, list[float]], vc: float, path: Path) -> N
     ax.plot(v[~st], a[~st], "o", ms=3.5, mfc="none", color="C1", label="continuation, unstable")
     if ql.point_a is not None:
         ax.plot(ql.point_a.speed, ql.point_a.amplitude * 1e3, "s", color="C0")
-        ax.annotate("A", (ql.point_a.speed, ql.point_a.amplitude * 1e3), textcoords="offset points", xytext=(-12, 4))
+        pa = (ql.point_a.speed, ql.point_a.amplitude * 1e3)
+        ax.annotate("A", pa, textcoords="offset points", xytext=(-12, 4))
     ax.axvline(vc, color="0.5", lw=0.8, ls=":")
     ax.annotate("V_c", (vc, 0.5), textcoords="offset points", xytext=(3, 0), color="0.4")
     ax.axhline(9.1, color="0.7", lw=0.8, ls=":")
@@ -164,7 +170,8 @@ def main() -> None:
     ql = quasi_linear(
         m, amplitude_min=5e-5, amplitude_max=0.013, amplitude_step=1e-4, speed_min=30.0, speed_max=150.0
     )
-    print(f"quasi-linear: {len(ql)} points in {time.perf_counter() - t0:.3f} s; A {ql.point_a}, B {ql.point_b}")
+    dt = time.perf_counter() - t0
+    print(f"quasi-linear: {len(ql)} points in {dt:.3f} s; A {ql.point_a}, B {ql.point_b}")
     compare(ql, cont, cs.speed)
     figure(ql, cont, cs.speed, IMG / "limit_cycles_cooperrider_vj.png")
 
