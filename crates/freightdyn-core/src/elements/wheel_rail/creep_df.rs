@@ -330,7 +330,7 @@ pub fn wheel_gain_gaussian<L>(
 where
     L: FnMut(&Creepage) -> Result<CreepForces>,
 {
-    if rings < 8 || rings % 2 != 0 || spokes < 8 {
+    if rings < 8 || !rings.is_multiple_of(2) || spokes < 8 {
         return Err(CoreError::InvalidInput {
             name: "rings",
             value: rings as f64,
@@ -473,7 +473,7 @@ impl WheelRailLaw {
         let wheels = self.centred_wheels()?;
         let mut gains = [WheelCreepGain::IDENTITY; 2];
         for (w, (f, ab, n)) in wheels.iter().enumerate() {
-            if !(*n > 0.0) {
+            if n.is_nan() || *n <= 0.0 {
                 continue;
             }
             gains[w] = wheel_gain(f, phasors[w], DF_NODES, |c| {
@@ -771,13 +771,9 @@ mod tests {
         }
         let a = [c[0] * -f.f11, c[1] * -f.f22];
         let scale = a[0].norm().max(a[1].norm());
-        for i in 0..2 {
-            let ga = a[0] * g.force[i][0] + a[1] * g.force[i][1];
-            assert!(
-                (ga - b[i]).norm() < 1e-8 * scale,
-                "row {i}: {ga} vs {}",
-                b[i]
-            );
+        for (i, (row, bi)) in g.force.iter().zip(b).enumerate() {
+            let ga = a[0] * row[0] + a[1] * row[1];
+            assert!((ga - bi).norm() < 1e-8 * scale, "row {i}: {ga} vs {bi}");
         }
         // Saturation: the gains lie below 1 and G is not the identity.
         assert!(g.force[0][0] < 0.9 && g.force[1][1] < 0.9, "{g:?}");
