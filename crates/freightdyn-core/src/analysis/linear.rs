@@ -34,6 +34,11 @@
 //! [`freightdyn_contact::geometry::quasilinear`]: λ = N_Δr/2, Δ' = N_(δR−δL), σ = N_φ and
 //! k_gy = −N_(Q_y).
 //!
+//! A [`Linearizer`] given the sinusoidal motion of a wheel/rail element with a saturating creep
+//! law ([`Linearizer::set_creep_motion`], as the quasi-linear analysis does) replaces its creep
+//! forces by their describing function, a real 2×2 gain per wheel on the linear creep force
+//! ([`crate::elements::wheel_rail::creep_df`]).
+//!
 //! Every creep damping term is proportional to 1/V and nothing else depends on V, so
 //! [`CompiledModel::linearise`] evaluates the gains once and K(V) = K, C(V) = C₀ + C₁/V.
 //!
