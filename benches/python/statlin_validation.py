@@ -34,6 +34,12 @@ IMG = Path(__file__).resolve().parents[2] / "docs" / "validation" / "img"
 BAND = (1.524, 120.0)  # wavelengths [m]: the spectrum's short limit, long enough for the car's modes
 SPEEDS_MPH = (25.0, 30.0, 35.0)
 SETTLE = 20.0  # [s] discarded at the start of each run
+# RK4 step [s]. 1 ms (the earlier runs) is NOT converged on this car and track although it is below
+# the linearised stable_step (2.6 ms): flange and friction states drive a ~320 Hz numerical
+# oscillation (omega*h ~ 2) in the truck DOFs, the recorded displacements stop being the integral
+# of the recorded velocities (1 s drift 8e-3 rad in truck yaw) and warp comes out 12x too large.
+# 0.5, 0.25 and 0.125 ms agree to 0.1-1 % in every RMS (docs/validation/limit_cycles.md).
+STEP = 0.25e-3
 
 
 def coordinates(model_dict: dict, res, tr, start: float) -> dict[str, np.ndarray]:
@@ -81,7 +87,8 @@ def simulated(model, md, spec, mph: float, length: float, seeds: int) -> dict[st
             model,
             v,
             duration=(length - spread - 5.0) / v,
-            step=1e-3,
+            step=STEP,
+            decimation=4,
             track=tr,
             track_start=spread,
             initial=init,
@@ -95,6 +102,13 @@ def simulated(model, md, spec, mph: float, length: float, seeds: int) -> dict[st
         sims.setdefault("events wheel_lift", []).append(float(kinds.count("wheel_lift")))
         sims.setdefault("events nadal", []).append(float(kinds.count("nadal")))
         keep = res.time > SETTLE
+        drift = integration_drift(res, keep)
+        sims.setdefault("drift", []).append(drift)
+        if drift > 1e-2:
+            print(
+                f"  simulation seed {seed}: displacement and integrated velocity disagree "
+                f"({drift:.1e}): step too long"
+            )
         coords = coordinates(md, res, tr, spread)
         fs = 1.0 / float(res.time[1] - res.time[0])
         for name, x in coords.items():
@@ -112,6 +126,26 @@ def simulated(model, md, spec, mph: float, length: float, seeds: int) -> dict[st
             x = res.displacement[keep, i]
             sims.setdefault(name, []).append(float(np.sqrt(np.mean((x - x.mean()) ** 2))))
     return sims
+
+
+def integration_drift(res, keep: np.ndarray, window: float = 1.0) -> float:
+    """Largest over the DOFs of std(Δq − ∫q̇ dt) / std(Δq) over ``window`` [s] (0 for a converged run).
+
+    The recorded displacement must be the integral of the recorded velocity; with too long an RK4
+    step on this car (1 ms) a numerical ~320 Hz oscillation of the trucks makes the two disagree
+    by the order of the motion itself, while 0.25 ms gives 1e-3.
+    """
+    from scipy.integrate import cumulative_trapezoid
+
+    t = res.time[keep]
+    k = round(window / float(t[1] - t[0]))
+    worst = 0.0
+    for i in range(res.displacement.shape[1]):
+        q = res.displacement[keep, i]
+        big_q = cumulative_trapezoid(res.velocity[keep, i], t, initial=0.0)
+        dq, dint = q[k:] - q[:-k], big_q[k:] - big_q[:-k]
+        worst = max(worst, float(np.std(dq - dint) / np.std(dq)))
+    return worst
 
 
 PSD_PANELS = (
@@ -260,6 +294,7 @@ def compare(
         f"(converged {r.converged}, geometry {args.geometry_tail}, start {args.start}){note}; "
         f"{seeds} simulations of {length:g} m in {t_sim:.0f} s"
     )
+    print(f"  simulation integration drift (0: converged): {sims.get('drift', [float('nan')])}")
     ev = {k: sims.get(f"events {k}", [float("nan")]) for k in ("wheel_lift", "nadal")}
     print(
         f"  simulation events per run (recorded, not stopped at): wheel lift {ev['wheel_lift']}, "

@@ -1,0 +1,296 @@
+"""Oracles for the 9 DOF statistical linearisation: equivalent gains measured in the simulations.
+
+For docs/validation/limit_cycles.md ("9 DOF car", "Diagnosis"). The same 5 km FRA class 4
+simulations as ``statlin_validation.py`` (L&N hopper configuration 6, 9 DOF, 25/30/35 mph, seeds
+1 and 2), but the element coordinates, rates and forces are kept (``--store DIR``, outside the
+repository: about 0.2 GB per run) so that each element's equivalent gains can be measured on the
+simulated distributions instead of assumed Gaussian:
+
+* one-coordinate elements (friction wedges, warp and roll friction, centre plates): the
+  least-squares gains k = E[f·d]/E[d²] [N/m] and c = E[f·ḋ]/E[ḋ²] [N·s/m] of the recorded force f
+  on the recorded deflection d and its rate ḋ (E[d·ḋ] = 0 for a stationary record, so the two
+  are the two-gain least-squares fit);
+* wheel/rail elements: each geometry table column f(y) (Δr, δ_R − δ_L, roll, lateral force) at
+  the recorded displacement relative to the track y − y_a, N = E[y·f(y)]/E[y²] — Booton's gain
+  with the simulated distribution of y in place of the Gaussian.
+
+Oracle A imposes all of these gains (``Linearization.overrides``) and solves the linear random
+response once (the statlin path, no iteration left: every gain is imposed); oracle W imposes only
+the wheel/rail gains and lets statlin iterate the friction elements; oracle F the other way round.
+Usage: python benches/python/statlin_oracle.py --store /tmp/statlin9b [--length 5000] [--seeds 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from statlin_validation import BAND, SETTLE, SPEEDS_MPH, STEP
+
+from freightdyn import track
+from freightdyn.analysis.statlin import statistical_linearization
+from freightdyn.errors import ConvergenceError
+from freightdyn.models import Linearization, vehicles
+from freightdyn.simulation import simulate
+from freightdyn.units import MPH
+
+
+def run(model, md: dict, spec, mph: float, length: float, seed: int, store: Path) -> Path:
+    """Simulate one seed (as statlin_validation.simulated) and store the records [SI] as .npz."""
+    out = store / f"sim_{mph:g}mph_{length:g}m_seed{seed}_h{STEP * 1e6:g}us.npz"
+    if out.exists():
+        return out
+    v = mph * MPH
+    wr = [e for e in md["elements"] if e["type"] == "wheel_rail"]
+    lead = max(e["position"] for e in wr)
+    spread = lead - min(e["position"] for e in wr)
+    tr = track.synthesize(spec, ["alignment"], length=length, step=0.25, seed=seed, wavelength_band=BAND)
+    init: dict[str, float] = {}
+    for truck in ("front_truck", "rear_truck"):
+        xs = [e["position"] for e in wr if e["name"].startswith(truck)]
+        s0 = spread - (lead - float(np.mean(xs)))
+        init[f"{truck}.lateral"] = float(np.interp(s0, tr.distance, tr["alignment"]))
+    init["body.lateral"] = float(np.interp(spread - lead, tr.distance, tr["alignment"]))
+    t0 = time.perf_counter()
+    res = simulate(
+        model,
+        v,
+        duration=(length - spread - 5.0) / v,
+        step=STEP,
+        track=tr,
+        track_start=spread,
+        initial=init,
+        stop_on_derailment=False,
+        decimation=1,
+    )
+    keep = res.time > SETTLE
+    ya = np.stack(
+        [np.interp(spread + res.distance - (lead - e["position"]), tr.distance, tr["alignment"]) for e in wr],
+        axis=1,
+    )
+
+    def lp(x: np.ndarray) -> np.ndarray:
+        return x[keep][::DECIMATE]
+
+    np.savez(
+        out,
+        time=res.time[keep][::DECIMATE],
+        displacement=lp(res.displacement),
+        velocity=lp(res.velocity),
+        element_forces=lp(res.element_forces),
+        alignment=lp(ya),
+        dof_names=np.array(res.dof_names),
+        element_names=np.array(res.element_names),
+        wheel_names=np.array([e["name"] for e in wr]),
+        **{f"wheel_{k}": v[keep][::DECIMATE] for k, v in res.wheels.items() if k == "contact_angle"},
+    )
+    print(f"  simulated {mph:g} mph seed {seed} in {time.perf_counter() - t0:.0f} s -> {out}", flush=True)
+    return out
+
+
+DECIMATE = 20  # stored every 20th step (5 ms): the moments are means over the samples
+
+WHEEL_RAIL_COLUMNS = {
+    # gain name: (table column, factor) as geometry_gains_gaussian: conicity = N_Δr/2, k_gy = −N_F
+    "conicity": ("delta_r", 0.5),
+    "contact_angle_slope": ("contact_angle_difference", 1.0),
+    "roll_slope": ("roll", 1.0),
+    "gravitational_stiffness": ("lateral_force", -1.0),
+}
+
+
+def records(md: dict, files: list[Path]) -> dict[str, dict[str, np.ndarray]]:
+    """Per nonlinear element, the pooled records of the seeds: coordinate d, rate, force [SI]."""
+    out: dict[str, dict[str, list[np.ndarray]]] = {}
+    for path in files:
+        z = np.load(path)
+        dofs = [str(n) for n in z["dof_names"]]
+        names = [str(n) for n in z["element_names"]]
+        wheels = [str(n) for n in z["wheel_names"]]
+        q, qd, force = z["displacement"], z["velocity"], z["element_forces"]
+
+        def comb(c: dict[str, float], x: np.ndarray, dofs: list[str] = dofs) -> np.ndarray:
+            return sum(w * x[:, dofs.index(d)] for d, w in c.items())
+
+        for e in md["elements"]:
+            n = e["name"]
+            if e["type"] == "wheel_rail":
+                d = comb(e["lateral"], q) - z["alignment"][:, wheels.index(n)]
+                rate = comb(e["lateral"], qd)
+            elif e["type"] in ("spring", "damper"):
+                continue
+            else:
+                d, rate = comb(e["deflection"], q), comb(e["deflection"], qd)
+            rec = out.setdefault(n, {"d": [], "rate": [], "f": []})
+            rec["d"].append(d)
+            rec["rate"].append(rate)
+            rec["f"].append(force[:, names.index(n)])
+    return {n: {k: np.concatenate(v) for k, v in r.items()} for n, r in out.items()}
+
+
+def measured_gains(md: dict, rec: dict[str, dict[str, np.ndarray]]) -> dict[str, float]:
+    """The equivalent gains of every nonlinear element on the simulated distributions (overrides)."""
+    el = {e["name"]: e for e in md["elements"]}
+    ov: dict[str, float] = {}
+    for n, r in rec.items():
+        d = r["d"] - r["d"].mean()
+        if el[n]["type"] == "wheel_rail":
+            g = el[n]["geometry"]
+            for q, (col, fac) in WHEEL_RAIL_COLUMNS.items():
+                # the table, linear between rows, held beyond its ends (the simulated wheelsets
+                # stay inside it: peaks 12.4 mm against its 15 mm)
+                f = np.interp(r["d"], np.asarray(g["y"]), np.asarray(g[col]))
+                ov[f"{n}.{q}"] = fac * float(np.mean(r["d"] * f) / np.mean(r["d"] ** 2))
+        else:
+            f = r["f"] - r["f"].mean()
+            v = r["rate"] - r["rate"].mean()
+            ov[f"{n}.stiffness"] = float(np.mean(f * d) / np.mean(d * d))
+            ov[f"{n}.damping"] = float(np.mean(f * v) / np.mean(v * v))
+    return ov
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap.add_argument("--store", type=Path, required=True, help="directory of the stored simulations")
+    ap.add_argument("--length", type=float, default=5000.0, help="track length per seed [m]")
+    ap.add_argument("--seeds", type=int, default=2)
+    ap.add_argument("--sims-only", action="store_true")
+    ap.add_argument("--linear", action="store_true", help="only oracle L (the linear car)")
+    args = ap.parse_args()
+    args.store.mkdir(parents=True, exist_ok=True)
+    model = vehicles.vehicle("ln-hopper", 6, "9dof")
+    md = model.to_dict()
+    spec = track.spectrum("fra-class-4")
+    if args.linear:
+        for mph in SPEEDS_MPH:
+            linear_path_check(md, spec, mph, args.length, args.seeds, args.store)
+        return
+    for mph in SPEEDS_MPH:
+        files = [
+            run(model, md, spec, mph, args.length, seed, args.store) for seed in range(1, args.seeds + 1)
+        ]
+        if not args.sims_only:
+            oracle(model, md, spec, mph, files)
+
+
+def sim_rms(md: dict, files: list[Path]) -> dict[str, float]:
+    """RMS of every DOF and nonlinear element coordinate, mean over the seeds [SI]."""
+    per: dict[str, list[float]] = {}
+    for path in files:
+        z = np.load(path)
+        for i, n in enumerate(z["dof_names"]):
+            per.setdefault(str(n), []).append(float(np.std(z["displacement"][:, i])))
+        for n, r in records(md, [path]).items():
+            per.setdefault(n, []).append(float(np.std(r["d"])))
+            per.setdefault(f"{n} rate", []).append(float(np.std(r["rate"])))
+    return {n: float(np.mean(v)) for n, v in per.items()}
+
+
+def oracle(model, md: dict, spec, mph: float, files: list[Path]) -> dict[str, object]:
+    """Statlin against the oracles at one speed; prints the table and returns the numbers."""
+    v = mph * MPH
+    f = np.geomspace(v / BAND[1], v / BAND[0], 4000)
+    rec = records(md, files)
+    ov = measured_gains(md, rec)
+    sims = sim_rms(md, files)
+    wr = {k: x for k, x in ov.items() if k.rsplit(".", 1)[1] in WHEEL_RAIL_COLUMNS}
+    fr = {k: x for k, x in ov.items() if k not in wr}
+    runs = {}
+    for label, o in (("statlin", {}), ("oracle A", ov), ("oracle W", wr), ("oracle F", fr)):
+        try:
+            runs[label] = statistical_linearization(
+                model, v, spec, frequency=f, geometry_tail="hold", linearization=Linearization(overrides=o)
+            )
+        except ConvergenceError as exc:
+            runs[label] = exc.partial
+            print(f"  {label}: {exc}")
+    base = runs["statlin"]
+    print(f"\n{mph:g} mph: gains, statlin (Gaussian at its own RMS) / measured in the simulations")
+    for n in base.elements:
+        g = base.gains[n]
+        for q in sorted(g):
+            key = f"{n}.{q}"
+            if key in ov:
+                print(f"  {key:<58} {g[q]:12.4e} {ov[key]:12.4e}")
+    print(f"\n{mph:g} mph: RMS, simulation and each run's difference from it [%]")
+    print(f"  {'quantity':<40} {'simulation':>11}" + "".join(f" {k:>9}" for k in runs))
+    names = [*base.elements, *(o for o in base.outputs if not o.endswith(" force"))]
+    for n in names:
+        b = sims[n]
+        row = "".join(f" {100 * (r.rms_of(n) - b) / b:8.1f}%" for r in runs.values())
+        print(f"  {n:<40} {b:11.4e}{row}")
+    for n in base.elements:
+        b = sims[f"{n} rate"]
+        row = "".join(
+            f" {100 * (r.element_rate_rms[r.elements.index(n)] - b) / b:8.1f}%" for r in runs.values()
+        )
+        print(f"  {n + ' rate':<40} {b:11.4e}{row}")
+    return {"sims": sims, "gains": ov, "runs": runs}
+
+
+def linear_car(md: dict, gains: dict[str, dict[str, float]]) -> dict:
+    """The car with every nonlinear element replaced by a linear one with the given gains.
+
+    Friction elements become a spring (``stiffness``) and a damper (``damping``) on the same
+    coordinate; wheel/rail elements drop their geometry table and take the four numbers
+    (conicity, gravitational stiffness, contact-angle slope, roll slope). The simulator then runs
+    a linear model, so the linear random response (statlin, one solve) must reproduce its
+    simulation up to sampling error: the check of the response path, the track input (delays,
+    one spectrum at all wheelsets) and of the wheel/rail element's remaining terms.
+    """
+    out = {**md, "elements": []}
+    for e in md["elements"]:
+        g = gains.get(e["name"])
+        if g is None:
+            out["elements"].append(e)
+        elif e["type"] == "wheel_rail":
+            lin = {k: v for k, v in e.items() if k not in ("geometry", "contact")}
+            lin.update({q: g[q] for q in WHEEL_RAIL_COLUMNS})
+            out["elements"].append(lin)
+        else:
+            d = e["deflection"]
+            k, c = max(g["stiffness"], 0.0), max(g["damping"], 0.0)
+            out["elements"].append({"type": "spring", "name": e["name"], "deflection": d, "stiffness": k})
+            out["elements"].append(
+                {"type": "damper", "name": e["name"] + "_damper", "deflection": d, "damping": c}
+            )
+    return out
+
+
+def linear_path_check(md: dict, spec, mph: float, length: float, seeds: int, store: Path) -> None:
+    """Oracle L: statlin's linear response against simulations of the linearised car."""
+    from freightdyn.models import Model
+
+    v = mph * MPH
+    f = np.geomspace(v / BAND[1], v / BAND[0], 4000)
+    model = vehicles.vehicle("ln-hopper", 6, "9dof")
+    r0 = statistical_linearization(model, v, spec, frequency=f, geometry_tail="hold")
+    lin = Model.from_dict(linear_car(md, {n: dict(g) for n, g in r0.gains.items()}))
+    lmd = lin.to_dict()
+    r = statistical_linearization(lin, v, spec, frequency=f)
+    sub = store / "linear"
+    sub.mkdir(exist_ok=True)
+    files = [run(lin, lmd, spec, mph, length, s, sub) for s in range(1, seeds + 1)]
+    per: dict[str, list[float]] = {}
+    for path in files:
+        z = np.load(path)
+        for i, n in enumerate(z["dof_names"]):
+            per.setdefault(str(n), []).append(float(np.std(z["displacement"][:, i])))
+    print(f"\n{mph:g} mph, oracle L (linear car with statlin's gains): response of one solve vs simulation")
+    for n in r.outputs:
+        if n in per:
+            b = float(np.mean(per[n]))
+            print(
+                f"  {n:<40} {r.rms_of(n):11.4e} {b:11.4e} {100 * (r.rms_of(n) - b) / b:6.1f}%"
+                f"  (seeds {min(per[n]):.4e}-{max(per[n]):.4e})"
+            )
+
+
+if __name__ == "__main__":
+    main()
