@@ -37,6 +37,7 @@ from freightdyn import track
 from freightdyn.analysis.statlin import statistical_linearization
 from freightdyn.errors import ConvergenceError
 from freightdyn.models import Linearization, vehicles
+from freightdyn.models.description import Operating
 from freightdyn.simulation import simulate
 from freightdyn.units import MPH
 
@@ -179,6 +180,27 @@ def main() -> None:
             oracle(model, md, spec, mph, files)
 
 
+def banded(name: str, r: dict[str, np.ndarray], files: list[Path]) -> None:
+    """Print k(ω) = Re S_fd/S_dd and c(ω) = −Im S_fd/(ω S_dd) of one element over frequency bands."""
+    from scipy.signal import csd, welch
+
+    z = np.load(files[0])
+    fs = 1.0 / float(z["time"][1] - z["time"][0])
+    n0 = z["time"].size  # the first seed's record (the records are pooled seed after seed)
+    f_, d = r["f"][:n0] - r["f"][:n0].mean(), r["d"][:n0] - r["d"][:n0].mean()
+    fr, sfd = csd(f_, d, fs=fs, nperseg=4096)
+    _, sdd = welch(d, fs=fs, nperseg=4096)
+    for lo, hi in ((0.0, 0.5), (0.5, 1.0), (1.0, 2.0), (2.0, 4.0), (4.0, 8.0), (8.0, 20.0)):
+        m = (fr >= lo) & (fr < hi) & (fr > 0)
+        w = 2 * np.pi * fr[m]
+        share = float(sdd[m].sum() / sdd.sum())
+        k = float(np.sum(sfd[m].real) / np.sum(sdd[m]))
+        c = float(np.sum(-sfd[m].imag * w) / np.sum(w * w * sdd[m]))
+        print(
+            f"  {name:<36} {lo:4.1f}-{hi:4.1f} Hz: {100 * share:5.1f} % of var(d), k {k:11.3e}, c {c:11.3e}"
+        )
+
+
 def sim_rms(md: dict, files: list[Path]) -> dict[str, float]:
     """RMS of every DOF and nonlinear element coordinate, mean over the seeds [SI]."""
     per: dict[str, list[float]] = {}
@@ -211,13 +233,32 @@ def oracle(model, md: dict, spec, mph: float, files: list[Path]) -> dict[str, ob
             runs[label] = exc.partial
             print(f"  {label}: {exc}")
     base = runs["statlin"]
-    print(f"\n{mph:g} mph: gains, statlin (Gaussian at its own RMS) / measured in the simulations")
+    # (b) the element library's Gaussian gains at the SIMULATED RMS values (every nonlinear
+    # element held at its simulated RMS and rate/RMS frequency): the closure's own error,
+    # separated from the error of the RMS it is evaluated at.
+    ops = {n: Operating(amplitude=sims[n], frequency=sims[f"{n} rate"] / sims[n]) for n in base.elements}
+    at_sim = statistical_linearization(
+        model,
+        v,
+        spec,
+        frequency=f,
+        geometry_tail="hold",
+        linearization=Linearization(elements=ops),
+        hold=list(base.elements),
+    )
+    print(
+        f"\n{mph:g} mph: gains: Gaussian at statlin's own RMS / Gaussian at the simulated RMS / "
+        "measured in the simulations"
+    )
     for n in base.elements:
-        g = base.gains[n]
+        g, gs = base.gains[n], at_sim.gains[n]
         for q in sorted(g):
             key = f"{n}.{q}"
             if key in ov:
-                print(f"  {key:<58} {g[q]:12.4e} {ov[key]:12.4e}")
+                print(f"  {key:<58} {g[q]:12.4e} {gs[q]:12.4e} {ov[key]:12.4e}")
+    print(f"\n{mph:g} mph: measured gains of the front lateral wedge and warp joint by frequency band")
+    for n in ("front_truck.lateral_friction_right", "front_truck.warp_friction"):
+        banded(n, rec[n], files)
     print(f"\n{mph:g} mph: RMS, simulation and each run's difference from it [%]")
     print(f"  {'quantity':<40} {'simulation':>11}" + "".join(f" {k:>9}" for k in runs))
     names = [*base.elements, *(o for o in base.outputs if not o.endswith(" force"))]

@@ -104,7 +104,7 @@ def simulated(model, md, spec, mph: float, length: float, seeds: int) -> dict[st
         keep = res.time > SETTLE
         drift = integration_drift(res, keep)
         sims.setdefault("drift", []).append(drift)
-        if drift > 1e-2:
+        if drift > 0.1:
             print(
                 f"  simulation seed {seed}: displacement and integrated velocity disagree "
                 f"({drift:.1e}): step too long"
@@ -133,7 +133,7 @@ def integration_drift(res, keep: np.ndarray, window: float = 1.0) -> float:
 
     The recorded displacement must be the integral of the recorded velocity; with too long an RK4
     step on this car (1 ms) a numerical ~320 Hz oscillation of the trucks makes the two disagree
-    by the order of the motion itself, while 0.25 ms gives 1e-3.
+    by the order of the motion itself (0.5-1.1 for the truck DOFs), while 0.25 ms gives below 1e-2.
     """
     from scipy.integrate import cumulative_trapezoid
 
