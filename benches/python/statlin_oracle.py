@@ -3,7 +3,7 @@
 For docs/validation/limit_cycles.md ("9 DOF car", "Diagnosis"). The same 5 km FRA class 4
 simulations as ``statlin_validation.py`` (L&N hopper configuration 6, 9 DOF, 25/30/35 mph, seeds
 1 and 2), but the element coordinates, rates and forces are kept (``--store DIR``, outside the
-repository: about 0.2 GB per run) so that each element's equivalent gains can be measured on the
+repository: about 30 MB per run) so that each element's equivalent gains can be measured on the
 simulated distributions instead of assumed Gaussian:
 
 * one-coordinate elements (friction wedges, warp and roll friction, centre plates): the

@@ -133,7 +133,8 @@ def integration_drift(res, keep: np.ndarray, window: float = 1.0) -> float:
 
     The recorded displacement must be the integral of the recorded velocity; with too long an RK4
     step on this car (1 ms) a numerical ~320 Hz oscillation of the trucks makes the two disagree
-    by the order of the motion itself (0.5-1.1 for the truck DOFs), while 0.25 ms gives below 1e-2.
+    by the order of the motion itself (0.5-1.1 for the truck DOFs), while 0.25 ms gives 0.009-0.016
+    (the trapezoidal rule on the 1 ms record).
     """
     from scipy.integrate import cumulative_trapezoid
 
