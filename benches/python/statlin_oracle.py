@@ -163,11 +163,17 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=2)
     ap.add_argument("--sims-only", action="store_true")
     ap.add_argument("--linear", action="store_true", help="only oracle L (the linear car)")
+    ap.add_argument("--series", action="store_true", help="only the series-slider closure of the joints")
     args = ap.parse_args()
     args.store.mkdir(parents=True, exist_ok=True)
     model = vehicles.vehicle("ln-hopper", 6, "9dof")
     md = model.to_dict()
     spec = track.spectrum("fra-class-4")
+    if args.series:
+        for mph in SPEEDS_MPH:
+            files = [run(model, md, spec, mph, args.length, s, args.store) for s in range(1, args.seeds + 1)]
+            series_check(md, spec, mph, files)
+        return
     if args.linear:
         for mph in SPEEDS_MPH:
             linear_path_check(md, spec, mph, args.length, args.seeds, args.store)
@@ -331,6 +337,80 @@ def linear_path_check(md: dict, spec, mph: float, length: float, seeds: int, sto
                 f"  {n:<40} {r.rms_of(n):11.4e} {b:11.4e} {100 * (r.rms_of(n) - b) / b:6.1f}%"
                 f"  (seeds {min(per[n]):.4e}-{max(per[n]):.4e})"
             )
+
+
+SLIDER_MODE = 2 * np.pi * 200.0  # [rad/s] the series slider's own mode, far above the input band
+
+
+def series_sliders(md: dict) -> dict:
+    """The car with every Jenkins joint written as its stick spring in series with a rigid slider.
+
+    A Jenkins element (stick stiffness k_s, break-out F: f = k_s·(d − z), the slider z moving only
+    at |f| = F) is exactly a spring k_s between its deflection d and a slider coordinate z, and a
+    rigid Coulomb slider of break-out F on z, when z carries no inertia. Each joint gets a DOF z
+    (its own body) with a small inertia m_z = k_s/ω_z² (ω_z = 2π·200 Hz, 15× above the highest
+    input frequency; the inertia force is below 4e-3 of the spring's over the band). Statistical
+    linearisation then linearises the *slider* by Booton's gain on its own rate,
+    c = √(2/π)·F/σ_ż (the library's rigid-slider gain), and keeps the stick spring exact: stuck at
+    high and slipping at low frequency by construction — the wide-band alternative to the
+    narrow-band Rayleigh average of the whole hysteretic element, assuming a Gaussian ż.
+    """
+    out = {**md, "bodies": list(md["bodies"]), "elements": []}
+    for e in md["elements"]:
+        if e["type"] != "coulomb_friction" or not e.get("stick_stiffness"):
+            out["elements"].append(e)
+            continue
+        ks = float(e["stick_stiffness"])
+        body = e["name"].replace(".", "_") + "_slider"
+        out["bodies"].append({"name": body, "dofs": [{"kind": "lateral", "inertia": ks / SLIDER_MODE**2}]})
+        z = f"{body}.lateral"
+        spring = {**e["deflection"], z: -1.0}
+        out["elements"].append(
+            {"type": "spring", "name": e["name"] + "_stick", "deflection": spring, "stiffness": ks}
+        )
+        slider = {k: v for k, v in e.items() if k not in ("stick_stiffness", "deflection")}
+        out["elements"].append({**slider, "deflection": {z: 1.0}})
+        # a probe of the joint's deflection d: a 1 N/m spring, whose force output is d [m] in N
+        # (1e-6 or less of the joint's parallel stiffnesses)
+        probe = {
+            "type": "spring",
+            "name": e["name"] + "_probe",
+            "deflection": e["deflection"],
+            "stiffness": 1.0,
+        }
+        out["elements"].append(probe)
+    return out
+
+
+def series_check(md: dict, spec, mph: float, files: list[Path]) -> None:
+    """Statlin of the series-slider car against the simulations of the Jenkins car."""
+    from freightdyn.models import Model
+
+    v = mph * MPH
+    f = np.geomspace(v / BAND[1], v / BAND[0], 4000)
+    sims = sim_rms(md, files)
+    ser = Model.from_dict(series_sliders(md))
+    try:
+        r = statistical_linearization(ser, v, spec, frequency=f, geometry_tail="hold", max_iterations=400)
+        note = f"converged, {r.iterations} iterations"
+    except ConvergenceError as exc:
+        r, note = exc.partial, f"NOT CONVERGED: {exc}"
+    print(f"\n{mph:g} mph, series sliders ({note}): statlin vs simulation of the Jenkins car")
+    jen = {
+        e["name"]: e for e in md["elements"] if e["type"] == "coulomb_friction" and e.get("stick_stiffness")
+    }
+    for n in [*(x for x in sims if " " not in x)]:
+        if n in jen:
+            # the Jenkins deflection d is the spring's coordinate plus the slider's: d = (d − z) + z
+            body = n.replace(".", "_") + "_slider.lateral"
+            a = r.rms_of(f"{n}_probe force")
+            print(
+                f"  {n:<40} {a:11.4e} {sims[n]:11.4e} {100 * (a - sims[n]) / sims[n]:6.1f}%  "
+                f"slider {r.rms_of(body):.3e}"
+            )
+        elif n in r.outputs or n in r.elements:
+            a = r.rms_of(n)
+            print(f"  {n:<40} {a:11.4e} {sims[n]:11.4e} {100 * (a - sims[n]) / sims[n]:6.1f}%")
 
 
 if __name__ == "__main__":
