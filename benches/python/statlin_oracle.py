@@ -122,8 +122,10 @@ def records(md: dict, files: list[Path]) -> dict[str, dict[str, np.ndarray]]:
         for e in md["elements"]:
             n = e["name"]
             if e["type"] == "wheel_rail":
-                d = comb(e["lateral"], q) - z["alignment"][:, wheels.index(n)]
-                rate = comb(e["lateral"], qd)
+                ya = z["alignment"][:, wheels.index(n)]
+                d = comb(e["lateral"], q) - ya
+                # relative rate ẏ − ẏ_a (the alignment's rate by central differences of its record)
+                rate = comb(e["lateral"], qd) - np.gradient(ya, float(z["time"][1] - z["time"][0]))
             elif e["type"] in ("spring", "damper"):
                 continue
             else:
@@ -143,11 +145,19 @@ def measured_gains(md: dict, rec: dict[str, dict[str, np.ndarray]]) -> dict[str,
         d = r["d"] - r["d"].mean()
         if el[n]["type"] == "wheel_rail":
             g = el[n]["geometry"]
+            y_tab = np.asarray(g["y"])
             for q, (col, fac) in WHEEL_RAIL_COLUMNS.items():
                 # the table, linear between rows, held beyond its ends (the simulated wheelsets
                 # stay inside it: peaks 12.4 mm against its 15 mm)
-                f = np.interp(r["d"], np.asarray(g["y"]), np.asarray(g[col]))
+                f = np.interp(r["d"], y_tab, np.asarray(g[col]))
                 ov[f"{n}.{q}"] = fac * float(np.mean(r["d"] * f) / np.mean(r["d"] ** 2))
+            # The roll slope multiplies the relative rate u = ẏ − ẏ_a in the lateral creepage
+            # (law.rs: roll_rate = σ(y)·u): its least-squares gain on u is E[σ(y)·u²]/E[u²], which
+            # equals Booton's E[y·φ(y)]/E[y²] only for a Gaussian y independent of u (Stein).
+            slope = np.diff(np.asarray(g["roll"])) / np.diff(y_tab)
+            k = np.clip(np.searchsorted(y_tab, r["d"]) - 1, 0, slope.size - 1)
+            u = r["rate"]
+            ov[f"{n}.roll_slope"] = float(np.mean(slope[k] * u * u) / np.mean(u * u))
         else:
             f = r["f"] - r["f"].mean()
             v = r["rate"] - r["rate"].mean()
