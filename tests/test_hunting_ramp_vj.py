@@ -163,7 +163,7 @@ def test_fold_at_finite_amplitude_against_settled_runs_and_a_ramp(model: Compile
 
 @pytest.mark.slow
 def test_slow_passage_through_the_fold_follows_the_two_thirds_law(model: CompiledModel) -> None:
-    b = _branch(model, steps=1000, points=30, step=0.05)
+    b = _branch(model, steps=1000, points=30, step=0.02)
     v_f, a_f = _fold(b)
     # The fold and the normal form from the orbits around it: V(A) a cubic through the orbits within
     # 0.15 mm of the fold amplitude (V''/2 = b/a), b from the Floquet exponents within 0.2 mm.
@@ -188,18 +188,23 @@ def test_slow_passage_through_the_fold_follows_the_two_thirds_law(model: Compile
     assert (np.diff(v9) > 0).all() and (v9 < v_fold).all()  # late, less so when slower
     # Zero-rate extrapolation (three rates, exponent estimated) against the fold: 0.5 %, for the
     # threshold just below the fold (9 mm) and for the 1 mm of decay towards the stationary state.
-    for vals in (v9, v1):
-        v0, _ = rate_extrapolation(rates, vals)
-        assert v0 == pytest.approx(v_fold, rel=0.005)
-    # The exponent: the raw three-rate estimate carries the O(r) term of the threshold (about 0.56
-    # at 9 mm, 0.76 at 1 mm, measured); with the normal form's r/(bΔ) removed, 2/3 within 3 %.
+    (v0_9, p_9), (v0_1, p_1) = rate_extrapolation(rates, v9), rate_extrapolation(rates, v1)
+    assert v0_9 == pytest.approx(v_fold, rel=0.005) and v0_1 == pytest.approx(v_fold, rel=0.005)
+    # The raw three-rate exponent carries the O(r) term of the threshold: just below the fold it is
+    # crossed earlier than the Riccati blow-up by r/(bΔ) (exponent below 2/3; 0.555 measured), at
+    # 1 mm later by r times the ~20 s decay to the stationary state (above 2/3; 0.759 measured).
+    assert 0.45 < p_9 < 2.0 / 3.0 < p_1 < 0.9
+    # With the normal form's r/(bΔ) removed the exponent is 2/3: within 5 %, the spread of b (the
+    # Floquet exponents of the orbits beside the fold scatter: b = 0.60–0.82 1/(s mm) between
+    # continuations with other step placement; the corrected exponent then is 0.661–0.688).
     corrected = v9 - rates / (b_nf * delta * 1e3)
     _, p_c = rate_extrapolation(rates, corrected)
-    assert p_c == pytest.approx(2.0 / 3.0, rel=0.03)
-    # The lag's coefficient against the normal form's |a₁|·(ab)^(-1/3): 10 %.
+    assert p_c == pytest.approx(2.0 / 3.0, rel=0.05)
+    # The lag's coefficient against the normal form's |a₁|·(ab)^(-1/3): 15 % (c ∝ b^(-2/3): the
+    # same spread of b moves it by ±10 %).
     lag = v_fold - corrected
     c_meas = float(np.polyfit(rates ** (2.0 / 3.0), lag, 1)[0])
-    assert c_meas == pytest.approx(c_nf, rel=0.10)
+    assert c_meas == pytest.approx(c_nf, rel=0.15)
     # The slowest ramp along the stable branch, on the continuation's stable orbits between the
     # ramp's start and the fold: 1 %.
     slow = ramps[-1]

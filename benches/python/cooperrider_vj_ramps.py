@@ -349,6 +349,15 @@ def main() -> None:
                 f"({100 * (v23 / v_f - 1):+.4f} %); v0 − c r^(2/3) + d r: v0 = {co[0]:.4f} "
                 f"({100 * (co[0] / v_f - 1):+.4f} %), c = {-co[1]:.3f}, d = {co[2]:.3f}"
             )
+    # The 9 mm collapse with the normal form's O(r) term r/(bΔ) removed: the exponent left is 2/3's.
+    delta9 = (a_f - 9.0e-3) * 1e3
+    corrected = table[9.0e-3] - rates / (fold["b"] * delta9)
+    for j in range(len(RATES) - 2):
+        _, p = rate_extrapolation(rates[j : j + 3], corrected[j : j + 3])
+        print(
+            f"   9 mm less r/(bΔ) = {1.0 / (fold['b'] * delta9):.3f}·r, rates {RATES[j]:g}/{RATES[j + 1]:g}/"
+            f"{RATES[j + 2]:g}: exponent {p:.3f} ({100 * (1.5 * p - 1):+.1f} % from 2/3)"
+        )
     # The slowest ramp along the stable branch (above the fold and below the ramp's start).
     slow = rp[str(RATES[-1])]
     ss, sa = np.array(slow["speed"]), np.array(slow["amplitude"])
