@@ -195,13 +195,13 @@ def test_slow_passage_through_the_fold_follows_the_two_thirds_law(model: Compile
     # 1 mm later by r times the ~20 s decay to the stationary state (above 2/3; 0.759 measured).
     assert 0.45 < p_9 < 2.0 / 3.0 < p_1 < 0.9
     # With the normal form's r/(bΔ) removed the exponent is 2/3: within 5 %, the spread of b (the
-    # Floquet exponents of the orbits beside the fold scatter: b = 0.60–0.82 1/(s mm) between
-    # continuations with other step placement; the corrected exponent then is 0.661–0.688).
+    # Floquet exponents of the orbits beside the fold scatter: b = 0.60–0.85 1/(s mm) between
+    # continuations with other step placement; the corrected exponent then is 0.658–0.688).
     corrected = v9 - rates / (b_nf * delta * 1e3)
     _, p_c = rate_extrapolation(rates, corrected)
     assert p_c == pytest.approx(2.0 / 3.0, rel=0.05)
     # The lag's coefficient against the normal form's |a₁|·(ab)^(-1/3): 15 % (c ∝ b^(-2/3): the
-    # same spread of b moves it by ±10 %).
+    # same spread of b moves it by about ±12 %).
     lag = v_fold - corrected
     c_meas = float(np.polyfit(rates ** (2.0 / 3.0), lag, 1)[0])
     assert c_meas == pytest.approx(c_nf, rel=0.15)
