@@ -8,8 +8,9 @@ through the fold) integrate the same model independently; issue 17 asks 1 % in a
 in speed. Near a fold the slow passage of a ramp lags by c·r^(2/3) (Riccati normal form
 du/dt = a·ε − b·u², u = A − A_f, ε = V − V_f; its solution through Airy's function gives
 c = |a₁|·(ab)^(−1/3), a₁ the first zero of Ai), and a collapse threshold A_f − Δ just below the fold
-amplitude is crossed earlier by r/(bΔ); a, b come from the continuation (the curvature of V(A) at the
-fold, b/a, and the Floquet exponents λ = −2·b·u of the orbits beside it).
+amplitude is crossed earlier by r/(bΔ). b/a is the curvature V''/2 of the continuation's V(A) at the
+fold, b the critical Floquet exponent λ = −2·b·u of the stable orbit nearest the fold, measured from
+the rate at which a simulation settles onto it.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.optimize import curve_fit
 from scipy.special import ai_zeros
 
 from freightdyn._core import CompiledModel
@@ -166,7 +168,7 @@ def test_slow_passage_through_the_fold_follows_the_two_thirds_law(model: Compile
     b = _branch(model, steps=1000, points=30, step=0.02)
     v_f, a_f = _fold(b)
     # The fold and the normal form from the orbits around it: V(A) a cubic through the orbits within
-    # 0.15 mm of the fold amplitude (V''/2 = b/a), b from the Floquet exponents within 0.2 mm.
+    # 0.15 mm of the fold amplitude (V''/2 = b/a).
     near = np.abs(b.amplitude - a_f) < 1.5e-4
     assert near.sum() >= 4
     p = np.polyfit((b.amplitude[near] - a_f) * 1e3, b.speed[near], 3)
@@ -175,10 +177,34 @@ def test_slow_passage_through_the_fold_follows_the_two_thirds_law(model: Compile
     v_fold, a_fold = float(np.polyval(p, x)), a_f + 1e-3 * x
     assert v_fold == pytest.approx(v_f, abs=2e-3)  # the continuation's own fold estimate
     b_over_a = 0.5 * float(np.polyval(np.polyder(p, 2), x))
-    crit = (np.abs(b.amplitude - a_fold) < 2e-4) & (b.floquet_max > 0.5)
-    assert crit.sum() >= 3
-    lam = b.frequency[crit] * np.log(b.floquet_max[crit])
-    b_nf = -0.5 * float(np.polyfit((b.amplitude[crit] - a_fold) * 1e3, lam, 1)[0])
+    # b from the critical Floquet exponent λ = −2·b·u of the stable orbit nearest the fold, measured
+    # by simulation: the rate at which an 80 s run from the 55.3 m/s cycle settles onto it (the
+    # continuation's multipliers this close to the fold are 0.01–0.02 too near 1; see the docs).
+    stable = np.flatnonzero(b.stable)
+    i = int(stable[np.argmin(b.speed[stable])])
+    start = _settled_state(model)
+    k = leading_wheelset(model)[0]
+    r = simulate(
+        model,
+        float(b.speed[i]),
+        duration=80.0,
+        step=STEP_CONST,
+        decimation=5,
+        initial=start["initial"],
+        initial_velocity=start["initial_velocity"],
+    )
+    cm = cycle_measures(r.time, r.wheelset_lateral[:, k])
+    late = cm.time > 27.0
+    t0 = float(cm.time[late][0])
+
+    def settling(t: np.ndarray, a_inf: float, c0: float, lam: float) -> np.ndarray:
+        return a_inf + c0 * np.exp(lam * (t - t0))
+
+    y = cm.amplitude[late] * 1e3
+    fit = curve_fit(settling, cm.time[late], y, p0=(b.amplitude[i] * 1e3, y[0] - b.amplitude[i] * 1e3, -0.1))
+    a_inf, lam = float(fit[0][0]), float(fit[0][2])
+    assert a_inf == pytest.approx(b.amplitude[i] * 1e3, rel=1e-5)  # it settles on the orbit
+    b_nf = -lam / (2.0 * (a_inf - a_fold * 1e3))
     c_nf = -float(ai_zeros(1)[0][0]) * (b_nf * b_nf / b_over_a) ** (-1.0 / 3.0)
     rates = np.array([0.016, 0.004, 0.001])
     ramps = [_ramp(model, float(r)) for r in rates]
@@ -194,21 +220,19 @@ def test_slow_passage_through_the_fold_follows_the_two_thirds_law(model: Compile
     # crossed earlier than the Riccati blow-up by r/(bΔ) (exponent below 2/3; 0.555 measured), at
     # 1 mm later by r times the ~20 s decay to the stationary state (above 2/3; 0.759 measured).
     assert 0.45 < p_9 < 2.0 / 3.0 < p_1 < 0.9
-    # With the normal form's r/(bΔ) removed the exponent is 2/3: within 5 %, the spread of b (the
-    # Floquet exponents of the orbits beside the fold scatter: b = 0.60–0.85 1/(s mm) between
-    # continuations with other step placement; the corrected exponent then is 0.658–0.688).
+    # With the normal form's r/(bΔ) removed the exponent is 2/3: 2 % (measured −0.5 % with b = 0.79
+    # 1/(s mm); b = 0.76 from the second-nearest orbit gives +0.1 %).
     corrected = v9 - rates / (b_nf * delta * 1e3)
     _, p_c = rate_extrapolation(rates, corrected)
-    assert p_c == pytest.approx(2.0 / 3.0, rel=0.05)
-    # The lag's coefficient against the normal form's |a₁|·(ab)^(-1/3): 15 % (c ∝ b^(-2/3): the
-    # same spread of b moves it by about ±12 %).
+    assert p_c == pytest.approx(2.0 / 3.0, rel=0.02)
+    # The lag's coefficient against the normal form's |a₁|·(ab)^(-1/3): 5 % (measured +1.4 %).
     lag = v_fold - corrected
     c_meas = float(np.polyfit(rates ** (2.0 / 3.0), lag, 1)[0])
-    assert c_meas == pytest.approx(c_nf, rel=0.15)
+    assert c_meas == pytest.approx(c_nf, rel=0.05)
     # The slowest ramp along the stable branch, on the continuation's stable orbits between the
     # ramp's start and the fold: 1 %.
     slow = ramps[-1]
     o = np.argsort(slow.speed)
-    for i in np.flatnonzero(b.stable & (b.speed > v_fold + 1e-3) & (b.speed < V_START - 0.1)):
-        a = float(np.interp(b.speed[i], slow.speed[o], slow.amplitude[o]))
-        assert a == pytest.approx(b.amplitude[i], rel=0.01), b.speed[i]
+    for j in np.flatnonzero(b.stable & (b.speed > v_fold + 1e-3) & (b.speed < V_START - 0.1)):
+        a = float(np.interp(b.speed[j], slow.speed[o], slow.amplitude[o]))
+        assert a == pytest.approx(b.amplitude[j], rel=0.01), b.speed[j]

@@ -241,6 +241,55 @@ def constant_speed(
     return out
 
 
+def relaxation(model: Any, ex: dict[str, Any], start: dict[str, Any], cache: Cache) -> list[dict[str, Any]]:
+    """The critical Floquet exponent from simulation: how fast the cycle settles onto an orbit.
+
+    At the two stable orbits nearest the fold an 80 s run from the cycle settled at 55.3 m/s; the
+    per-cycle amplitude over t > 27 s fitted by A∞ + C·exp(λt) (scipy ``curve_fit``). On the normal
+    form λ = −2·b·u, u = A∞ − A_f: b independent of the continuation's multipliers.
+    """
+    got = cache.get("relaxation")
+    if got is not None:
+        return list(got)
+    from scipy.optimize import curve_fit
+
+    k = leading_wheelset(model)[0]
+    v, a, st = np.array(ex["speed"]), np.array(ex["amplitude"]), np.array(ex["stable"])
+    idx = np.flatnonzero(st)
+    out = []
+    for i in idx[np.argsort(v[idx])][:2]:
+        r = simulate(
+            model,
+            float(v[i]),
+            duration=80.0,
+            step=STEP_CONST,
+            decimation=5,
+            initial=start["initial"],
+            initial_velocity=start["initial_velocity"],
+        )
+        cm = cycle_measures(r.time, r.wheelset_lateral[:, k])
+        m = cm.time > 27.0
+        t0 = float(cm.time[m][0])
+
+        def model_fn(t: np.ndarray, a_inf: float, c0: float, lam: float, t0: float = t0) -> np.ndarray:
+            return a_inf + c0 * np.exp(lam * (t - t0))
+
+        y = cm.amplitude[m] * 1e3
+        p, _ = curve_fit(model_fn, cm.time[m], y, p0=(a[i] * 1e3, y[0] - a[i] * 1e3, -0.1))
+        out.append(
+            {
+                "speed": float(v[i]),
+                "orbit_amplitude": float(a[i]),
+                "floquet_max": float(ex["floquet_max"][i]),
+                "frequency": float(ex["frequency"][i]),
+                "a_inf": float(p[0]) * 1e-3,
+                "lambda": float(p[2]),
+            }
+        )
+    cache.put("relaxation", out)
+    return out
+
+
 def ramps(model: Any, cache: Cache) -> dict[str, dict[str, Any]]:
     got: dict[str, dict[str, Any]] = cache.get("ramps") or {}
     for rate in RATES:
@@ -315,6 +364,26 @@ def main() -> None:
     print(
         f"   {len(rows)} runs: max |diff| amplitude {100 * max(abs(r['da']) for r in rows):.2e} %, "
         f"frequency {100 * max(abs(r['df']) for r in rows):.2e} %"
+    )
+
+    print("critical Floquet exponent from simulation (settling onto the two stable orbits nearest the fold)")
+    relax = relaxation(model, ex, start, cache)
+    for x in relax:
+        u = (x["a_inf"] - a_f) * 1e3
+        x["b"] = -x["lambda"] / (2.0 * u)
+        lam_c = x["frequency"] * math.log(x["floquet_max"])
+        print(
+            f"   V {x['speed']:.4f}: A∞ {x['a_inf'] * 1e3:.5f} mm (orbit {x['orbit_amplitude'] * 1e3:.5f}), "
+            f"λ = {x['lambda']:.4f} 1/s (multiplier {math.exp(x['lambda'] / x['frequency']):.4f}; the "
+            f"continuation's {x['floquet_max']:.4f}, λ = {lam_c:.4f}); u = {u:.4f} mm, "
+            f"b = −λ/(2u) = {x['b']:.4f}"
+        )
+    b_sim = relax[0]["b"]  # the orbit nearest the fold
+    c_sim = AIRY_ZERO * (b_sim * b_sim / fold["b_over_a"]) ** (-1.0 / 3.0)
+    fold["b"], fold["c"], fold["b_floquet"], fold["c_floquet"] = b_sim, c_sim, fold["b"], fold["c"]
+    print(
+        f"   normal form with b = {b_sim:.4f} (simulation, nearest orbit): c = {c_sim:.4f}; "
+        f"with the continuation's b = {fold['b_floquet']:.4f}: c = {fold['c_floquet']:.4f}"
     )
 
     print(f"ramp-downs from {V_START} m/s (settled {SETTLE:g} s), RK4 h = {STEP_RAMP:g} s")
@@ -416,6 +485,8 @@ def figure(
         bx.loglog(rates, fold["speed"] - table[thr], "o-", ms=4, label=f"collapse below {thr * 1e3:g} mm")
     rr = np.geomspace(rates.min(), rates.max(), 50)
     bx.loglog(rr, fold["c"] * rr ** (2.0 / 3.0), "k--", lw=0.8, label="normal form 2.338 (ab)^(-1/3) r^(2/3)")
+    d9 = 1.0 / (fold["b"] * (fold["amplitude"] - 9.0e-3) * 1e3)
+    bx.loglog(rr, fold["c"] * rr ** (2.0 / 3.0) - d9 * rr, "k:", lw=0.8, label="normal form, 9 mm: − r/(bΔ)")
     bx.set_xlabel("ramp rate r [m/s²]")
     bx.set_ylabel("lag below the continuation's fold [m/s]")
     bx.set_title("collapse lag vs rate")
