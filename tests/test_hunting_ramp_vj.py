@@ -167,44 +167,46 @@ def test_fold_at_finite_amplitude_against_settled_runs_and_a_ramp(model: Compile
 def test_slow_passage_through_the_fold_follows_the_two_thirds_law(model: CompiledModel) -> None:
     b = _branch(model, steps=1000, points=30, step=0.02)
     v_f, a_f = _fold(b)
-    # The fold and the normal form from the orbits around it: V(A) a cubic through the orbits within
-    # 0.15 mm of the fold amplitude (V''/2 = b/a).
-    near = np.abs(b.amplitude - a_f) < 1.5e-4
-    assert near.sum() >= 4
-    p = np.polyfit((b.amplitude[near] - a_f) * 1e3, b.speed[near], 3)
-    roots = np.roots(np.polyder(p))
-    x = float(roots[np.isreal(roots)].real[np.argmin(np.abs(roots[np.isreal(roots)].real))])
-    v_fold, a_fold = float(np.polyval(p, x)), a_f + 1e-3 * x
+    # The fold and the normal form from the orbits around it: V(A) a parabola through the four orbits
+    # of lowest speed within 0.5 mm of the fold (V − V_f = (b/a)·u²).
+    cand = np.flatnonzero(np.abs(b.amplitude - a_f) < 5e-4)
+    near = cand[np.argsort(b.speed[cand])[:4]]
+    p = np.polyfit((b.amplitude[near] - a_f) * 1e3, b.speed[near], 2)
+    x = -p[1] / (2.0 * p[0])
+    v_fold, a_fold, b_over_a = float(np.polyval(p, x)), a_f + 1e-3 * x, float(p[0])
     assert v_fold == pytest.approx(v_f, abs=2e-3)  # the continuation's own fold estimate
-    b_over_a = 0.5 * float(np.polyval(np.polyder(p, 2), x))
-    # b from the critical Floquet exponent λ = −2·b·u of the stable orbit nearest the fold, measured
-    # by simulation: the rate at which an 80 s run from the 55.3 m/s cycle settles onto it (the
-    # continuation's multipliers this close to the fold are 0.01–0.02 too near 1; see the docs).
-    stable = np.flatnonzero(b.stable)
-    i = int(stable[np.argmin(b.speed[stable])])
+    # b from the critical Floquet exponent λ = −2·b·(A − A_f) of the two stable orbits nearest the
+    # fold, measured by simulation: the rate at which an 80 s run from the 55.3 m/s cycle settles
+    # onto each (the continuation's multipliers this close to the fold are 0.01–0.02 too near 1; see
+    # the docs); b = −Δλ/(2ΔA) between them.
     start = _settled_state(model)
     k = leading_wheelset(model)[0]
-    r = simulate(
-        model,
-        float(b.speed[i]),
-        duration=80.0,
-        step=STEP_CONST,
-        decimation=5,
-        initial=start["initial"],
-        initial_velocity=start["initial_velocity"],
-    )
-    cm = cycle_measures(r.time, r.wheelset_lateral[:, k])
-    late = cm.time > 27.0
-    t0 = float(cm.time[late][0])
+    stable = np.flatnonzero(b.stable)
+    settled = []
+    for i in stable[np.argsort(b.speed[stable])][:2]:
+        r = simulate(
+            model,
+            float(b.speed[i]),
+            duration=80.0,
+            step=STEP_CONST,
+            decimation=5,
+            initial=start["initial"],
+            initial_velocity=start["initial_velocity"],
+        )
+        cm = cycle_measures(r.time, r.wheelset_lateral[:, k])
+        late = cm.time > 27.0
+        t0 = float(cm.time[late][0])
 
-    def settling(t: np.ndarray, a_inf: float, c0: float, lam: float) -> np.ndarray:
-        return a_inf + c0 * np.exp(lam * (t - t0))
+        def settling(t: np.ndarray, a_inf: float, c0: float, lam: float, t0: float = t0) -> np.ndarray:
+            return a_inf + c0 * np.exp(lam * (t - t0))
 
-    y = cm.amplitude[late] * 1e3
-    fit = curve_fit(settling, cm.time[late], y, p0=(b.amplitude[i] * 1e3, y[0] - b.amplitude[i] * 1e3, -0.1))
-    a_inf, lam = float(fit[0][0]), float(fit[0][2])
-    assert a_inf == pytest.approx(b.amplitude[i] * 1e3, rel=1e-5)  # it settles on the orbit
-    b_nf = -lam / (2.0 * (a_inf - a_fold * 1e3))
+        y = cm.amplitude[late] * 1e3
+        guess = (b.amplitude[i] * 1e3, y[0] - b.amplitude[i] * 1e3, -0.1)
+        fit = curve_fit(settling, cm.time[late], y, p0=guess)[0]
+        assert fit[0] == pytest.approx(b.amplitude[i] * 1e3, rel=1e-5)  # it settles on the orbit
+        settled.append((float(fit[0]), float(fit[2])))
+    (a0, lam0), (a1, lam1) = settled
+    b_nf = -(lam1 - lam0) / (2.0 * (a1 - a0))
     c_nf = -float(ai_zeros(1)[0][0]) * (b_nf * b_nf / b_over_a) ** (-1.0 / 3.0)
     rates = np.array([0.016, 0.004, 0.001])
     ramps = [_ramp(model, float(r)) for r in rates]
@@ -220,12 +222,12 @@ def test_slow_passage_through_the_fold_follows_the_two_thirds_law(model: Compile
     # crossed earlier than the Riccati blow-up by r/(bΔ) (exponent below 2/3; 0.555 measured), at
     # 1 mm later by r times the ~20 s decay to the stationary state (above 2/3; 0.759 measured).
     assert 0.45 < p_9 < 2.0 / 3.0 < p_1 < 0.9
-    # With the normal form's r/(bΔ) removed the exponent is 2/3: 2 % (measured −0.5 % with b = 0.79
-    # 1/(s mm); b = 0.76 from the second-nearest orbit gives +0.1 %).
+    # With the normal form's r/(bΔ) removed the exponent is 2/3: 2 % (measured +0.5 % on these rates,
+    # b = 0.73 1/(s mm)).
     corrected = v9 - rates / (b_nf * delta * 1e3)
     _, p_c = rate_extrapolation(rates, corrected)
     assert p_c == pytest.approx(2.0 / 3.0, rel=0.02)
-    # The lag's coefficient against the normal form's |a₁|·(ab)^(-1/3): 5 % (measured +1.4 %).
+    # The lag's coefficient against the normal form's |a₁|·(ab)^(-1/3): 5 %.
     lag = v_fold - corrected
     c_meas = float(np.polyfit(rates ** (2.0 / 3.0), lag, 1)[0])
     assert c_meas == pytest.approx(c_nf, rel=0.05)

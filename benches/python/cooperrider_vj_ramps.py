@@ -8,12 +8,13 @@ amplitude (about 53.25 m/s, 9.45 mm), which is what docs/validation/limit_cycles
 
 1. the exact periodic orbits (``continuation``, shooting, 1000 RK4 steps per period), started at the
    amplitude of a cycle settled by simulation at 55.3 m/s and followed both ways in speed; the fold
-   refined by a cubic V(A) through the orbits around it;
+   refined by a parabola V(A) through the four orbits of lowest speed beside it;
 2. settled constant-speed simulations at stable orbits' speeds (amplitude and frequency);
 3. ramp-downs from the settled cycle at 55.3 m/s through the fold at rates 0.064 … 0.00025 m/s²
    (ratio 4): collapse speed against rate, the exponent ``rate_extrapolation`` estimates from three
    rates against the fold's 2/3, the zero-rate extrapolation against the fold, and the slow-passage
-   normal form (Riccati/Airy) with its coefficients from the continuation;
+   normal form (Riccati/Airy) with b/a from the continuation's V(A) and b from the simulated settling
+   onto the two stable orbits nearest the fold;
 4. the figure docs/validation/img/limit_cycles_cooperrider_vj_ramps.png.
 
 Every simulation is cached (JSON, outside the repository; default
@@ -23,7 +24,7 @@ Usage::
 
     python benches/python/cooperrider_vj_ramps.py [--cache PATH] [--refresh]
 
-(about 10 minutes of one core without the cache, most of it the slowest ramp; RK4 at 1e-4 s for the
+(about 12 minutes of one core without the cache, half of it the slowest ramp; RK4 at 1e-4 s for the
 constant-speed runs and 2e-4 s for the ramps, both finer than the continuation's 1000 steps per
 period, 3.3e-4 s.)
 """
@@ -155,36 +156,33 @@ def branch(model: Any, start_amplitude: float, cache: Cache) -> dict[str, Any]:
 
 
 def refine_fold(ex: dict[str, Any]) -> dict[str, float]:
-    """Fold and slow-passage normal form du/dt = a·ε − b·u² (u = A − A_f, ε = V − V_f) from the orbits.
+    """The fold and the curvature b/a of its normal form du/dt = a·ε − b·u² (u = A − A_f, ε = V − V_f).
 
-    V(A) near the fold is a cubic through the orbits within 0.15 mm of the continuation's fold
-    amplitude (V'' /2 = b/a); b from the Floquet exponents λ = f·ln μ of the orbits within 0.2 mm,
-    where the critical multiplier is the largest (λ = −2 b u on the normal form).
+    V(A) near the fold is a parabola through the four orbits of lowest speed within 0.5 mm of the
+    locator's fold amplitude (V − V_f = (b/a)·u²). (A cubic through the orbits within 0.15 mm is not
+    robust here: the fold is a corner, and the flat stable side pulls the cubic's extremum by up to
+    0.01 mm depending on where the continuation placed its orbits.) Also b from the continuation's
+    Floquet exponents λ = f·ln μ of the orbits within 0.2 mm (λ = −2 b u), for comparison only.
     """
     v, a = np.array(ex["speed"]), np.array(ex["amplitude"])
     f, mu = np.array(ex["frequency"]), np.array(ex["floquet_max"])
     a_f0 = float(np.mean([fo[1] for fo in ex["folds"] if abs(fo[1] - 9.45e-3) < 5e-4]))
-    near = np.abs(a - a_f0) < 1.5e-4
-    x = (a[near] - a_f0) * 1e3
-    p = np.polyfit(x, v[near], 3)
-    roots = np.roots(np.polyder(p))
-    xr = float(roots[np.isreal(roots)].real[np.argmin(np.abs(roots[np.isreal(roots)].real))])
+    cand = np.flatnonzero(np.abs(a - a_f0) < 5e-4)
+    near = cand[np.argsort(v[cand])[:4]]
+    p = np.polyfit((a[near] - a_f0) * 1e3, v[near], 2)
+    xr = -p[1] / (2.0 * p[0])
     v_f = float(np.polyval(p, xr))
     a_f = a_f0 + 1e-3 * xr
-    b_over_a = 0.5 * float(np.polyval(np.polyder(p, 2), xr))  # [(m/s)/mm²]
+    b_over_a = float(p[0])  # [(m/s)/mm²]
     crit = (np.abs(a - a_f) < 2e-4) & (mu > 0.5)
     lam = f[crit] * np.log(mu[crit])
-    slope = float(np.polyfit((a[crit] - a_f) * 1e3, lam, 1)[0])  # [1/(s mm)]
-    b = -0.5 * slope
-    ab = b * b / b_over_a
+    b_floquet = -0.5 * float(np.polyfit((a[crit] - a_f) * 1e3, lam, 1)[0])  # [1/(s mm)]
     return {
         "speed": v_f,
         "amplitude": a_f,
         "b_over_a": b_over_a,
-        "b": b,
-        "ab": ab,
-        "c": AIRY_ZERO * ab ** (-1.0 / 3.0),
-        "n_fit": int(near.sum()),
+        "b_floquet": b_floquet,
+        "n_fit": int(near.size),
         "n_floquet": int(crit.sum()),
     }
 
@@ -342,10 +340,10 @@ def main() -> None:
     )
     fold = refine_fold(ex)
     print(
-        f"   fold refined (cubic V(A) through {fold['n_fit']} orbits): V_f = {fold['speed']:.5f} m/s, "
-        f"A_f = {fold['amplitude'] * 1e3:.4f} mm; normal form b/a = {fold['b_over_a']:.4f} (m/s)/mm², "
-        f"b = {fold['b']:.4f} 1/(s mm) (Floquet, {fold['n_floquet']} orbits), ab = {fold['ab']:.4f}, "
-        f"lag coefficient c = 2.3381 (ab)^(-1/3) = {fold['c']:.4f} m/s per (m/s²)^(2/3)"
+        f"   fold refined (parabola V(A) through {fold['n_fit']} orbits): V_f = {fold['speed']:.5f} m/s, "
+        f"A_f = {fold['amplitude'] * 1e3:.4f} mm; normal form b/a = {fold['b_over_a']:.4f} (m/s)/mm²; "
+        f"b from the continuation's Floquet exponents ({fold['n_floquet']} orbits) {fold['b_floquet']:.4f} "
+        "1/(s mm)"
     )
     v_f, a_f = fold["speed"], fold["amplitude"]
 
@@ -378,12 +376,17 @@ def main() -> None:
             f"continuation's {x['floquet_max']:.4f}, λ = {lam_c:.4f}); u = {u:.4f} mm, "
             f"b = −λ/(2u) = {x['b']:.4f}"
         )
-    b_sim = relax[0]["b"]  # the orbit nearest the fold
+    # b from the slope of λ between the two orbits (λ = −2 b (A − A_f): no A_f needed).
+    r0, r1 = relax[0], relax[1]
+    b_sim = -(r1["lambda"] - r0["lambda"]) / (2.0 * (r1["a_inf"] - r0["a_inf"]) * 1e3)
     c_sim = AIRY_ZERO * (b_sim * b_sim / fold["b_over_a"]) ** (-1.0 / 3.0)
-    fold["b"], fold["c"], fold["b_floquet"], fold["c_floquet"] = b_sim, c_sim, fold["b"], fold["c"]
+    c_flq = AIRY_ZERO * (fold["b_floquet"] ** 2 / fold["b_over_a"]) ** (-1.0 / 3.0)
+    fold["b"], fold["c"], fold["c_floquet"] = b_sim, c_sim, c_flq
     print(
-        f"   normal form with b = {b_sim:.4f} (simulation, nearest orbit): c = {c_sim:.4f}; "
-        f"with the continuation's b = {fold['b_floquet']:.4f}: c = {fold['c_floquet']:.4f}"
+        f"   b = −Δλ/(2ΔA) between the two = {b_sim:.4f} 1/(s mm): "
+        f"ab = {b_sim * b_sim / fold['b_over_a']:.4f}, "
+        f"c = 2.3381 (ab)^(-1/3) = {c_sim:.4f} m/s per (m/s²)^(2/3); with the continuation's b = "
+        f"{fold['b_floquet']:.4f}: c = {c_flq:.4f}"
     )
 
     print(f"ramp-downs from {V_START} m/s (settled {SETTLE:g} s), RK4 h = {STEP_RAMP:g} s")
