@@ -59,7 +59,7 @@ def _branch(model: CompiledModel, steps: int, points: int, step: float) -> Limit
     try:
         return continuation(
             model,
-            start_amplitude=0.0095,
+            start_amplitude=0.00995,
             speed_min=45.0,
             speed_max=75.0,
             steps_per_period=steps,
