@@ -59,7 +59,9 @@ def _branch(model: CompiledModel, steps: int, points: int, step: float) -> Limit
     try:
         return continuation(
             model,
-            start_amplitude=0.00995,
+            # The quasi-linear cycle (creep describing function) at 55.11 m/s, where the earlier
+            # linear-creep start at 9.5 mm sat: the same orbits along the continuation.
+            start_amplitude=0.009965,
             speed_min=45.0,
             speed_max=75.0,
             steps_per_period=steps,
