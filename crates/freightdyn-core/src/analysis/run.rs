@@ -865,6 +865,13 @@ struct Recorder<'a> {
     result: RunResult,
     forces: Vec<f64>,
     wheels: Vec<WheelsetForces>,
+    /// Whether any wheel has a static load (then the derailment checks read the wheels).
+    needs_wheels: bool,
+    /// Each wheel's vertical force \[N\] and L/V \[-\] at the checked sample (wheelset-major,
+    /// right wheel first).
+    loads: Vec<[f64; 2]>,
+    /// The recorded row of wheel channels under construction (kept to save its allocation).
+    row: Vec<f64>,
     lateral_rows: Vec<&'a Sparse>,
     static_wheel_load: Vec<f64>,
     nadal_limit: f64,
@@ -913,8 +920,8 @@ impl<'a> Recorder<'a> {
     /// Record a sample; false when its outputs were not finite (nothing kept).
     fn record(&mut self, t: f64, y: &[f64], sys: &ModelSystem<'_>) -> bool {
         sys.outputs(t, y, &mut self.forces, &mut self.wheels);
-        let nw = self.wheels.len();
-        let mut row = Vec::with_capacity(nw * 2 * WHEEL_CHANNELS.len());
+        let mut row = std::mem::take(&mut self.row);
+        row.clear();
         for (w, f) in self.wheels.iter().enumerate() {
             for d in [&f.right, &f.left] {
                 let load = self.static_wheel_load[w];
@@ -940,6 +947,7 @@ impl<'a> Recorder<'a> {
             }
         }
         if !(self.forces.iter().all(|v| v.is_finite()) && row.iter().all(|v| v.is_finite())) {
+            self.row = row;
             return false;
         }
         let r = &mut self.result;
@@ -949,6 +957,7 @@ impl<'a> Recorder<'a> {
         r.distance.push(sys.distance_at(t));
         r.element_forces.extend_from_slice(&self.forces);
         r.wheels.extend_from_slice(&row);
+        self.row = row;
         for lat in &self.lateral_rows {
             r.wheelset_lateral
                 .push(lat.iter().map(|&(i, a)| a * y[i]).sum());
@@ -960,22 +969,23 @@ impl<'a> Recorder<'a> {
     /// Check the derailment and divergence events at the sample (t, y) — every step — and
     /// locate a crossing between the previous sample and this one by linear interpolation of
     /// its indicator (vertical force for wheel lift, Nadal's limit − L/V for the start of an
-    /// exceedance, the divergence limit − |y| for divergence). The wheel forces come from the
-    /// evaluation the integrator has just made at this point (or one evaluation that the next
-    /// step then reuses).
+    /// exceedance, the divergence limit − |y| for divergence). The wheels' vertical forces and
+    /// L/V come from the evaluation the integrator has just made at this point (or one
+    /// evaluation that the next step then reuses). A wheel far from both thresholds (loaded, L/V
+    /// at or below the limit, no lift or exceedance running) only has its values kept.
     fn check_events(&mut self, t: f64, y: &[f64], sys: &ModelSystem<'_>) {
         let nw = self.wheels.len();
-        let needs_wheels = self.static_wheel_load.iter().any(|&w| w > 0.0);
-        if nw == 0 || (!needs_wheels && self.settings.divergence_limit.is_none()) {
+        if nw == 0 || (!self.needs_wheels && self.settings.divergence_limit.is_none()) {
             return;
         }
-        if needs_wheels {
-            sys.wheel_forces(t, y, &mut self.wheels);
+        if self.needs_wheels {
+            sys.wheel_loads(t, y, &mut self.loads);
         }
         let prev_t = self.prev_t;
+        let limit = self.nadal_limit;
         for w in 0..nw {
-            let yw: f64 = self.lateral_rows[w].iter().map(|&(i, a)| a * y[i]).sum();
             if let Some(limit) = self.settings.divergence_limit {
+                let yw: f64 = self.lateral_rows[w].iter().map(|&(i, a)| a * y[i]).sum();
                 let g1 = limit - yw.abs();
                 if g1 < 0.0 {
                     let time = crossing(
@@ -995,80 +1005,94 @@ impl<'a> Recorder<'a> {
                     });
                     return;
                 }
+                self.prev_lateral[w] = yw;
             }
-            self.prev_lateral[w] = yw;
             if self.static_wheel_load[w] <= 0.0 {
                 continue;
             }
-            for side in 0..2 {
-                let k = w * 2 + side;
-                let d = if side == 0 {
-                    &self.wheels[w].right
-                } else {
-                    &self.wheels[w].left
-                };
-                let (vertical, lv) = (d.vertical_force, d.l_over_v);
-                if !(vertical.is_finite() && lv.is_finite()) {
-                    continue;
-                }
-                let (pv, plv) = (self.prev_vertical[k], self.prev_lv[k]);
-                self.prev_vertical[k] = vertical;
-                self.prev_lv[k] = lv;
-                let wheel_name = if side == 0 { "right" } else { "left" };
-                if vertical <= 0.0 {
-                    if !self.lifted[k] {
-                        self.lifted[k] = true;
-                        let time = crossing(prev_t.map(|t0| (t0, pv)), t, vertical);
-                        let e = RunEvent {
-                            kind: EventKind::WheelLift,
-                            time,
-                            wheelset: Some(w),
-                            wheel: Some(side),
-                            value: vertical,
-                            message: format!(
-                                "wheel lift: wheelset {w} {wheel_name} wheel vertical force {vertical:.6} N at t = {time:.6} s"
-                            ),
-                        };
-                        if self.settings.stop_on_derailment {
-                            self.finish_stop(e);
-                            return;
-                        }
-                        self.result.events.push(e);
-                    }
-                } else {
-                    self.lifted[k] = false;
-                }
-                let limit = self.nadal_limit;
-                if lv > limit {
-                    let start = crossing(prev_t.map(|t0| (t0, limit - plv)), t, limit - lv);
-                    let since = *self.nadal_since[k].get_or_insert(start);
-                    if t - since >= self.settings.nadal_time {
-                        self.nadal_since[k] = None;
-                        // The exceedance reached its stated duration within this step.
-                        let time = (since + self.settings.nadal_time).min(t);
-                        let e = RunEvent {
-                            kind: EventKind::Nadal,
-                            time,
-                            wheelset: Some(w),
-                            wheel: Some(side),
-                            value: lv,
-                            message: format!(
-                                "derailment: wheelset {w} {wheel_name} wheel L/V {lv:.4} above Nadal's limit {limit:.4} for {:.4} s (from t = {since:.6} s) at t = {time:.6} s",
-                                time - since
-                            ),
-                        };
-                        if self.settings.stop_on_derailment {
-                            self.finish_stop(e);
-                            return;
-                        }
-                        self.result.events.push(e);
-                    }
-                } else {
-                    self.nadal_since[k] = None;
+            for k in 2 * w..2 * w + 2 {
+                let [vertical, lv] = self.loads[k];
+                let quiet = vertical > 0.0
+                    && vertical.is_finite()
+                    && lv <= limit
+                    && lv.is_finite()
+                    && !self.lifted[k]
+                    && self.nadal_since[k].is_none();
+                if quiet {
+                    self.prev_vertical[k] = vertical;
+                    self.prev_lv[k] = lv;
+                } else if self.check_wheel(k, t, prev_t, vertical, lv) {
+                    return;
                 }
             }
         }
         self.prev_t = Some(t);
+    }
+
+    /// [`Recorder::check_events`] for wheel `k` (wheelset k / 2; right wheel at even k) near or
+    /// beyond a threshold: wheel lift and Nadal's limit. True when the run stops here.
+    #[inline(never)]
+    fn check_wheel(&mut self, k: usize, t: f64, prev_t: Option<f64>, vertical: f64, lv: f64) -> bool {
+        if !(vertical.is_finite() && lv.is_finite()) {
+            return false;
+        }
+        let (w, side) = (k / 2, k % 2);
+        let (pv, plv) = (self.prev_vertical[k], self.prev_lv[k]);
+        self.prev_vertical[k] = vertical;
+        self.prev_lv[k] = lv;
+        let wheel_name = if side == 0 { "right" } else { "left" };
+        if vertical <= 0.0 {
+            if !self.lifted[k] {
+                self.lifted[k] = true;
+                let time = crossing(prev_t.map(|t0| (t0, pv)), t, vertical);
+                let e = RunEvent {
+                    kind: EventKind::WheelLift,
+                    time,
+                    wheelset: Some(w),
+                    wheel: Some(side),
+                    value: vertical,
+                    message: format!(
+                        "wheel lift: wheelset {w} {wheel_name} wheel vertical force {vertical:.6} N at t = {time:.6} s"
+                    ),
+                };
+                if self.settings.stop_on_derailment {
+                    self.finish_stop(e);
+                    return true;
+                }
+                self.result.events.push(e);
+            }
+        } else {
+            self.lifted[k] = false;
+        }
+        let limit = self.nadal_limit;
+        if lv > limit {
+            let start = crossing(prev_t.map(|t0| (t0, limit - plv)), t, limit - lv);
+            let since = *self.nadal_since[k].get_or_insert(start);
+            if t - since >= self.settings.nadal_time {
+                self.nadal_since[k] = None;
+                // The exceedance reached its stated duration within this step.
+                let time = (since + self.settings.nadal_time).min(t);
+                let e = RunEvent {
+                    kind: EventKind::Nadal,
+                    time,
+                    wheelset: Some(w),
+                    wheel: Some(side),
+                    value: lv,
+                    message: format!(
+                        "derailment: wheelset {w} {wheel_name} wheel L/V {lv:.4} above Nadal's limit {limit:.4} for {:.4} s (from t = {since:.6} s) at t = {time:.6} s",
+                        time - since
+                    ),
+                };
+                if self.settings.stop_on_derailment {
+                    self.finish_stop(e);
+                    return true;
+                }
+                self.result.events.push(e);
+            }
+        } else {
+            self.nadal_since[k] = None;
+        }
+        false
     }
 }
 
@@ -1158,6 +1182,9 @@ fn simulate_checked(
     let laws = system.wheel_rail_laws();
     let static_wheel_load: Vec<f64> = laws.iter().map(|l| 0.5 * l.axle_load).collect();
     let has_loads = nw > 0 && static_wheel_load.iter().all(|&w| w > 0.0);
+    // The derailment checks read every loaded wheel's vertical force and L/V at every step end:
+    // the step-end evaluation of the event functions (rigid sliders) makes them too.
+    system.set_event_details(static_wheel_load.iter().any(|&w| w > 0.0));
     let lateral_rows: Vec<&Sparse> = model
         .elements
         .iter()
@@ -1198,6 +1225,9 @@ fn simulate_checked(
         result,
         forces: vec![0.0; m],
         wheels: vec![WheelsetForces::default(); nw],
+        needs_wheels: static_wheel_load.iter().any(|&w| w > 0.0),
+        loads: vec![[f64::NAN; 2]; 2 * nw],
+        row: Vec::with_capacity(nw * 2 * WHEEL_CHANNELS.len()),
         lateral_rows,
         static_wheel_load,
         nadal_limit: (tan - mu) / (1.0 + mu * tan),

@@ -125,6 +125,14 @@ struct Scratch {
     details: bool,
     /// The nonzero pattern of `constrained_minv`.
     constrained_minv_rows: SparseRows,
+    /// Each Jenkins element's deflection d \[m\] or \[rad\] and break-out F \[N\] or \[N·m\] (dither
+    /// included) at the last step end's commit, in `jenkins` order; `jenkins_ready` while they
+    /// belong to the configuration and time the next evaluation is made at (the step end's).
+    jenkins_dc: Vec<(f64, f64)>,
+    jenkins_ready: bool,
+    /// The time and configuration bits of that commit.
+    jenkins_t: u64,
+    jenkins_q: Vec<u64>,
     /// The first failure of a force law in this run.
     error: Option<CoreError>,
     /// The inputs of the last evaluation (time bits, state bits, discrete-state version) and
@@ -164,11 +172,39 @@ pub struct ModelSystem<'a> {
     drives: Vec<Drive>,
     /// Indices into `scalar` of the Jenkins elements.
     jenkins: Vec<usize>,
+    /// For each element of `scalar`, its index among the Jenkins elements (unused for others).
+    jenkins_of: Vec<usize>,
+    /// The Jenkins elements' laws and coordinates (`jenkins` order), the coordinates' terms.
+    jenkins_terms: Vec<JenkinsTerm>,
+    jenkins_rows: Vec<(usize, f64)>,
     /// M⁻¹·J_kᵀ of every rigid slider k, slider-major (n each): constant.
     minv_jt: Vec<f64>,
     /// Bumped by every change of the discrete state or the inputs (it keys the evaluation cache).
     version: u64,
+    /// Whether the event functions' evaluation also makes the wheels' contact details (a run
+    /// whose derailment checks read them at every step end: that evaluation is then the one the
+    /// checks read, instead of the wheel/rail elements run a second time for them).
+    event_details: bool,
     scratch: RefCell<Scratch>,
+}
+
+/// A Jenkins element's law and coordinates as flat data for the step loop: the same arithmetic
+/// as [`ScalarLaw::Jenkins`] with [`crate::elements::scalar::FrictionSurface::at`].
+#[derive(Debug, Clone, Copy)]
+struct JenkinsTerm {
+    /// Series stiffness k_s \[N/m\] or \[N·m/rad\].
+    ks: f64,
+    /// Constant part of the break-out F₀ \[N\] or \[N·m\].
+    break_out: f64,
+    /// A load-dependent break-out: friction coefficient μ \[-\], static load N₀ \[N\], load per
+    /// unit deflection k_N \[N/m\].
+    loaded: bool,
+    mu: f64,
+    n0: f64,
+    kn: f64,
+    /// Its deflection coordinate's and its normal load's terms in `ModelSystem::jenkins_rows`.
+    coord: (usize, usize),
+    load: (usize, usize),
 }
 
 #[inline(always)]
@@ -355,12 +391,41 @@ impl<'a> ModelSystem<'a> {
             slider_of[e] = k;
         }
         let k = sliders.len();
-        let jenkins = scalar
+        let jenkins: Vec<usize> = scalar
             .iter()
             .enumerate()
             .filter(|(_, (_, l))| matches!(l, ScalarLaw::Jenkins(..)))
             .map(|(i, _)| i)
             .collect();
+        let mut jenkins_of = vec![usize::MAX; scalar.len()];
+        let mut jenkins_terms = Vec::with_capacity(jenkins.len());
+        let mut jenkins_rows: Vec<(usize, f64)> = Vec::new();
+        for (j, &e) in jenkins.iter().enumerate() {
+            jenkins_of[e] = j;
+            let (coord, law) = scalar[e];
+            if let ScalarLaw::Jenkins(ks, surface) = law {
+                let a = jenkins_rows.len();
+                jenkins_rows.extend_from_slice(coord);
+                let b = jenkins_rows.len();
+                let (loaded, mu, n0, kn) = match &surface.load {
+                    Some(l) => {
+                        jenkins_rows.extend_from_slice(&l.coordinate);
+                        (true, l.friction_coefficient, l.static_load, l.stiffness)
+                    }
+                    None => (false, 0.0, 0.0, 0.0),
+                };
+                jenkins_terms.push(JenkinsTerm {
+                    ks: *ks,
+                    break_out: surface.break_out,
+                    loaded,
+                    mu,
+                    n0,
+                    kn,
+                    coord: (a, b),
+                    load: (b, jenkins_rows.len()),
+                });
+            }
+        }
         let mut minv_jt = vec![0.0; k * n];
         for (r, &e) in sliders.iter().enumerate() {
             let coord: &Sparse = scalar[e].0;
@@ -402,6 +467,10 @@ impl<'a> ModelSystem<'a> {
             jv: Vec::with_capacity(k),
             forces: vec![WheelsetForces::default(); wheel_rail.len()],
             details: false,
+            jenkins_dc: vec![(0.0, 0.0); jenkins.len()],
+            jenkins_ready: false,
+            jenkins_t: 0,
+            jenkins_q: vec![0; n],
             error: None,
             cached: false,
             key_t: 0,
@@ -428,8 +497,12 @@ impl<'a> ModelSystem<'a> {
             forcers: Vec::new(),
             drives,
             jenkins,
+            jenkins_of,
+            jenkins_terms,
+            jenkins_rows,
             minv_jt,
             version: 0,
+            event_details: false,
             scratch: RefCell::new(scratch),
         })
     }
@@ -457,6 +530,7 @@ impl<'a> ModelSystem<'a> {
     /// angular frequency ω \[rad/s\] (the report's "suspension dither"); `None` removes it.
     pub fn set_dither(&mut self, dither: Option<(f64, f64)>) {
         self.version += 1;
+        self.scratch.get_mut().jenkins_ready = false;
         self.dither = dither;
     }
 
@@ -464,6 +538,14 @@ impl<'a> ModelSystem<'a> {
     pub fn set_forcers(&mut self, forcers: Vec<Forcer>) {
         self.version += 1;
         self.forcers = forcers;
+    }
+
+    /// Make the event functions' evaluation (at the end of every step of a method with located
+    /// events, when the model has rigid sliders) also fill the wheels' contact details, for a run
+    /// that reads them at every step end ([`ModelSystem::wheel_forces`]). The numbers are the same
+    /// either way.
+    pub fn set_event_details(&mut self, on: bool) {
+        self.event_details = on;
     }
 
     /// Forward speed at time `t` \[m/s\].
@@ -511,6 +593,28 @@ impl<'a> ModelSystem<'a> {
                 }
             }
         }
+    }
+
+    /// Jenkins element `j`'s deflection d \[m\] or \[rad\] and break-out F \[N\] or \[N·m\] at
+    /// configuration `q` with the dither factor `dither` \[-\].
+    #[inline(always)]
+    fn jenkins_deflection(&self, j: usize, q: &[f64], dither: f64) -> (f64, f64) {
+        let term = &self.jenkins_terms[j];
+        let rows = &self.jenkins_rows;
+        let d: f64 = rows[term.coord.0..term.coord.1]
+            .iter()
+            .map(|&(i, a)| a * q[i])
+            .sum();
+        let base = if term.loaded {
+            let sum: f64 = rows[term.load.0..term.load.1]
+                .iter()
+                .map(|&(i, c)| c * q[i])
+                .sum();
+            term.break_out + term.mu * (term.n0 + term.kn * sum).max(0.0)
+        } else {
+            term.break_out
+        };
+        (d, base * dither)
     }
 
     /// The break-out factor of the dither at time `t` \[-\].
@@ -582,6 +686,20 @@ impl<'a> ModelSystem<'a> {
         let mut s = self.scratch.borrow_mut();
         self.evaluate(t, y, &mut s, true);
         wheels.copy_from_slice(&s.forces);
+    }
+
+    /// Each wheel's vertical force \[N\] and L/V \[-\] at (`t`, `y`) into `out` (two per
+    /// wheel/rail element, in element order, right wheel first), from the last evaluation with the
+    /// wheels' details when it was at exactly this time, state and discrete state, else
+    /// evaluated: what the derailment checks read at every step end, without copying the rest of
+    /// the details.
+    pub fn wheel_loads(&self, t: f64, y: &[f64], out: &mut [[f64; 2]]) {
+        let mut s = self.scratch.borrow_mut();
+        self.evaluate(t, y, &mut s, true);
+        for (o, f) in out.chunks_exact_mut(2).zip(&s.forces) {
+            o[0] = [f.right.vertical_force, f.right.l_over_v];
+            o[1] = [f.left.vertical_force, f.left.l_over_v];
+        }
     }
 
     /// The compiled model.
@@ -724,6 +842,11 @@ impl<'a> ModelSystem<'a> {
         let qf = &mut s.q_force[..n];
         let dither = self.dither_factor(t);
         let speed = self.speed_at(t);
+        // The Jenkins elements' deflections and break-outs of the step end's commit, when this
+        // evaluation is at its time and configuration (the same numbers, made once).
+        let jenkins_ready = s.jenkins_ready
+            && s.jenkins_t == t.to_bits()
+            && s.jenkins_q.iter().zip(q).all(|(k, x)| *k == x.to_bits());
         // Springs and dampers: Q = −K·q − C·q̇.
         for (i, f) in qf.iter_mut().enumerate() {
             *f = -self.stiffness.row_dot(i, q) - self.damping.row_dot(i, v);
@@ -738,6 +861,15 @@ impl<'a> ModelSystem<'a> {
                         continue;
                     }
                     dir * surface.at(q) * dither
+                }
+                ScalarLaw::Jenkins(..) => {
+                    let j = self.jenkins_of[e];
+                    let (d, cap) = if jenkins_ready {
+                        s.jenkins_dc[j]
+                    } else {
+                        self.jenkins_deflection(j, q, dither)
+                    };
+                    law.force(d, 0.0, &self.state[e], cap)
                 }
                 _ => {
                     let cap = law.friction().map_or(0.0, |sf| sf.at(q)) * dither;
@@ -989,7 +1121,7 @@ impl SwitchedSystem for ModelSystem<'_> {
             return;
         }
         let mut s = self.scratch.borrow_mut();
-        self.evaluate(t, y, &mut s, false);
+        self.evaluate(t, y, &mut s, self.event_details);
         for (k, value) in values.iter_mut().enumerate().take(self.sliders.len()) {
             *value = if self.direction[k] == 0.0 {
                 self.break_out(k, t, &y[..self.n]) - s.hold[k].abs()
@@ -1010,22 +1142,37 @@ impl SwitchedSystem for ModelSystem<'_> {
 
     fn end_step(&mut self, t: f64, y: &mut [f64], inspect: bool) {
         let n = self.n;
-        let mut moved = false;
-        for &e in &self.jenkins {
-            let (coord, law) = self.scalar[e];
-            if let ScalarLaw::Jenkins(_, surface) = law {
-                let cap = surface.at(&y[..n]) * self.dither_factor(t);
-                let d = dot(coord, &y[..n]);
+        if !self.jenkins.is_empty() {
+            let mut moved = false;
+            let dither = self.dither_factor(t);
+            let q = &y[..n];
+            let mut dcs = std::mem::take(&mut self.scratch.get_mut().jenkins_dc);
+            for (j, dc) in dcs.iter_mut().enumerate() {
+                let (d, cap) = self.jenkins_deflection(j, q, dither);
+                *dc = (d, cap);
                 // A diverged state (NaN) leaves the slider where it was: the run is stopping.
                 if d.is_finite() && cap.is_finite() {
-                    let before = self.state[e];
-                    law.commit(d, &mut self.state[e], cap);
-                    moved |= self.state[e] != before;
+                    // ScalarLaw::commit's rule: the slider moves so that |k_s·(d − z)| ≤ F.
+                    let reach = cap / self.jenkins_terms[j].ks;
+                    if let ElementState::Jenkins { slider_position } =
+                        &mut self.state[self.jenkins[j]]
+                    {
+                        let z = slider_position.clamp(d - reach, d + reach);
+                        moved |= z != *slider_position;
+                        *slider_position = z;
+                    }
                 }
             }
-        }
-        if moved {
-            self.version += 1;
+            let s = self.scratch.get_mut();
+            s.jenkins_dc = dcs;
+            s.jenkins_ready = true;
+            s.jenkins_t = t.to_bits();
+            for (k, x) in s.jenkins_q.iter_mut().zip(q) {
+                *k = x.to_bits();
+            }
+            if moved {
+                self.version += 1;
+            }
         }
         if inspect {
             for k in 0..self.sliders.len() {
