@@ -6,10 +6,13 @@
 //! \[s\] (default 0.1), method name (default `rk4-events`), or `compare` in its place: then every
 //! method at dt = 1e-4 s against Dormand–Prince at rtol 1e-11 (largest displacement error on the
 //! 1 ms grid over the largest displacement). `benches/simulate_callgrind.sh` counts instructions
-//! per step with it.
+//! per step with it. `batch` in place of the method runs the bench's batch (RK4 with events, the
+//! first `jobs` of 14, 17, 20, 23, 26, ... m/s) through `simulate_batch`: `simulate_profile 9dof
+//! 1.0 batch <threads> <repeats> <jobs>` (defaults 2, 5, 4) prints the wall time of each repeat
+//! and the smallest.
 
 use freightdyn_core::analysis::run::RunMethod;
-use freightdyn_core::analysis::run::{simulate, Disturbance, RunSpec};
+use freightdyn_core::analysis::run::{simulate, simulate_batch, BatchJob, Disturbance, RunSpec};
 use freightdyn_core::model::vehicles::vehicle;
 use freightdyn_core::model::Element;
 use freightdyn_core::CancelToken;
@@ -22,6 +25,14 @@ fn main() {
         .map_or(0.1, |s| s.parse().expect("duration [s]"));
     if args.get(3).map(String::as_str) == Some("compare") {
         compare(dofs, duration);
+        return;
+    }
+    if args.get(3).map(String::as_str) == Some("batch") {
+        let arg = |i: usize, default: usize| {
+            args.get(i)
+                .map_or(default, |s| s.parse().expect("a count"))
+        };
+        batch(dofs, duration, arg(4, 2), arg(5, 5), arg(6, 4));
         return;
     }
     let method = args
@@ -124,4 +135,33 @@ fn compare(dofs: &str, duration: f64) {
             err / scale
         );
     }
+}
+
+fn batch(dofs: &str, duration: f64, threads: usize, repeats: usize, jobs: usize) {
+    let (model, _) = bench_case(dofs, duration, RunMethod::Rk4Events);
+    let specs: Vec<RunSpec> = (0..jobs)
+        .map(|i| {
+            let (_, mut s) = bench_case(dofs, duration, RunMethod::Rk4Events);
+            s.speed = freightdyn_core::analysis::run::SpeedProfile::Constant(14.0 + 3.0 * i as f64);
+            s
+        })
+        .collect();
+    let batch_jobs: Vec<BatchJob<'_>> = specs
+        .iter()
+        .map(|s| BatchJob {
+            model: &model,
+            spec: s.clone(),
+        })
+        .collect();
+    let cancel = CancelToken::new();
+    let mut best = f64::INFINITY;
+    for _ in 0..repeats {
+        let t0 = std::time::Instant::now();
+        let out = simulate_batch(&batch_jobs, threads, &cancel, None).expect("runs");
+        let wall = t0.elapsed().as_secs_f64();
+        assert!(out.iter().all(|r| r.is_ok()));
+        best = best.min(wall);
+        println!("{jobs} jobs on {threads} threads: {:.2} ms", wall * 1e3);
+    }
+    println!("best {:.2} ms", best * 1e3);
 }

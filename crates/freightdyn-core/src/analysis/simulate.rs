@@ -212,6 +212,31 @@ fn dot(c: &Sparse, x: &[f64]) -> f64 {
     c.iter().map(|&(i, a)| a * x[i]).sum()
 }
 
+/// [`WheelRailLaw::generalised_forces`], kept out of line so that a profile shows the wheel/rail
+/// element's cost apart from the assembly around it (one call per element and evaluation).
+#[inline(never)]
+fn wheel_rail_generalised(
+    law: &WheelRailLaw,
+    state: &WheelsetState,
+    speed: f64,
+    inputs: &TrackInputs,
+) -> Result<[f64; 3]> {
+    law.generalised_forces(state, speed, inputs)
+}
+
+/// [`WheelRailLaw::forces`] (with the wheels' details), out of line like
+/// [`wheel_rail_generalised`].
+#[inline(never)]
+fn wheel_rail_forces(
+    law: &WheelRailLaw,
+    state: &WheelsetState,
+    speed: f64,
+    inputs: &TrackInputs,
+    out: &mut WheelsetForces,
+) -> Result<()> {
+    law.forces(state, speed, inputs, out)
+}
+
 /// a·b of two equal-length dense rows.
 #[inline]
 fn dense_dot(a: &[f64], b: &[f64]) -> f64 {
@@ -828,7 +853,7 @@ impl<'a> ModelSystem<'a> {
         for (k, w) in self.wheel_rail.iter().enumerate() {
             let state = self.wheelset_state(k, q, v);
             let inputs = self.track_inputs(k, t);
-            if let Err(e) = w.law.forces(&state, speed, &inputs, &mut s.forces[k]) {
+            if let Err(e) = wheel_rail_forces(w.law, &state, speed, &inputs, &mut s.forces[k]) {
                 s.error.get_or_insert(e);
             }
         }
@@ -852,6 +877,25 @@ impl<'a> ModelSystem<'a> {
             *f = -self.stiffness.row_dot(i, q) - self.damping.row_dot(i, v);
         }
         for &e in &self.nonlinear {
+            let j = self.jenkins_of[e];
+            if j != usize::MAX {
+                // A Jenkins element from its flat terms: f = k_s·(d − z) capped at ±F.
+                let (d, cap) = if jenkins_ready {
+                    s.jenkins_dc[j]
+                } else {
+                    self.jenkins_deflection(j, q, dither)
+                };
+                let term = &self.jenkins_terms[j];
+                let z = match self.state[e] {
+                    ElementState::Jenkins { slider_position } => slider_position,
+                    _ => 0.0,
+                };
+                let f = (term.ks * (d - z)).clamp(-cap, cap);
+                for &(i, c) in &self.jenkins_rows[term.coord.0..term.coord.1] {
+                    qf[i] -= c * f;
+                }
+                continue;
+            }
             let (coord, law) = self.scalar[e];
             let f = match law {
                 ScalarLaw::Coulomb(surface) => {
@@ -861,15 +905,6 @@ impl<'a> ModelSystem<'a> {
                         continue;
                     }
                     dir * surface.at(q) * dither
-                }
-                ScalarLaw::Jenkins(..) => {
-                    let j = self.jenkins_of[e];
-                    let (d, cap) = if jenkins_ready {
-                        s.jenkins_dc[j]
-                    } else {
-                        self.jenkins_deflection(j, q, dither)
-                    };
-                    law.force(d, 0.0, &self.state[e], cap)
                 }
                 _ => {
                     let cap = law.friction().map_or(0.0, |sf| sf.at(q)) * dither;
@@ -885,11 +920,10 @@ impl<'a> ModelSystem<'a> {
             let state = self.wheelset_state(k, q, v);
             let inputs = self.track_inputs(k, t);
             let result = if details {
-                w.law
-                    .forces(&state, speed, &inputs, &mut s.forces[k])
+                wheel_rail_forces(w.law, &state, speed, &inputs, &mut s.forces[k])
                     .map(|()| s.forces[k].generalised)
             } else {
-                w.law.generalised_forces(&state, speed, &inputs)
+                wheel_rail_generalised(w.law, &state, speed, &inputs)
             };
             let g = match result {
                 Ok(g) => g,
