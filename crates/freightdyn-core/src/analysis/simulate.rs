@@ -133,6 +133,9 @@ struct Scratch {
     /// The time and configuration bits of that commit.
     jenkins_t: u64,
     jenkins_q: Vec<u64>,
+    /// The fused product's input u and output (padded to whole blocks of four rows).
+    u: Vec<f64>,
+    acc_blocks: Vec<f64>,
     /// The first failure of a force law in this run.
     error: Option<CoreError>,
     /// The inputs of the last evaluation (time bits, state bits, discrete-state version) and
@@ -179,6 +182,11 @@ pub struct ModelSystem<'a> {
     jenkins_rows: Vec<(usize, f64)>,
     /// M⁻¹·J_kᵀ of every rigid slider k, slider-major (n each): constant.
     minv_jt: Vec<f64>,
+    /// Without rigid sliders (M⁻¹ fixed), the accelerations in one product: q̈ = A·u with
+    /// u = \[q, q̇, f (each nonlinear one-coordinate element's force, `nonlinear` order), g (each
+    /// wheel/rail element's three generalised forces)\] and A = M⁻¹·\[−K, −C, −J_fᵀ, J_gᵀ\] (the
+    /// same forces, M⁻¹ applied once to their coordinates instead of to their sum).
+    fused: Option<BlockRows>,
     /// Bumped by every change of the discrete state or the inputs (it keys the evaluation cache).
     version: u64,
     /// Whether the event functions' evaluation also makes the wheels' contact details (a run
@@ -296,6 +304,63 @@ impl SparseRows {
             .zip(&self.vals[a..b])
             .map(|(&j, &v)| v * x[j])
             .sum()
+    }
+}
+
+/// A matrix by blocks of four rows, each block its nonzero columns in column order with the four
+/// rows' coefficients together: out = A·u sums every row's terms in column order, four rows at a
+/// time (the rows past the matrix's end are zero).
+#[derive(Debug, Clone, Default)]
+struct BlockRows {
+    /// Block b's columns are `start[b]..start[b + 1]`.
+    start: Vec<usize>,
+    cols: Vec<usize>,
+    vals: Vec<[f64; 4]>,
+}
+
+impl BlockRows {
+    /// The blocks of the row-major r × c matrix `a`.
+    fn from_dense(a: &[f64], r: usize, c: usize) -> Self {
+        let blocks = r.div_ceil(4);
+        let mut m = BlockRows {
+            start: vec![0],
+            cols: Vec::new(),
+            vals: Vec::new(),
+        };
+        for b in 0..blocks {
+            for j in 0..c {
+                let mut v = [0.0; 4];
+                for (k, vk) in v.iter_mut().enumerate() {
+                    let i = 4 * b + k;
+                    if i < r {
+                        *vk = a[i * c + j];
+                    }
+                }
+                if v.iter().any(|&x| x != 0.0) {
+                    m.cols.push(j);
+                    m.vals.push(v);
+                }
+            }
+            m.start.push(m.cols.len());
+        }
+        m
+    }
+
+    /// out = A·u, `out` of length 4 × the number of blocks.
+    #[inline]
+    fn apply(&self, u: &[f64], out: &mut [f64]) {
+        for (b, o) in out.chunks_exact_mut(4).enumerate() {
+            let (lo, hi) = (self.start[b], self.start[b + 1]);
+            let mut acc = [0.0; 4];
+            for (&j, v) in self.cols[lo..hi].iter().zip(&self.vals[lo..hi]) {
+                let x = u[j];
+                acc[0] += v[0] * x;
+                acc[1] += v[1] * x;
+                acc[2] += v[2] * x;
+                acc[3] += v[3] * x;
+            }
+            o.copy_from_slice(&acc);
+        }
     }
 }
 
@@ -476,6 +541,42 @@ impl<'a> ModelSystem<'a> {
                 }
             }
         }
+        // Without rigid sliders: A = M⁻¹·[−K, −C, −J_fᵀ, J_gᵀ] over u = [q, q̇, f, g].
+        let nnl = nonlinear.len();
+        let width = 2 * n + nnl + 3 * wheel_rail.len();
+        let fused = sliders.is_empty().then(|| {
+            let mut b = vec![0.0; n * width];
+            for i in 0..n {
+                for j in 0..n {
+                    b[i * width + j] = -linear_kc[i * n + j];
+                    b[i * width + n + j] = -linear_kc[n * n + i * n + j];
+                }
+            }
+            for (r, &e) in nonlinear.iter().enumerate() {
+                for &(i, c) in scalar[e].0.iter() {
+                    b[i * width + 2 * n + r] -= c;
+                }
+            }
+            for (k, w) in wheel_rail.iter().enumerate() {
+                for (a, row) in w.rows.iter().enumerate() {
+                    for &(i, c) in row.iter().flat_map(|r| r.iter()) {
+                        b[i * width + 2 * n + nnl + 3 * k + a] += c;
+                    }
+                }
+            }
+            let mut a = vec![0.0; n * width];
+            for i in 0..n {
+                for l in 0..n {
+                    let m = minv[i * n + l];
+                    if m != 0.0 {
+                        for j in 0..width {
+                            a[i * width + j] += m * b[l * width + j];
+                        }
+                    }
+                }
+            }
+            BlockRows::from_dense(&a, n, width)
+        });
         let scratch = Scratch {
             q_force: vec![0.0; n],
             acc: vec![0.0; n],
@@ -492,6 +593,8 @@ impl<'a> ModelSystem<'a> {
             jv: Vec::with_capacity(k),
             forces: vec![WheelsetForces::default(); wheel_rail.len()],
             details: false,
+            u: vec![0.0; width],
+            acc_blocks: vec![0.0; 4 * n.div_ceil(4)],
             jenkins_dc: vec![(0.0, 0.0); jenkins.len()],
             jenkins_ready: false,
             jenkins_t: 0,
@@ -526,6 +629,7 @@ impl<'a> ModelSystem<'a> {
             jenkins_terms,
             jenkins_rows,
             minv_jt,
+            fused,
             version: 0,
             event_details: false,
             scratch: RefCell::new(scratch),
@@ -860,10 +964,101 @@ impl<'a> ModelSystem<'a> {
         s.details = true;
     }
 
+    /// [`ModelSystem::evaluate_uncached`] without rigid sliders: every force into `s.u`, then the
+    /// accelerations as one product ([`ModelSystem::fused`]).
+    fn evaluate_fused(&self, op: &BlockRows, t: f64, y: &[f64], s: &mut Scratch, details: bool) {
+        let n = self.n;
+        let (q, v) = (&y[..n], &y[n..2 * n]);
+        let dither = self.dither_factor(t);
+        let speed = self.speed_at(t);
+        let jenkins_ready = s.jenkins_ready
+            && s.jenkins_t == t.to_bits()
+            && s.jenkins_q.iter().zip(q).all(|(k, x)| *k == x.to_bits());
+        let u = &mut s.u;
+        u[..2 * n].copy_from_slice(&y[..2 * n]);
+        let nnl = self.nonlinear.len();
+        for (r, &e) in self.nonlinear.iter().enumerate() {
+            let j = self.jenkins_of[e];
+            u[2 * n + r] = if j != usize::MAX {
+                let (d, cap) = if jenkins_ready {
+                    s.jenkins_dc[j]
+                } else {
+                    self.jenkins_deflection(j, q, dither)
+                };
+                let z = match self.state[e] {
+                    ElementState::Jenkins { slider_position } => slider_position,
+                    _ => 0.0,
+                };
+                (self.jenkins_terms[j].ks * (d - z)).clamp(-cap, cap)
+            } else {
+                let (coord, law) = self.scalar[e];
+                let cap = law.friction().map_or(0.0, |sf| sf.at(q)) * dither;
+                let rate = if law.uses_rate() { dot(coord, v) } else { 0.0 };
+                law.force(dot(coord, q), rate, &self.state[e], cap)
+            };
+        }
+        let mut failed = false;
+        for (k, w) in self.wheel_rail.iter().enumerate() {
+            let state = self.wheelset_state(k, q, v);
+            let inputs = self.track_inputs(k, t);
+            let result = if details {
+                wheel_rail_forces(w.law, &state, speed, &inputs, &mut s.forces[k])
+                    .map(|()| s.forces[k].generalised)
+            } else {
+                wheel_rail_generalised(w.law, &state, speed, &inputs)
+            };
+            match result {
+                Ok(g) => {
+                    s.forces[k].generalised = g;
+                    u[2 * n + nnl + 3 * k..2 * n + nnl + 3 * k + 3].copy_from_slice(&g);
+                }
+                Err(e) => {
+                    s.error.get_or_insert(e);
+                    failed = true;
+                }
+            }
+        }
+        s.details = details;
+        op.apply(u, &mut s.acc_blocks);
+        s.acc.copy_from_slice(&s.acc_blocks[..n]);
+        if failed {
+            s.acc.fill(f64::NAN);
+            return;
+        }
+        if self.drives.is_empty() && self.forcers.is_empty() {
+            return;
+        }
+        // Prescribed forces: their generalised forces through M⁻¹ (the constrained inverse mass,
+        // which is M⁻¹ without rigid sliders).
+        let qf = &mut s.q_force[..n];
+        qf.fill(0.0);
+        for d in &self.drives {
+            let p = d.at(t);
+            for &(i, c) in &d.coordinate {
+                qf[i] += c * p;
+            }
+        }
+        for f in &self.forcers {
+            let p = f.at(t);
+            if p != 0.0 {
+                for &(i, c) in &f.coordinate {
+                    qf[i] += c * p;
+                }
+            }
+        }
+        let qf = &s.q_force[..n];
+        for (i, a) in s.acc.iter_mut().enumerate() {
+            *a += s.constrained_minv_rows.row_dot(i, qf);
+        }
+    }
+
     fn evaluate_uncached(&self, t: f64, y: &[f64], s: &mut Scratch, details: bool) {
         let n = self.n;
         let (q, v) = (&y[..n], &y[n..2 * n]);
         self.ensure_stuck(s);
+        if let Some(op) = &self.fused {
+            return self.evaluate_fused(op, t, y, s, details);
+        }
         let qf = &mut s.q_force[..n];
         let dither = self.dither_factor(t);
         let speed = self.speed_at(t);
