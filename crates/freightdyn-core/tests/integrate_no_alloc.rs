@@ -164,3 +164,48 @@ fn no_allocation_per_step() {
         }
     }
 }
+
+/// A compiled vehicle as the simulator runs it (issue 15): the L&N hopper's 9 DOF model with its
+/// Jenkins sliders and tabulated wheel/rail geometry (the one-product path), and the 5 DOF half
+/// car with rigid sliders (holding forces, located events): no allocation per step either.
+#[test]
+fn model_system_allocates_nothing_per_step() {
+    use freightdyn_core::analysis::simulate::ModelSystem;
+    use freightdyn_core::model::vehicles::vehicle;
+    use freightdyn_core::model::Element;
+    let run = |model: &freightdyn_core::model::compile::CompiledModel, method: Method, steps| {
+        let mut sys = ModelSystem::new(model, 20.0, Vec::new()).expect("system");
+        let mut y = vec![0.0; sys.dim()];
+        let dof = model
+            .dof_names
+            .iter()
+            .position(|d| d == "front_truck.lateral" || d == "truck.lateral")
+            .expect("truck");
+        y[dof] = 3e-3;
+        let mut integrator =
+            Integrator::new(FixedStep::new(method, 1e-4).expect("valid"), &sys).expect("sizes");
+        let cancel = CancelToken::new();
+        let before = allocations();
+        integrator
+            .run(&mut sys, 0.0, &mut y, steps, &cancel, &mut Discard)
+            .expect("runs");
+        allocations() - before
+    };
+    let nine = vehicle("ln-hopper", 6, "9dof")
+        .and_then(|m| m.compile())
+        .expect("model");
+    let mut half = vehicle("ln-hopper", 6, "5dof").expect("model");
+    for e in &mut half.elements {
+        if let Element::CoulombFriction {
+            stick_stiffness, ..
+        } = e
+        {
+            *stick_stiffness = None;
+        }
+    }
+    let half = half.compile().expect("model");
+    for method in [Method::Rk4, Method::Rk4Events, Method::SemiImplicitEuler] {
+        assert_eq!(run(&nine, method, 10), run(&nine, method, 2000), "9 DOF, {method:?}");
+        assert_eq!(run(&half, method, 10), run(&half, method, 2000), "5 DOF rigid, {method:?}");
+    }
+}

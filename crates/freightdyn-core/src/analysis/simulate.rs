@@ -1475,6 +1475,70 @@ mod tests {
     }
 
     #[test]
+    fn fused_accelerations_equal_the_mass_solve_of_the_element_forces() {
+        // The one-product accelerations A·[q, q̇, f, g] against M⁻¹·Q assembled element by element
+        // from each element's force (`outputs`) and solved with M's LU factors (no precomputed
+        // product), for the hopper's 9, 17 and 23 DOF models off the centre, every DOF displaced
+        // and moving; tolerance 1e-12 of the largest acceleration.
+        for dofs in ["9dof", "17dof", "23dof"] {
+            let model = crate::model::vehicles::vehicle("ln-hopper", 6, dofs)
+                .unwrap()
+                .compile()
+                .unwrap();
+            let n = model.n();
+            let sys = ModelSystem::new(&model, 20.0, Vec::new()).unwrap();
+            assert!(sys.fused.is_some(), "{dofs}: no rigid slider, one product");
+            let y: Vec<f64> = (0..2 * n)
+                .map(|i| 2e-4 * (0.7 * i as f64 + 0.3).sin())
+                .collect();
+            let mut d = vec![0.0; 2 * n];
+            sys.rhs(0.0, &y, &mut d);
+            let mut forces = vec![0.0; model.elements.len()];
+            let mut wheels = vec![WheelsetForces::default(); sys.wheelset_count()];
+            sys.outputs(0.0, &y, &mut forces, &mut wheels);
+            let mut qf = vec![0.0; n];
+            let mut w = 0;
+            for (e, f) in model.elements.iter().zip(&forces) {
+                match e {
+                    Resolved::Scalar { coordinate, .. } => {
+                        for &(i, c) in coordinate {
+                            qf[i] -= c * f;
+                        }
+                    }
+                    Resolved::WheelRail {
+                        lateral,
+                        yaw,
+                        torsion,
+                        ..
+                    } => {
+                        let g = wheels[w].generalised;
+                        w += 1;
+                        for (row, ga) in [Some(lateral), Some(yaw), torsion.as_ref()].iter().zip(g)
+                        {
+                            for &(i, c) in row.iter().flat_map(|r| r.iter()) {
+                                qf[i] += c * ga;
+                            }
+                        }
+                    }
+                }
+            }
+            let m = DMatrix::from_row_slice(n, n, &model.mass);
+            let acc = m.lu().solve(&nalgebra::DVector::from_vec(qf)).unwrap();
+            let scale = acc.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            assert!(scale > 0.0);
+            assert_eq!(&d[..n], &y[n..]);
+            for i in 0..n {
+                assert!(
+                    (d[n + i] - acc[i]).abs() <= 1e-12 * scale,
+                    "{dofs} DOF {i}: {} vs {} (largest {scale})",
+                    d[n + i],
+                    acc[i]
+                );
+            }
+        }
+    }
+
+    #[test]
     fn free_vibration_follows_the_eigen_solution() {
         // Linear check: a damped two-DOF chain started in the real part of its least-damped mode;
         // after ten periods the simulated state equals Re(v·e^{λt}) of the eigen analysis.
