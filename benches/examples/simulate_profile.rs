@@ -28,10 +28,8 @@ fn main() {
         return;
     }
     if args.get(3).map(String::as_str) == Some("batch") {
-        let arg = |i: usize, default: usize| {
-            args.get(i)
-                .map_or(default, |s| s.parse().expect("a count"))
-        };
+        let arg =
+            |i: usize, default: usize| args.get(i).map_or(default, |s| s.parse().expect("a count"));
         batch(dofs, duration, arg(4, 2), arg(5, 5), arg(6, 4));
         return;
     }

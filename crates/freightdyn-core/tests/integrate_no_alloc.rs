@@ -205,7 +205,15 @@ fn model_system_allocates_nothing_per_step() {
     }
     let half = half.compile().expect("model");
     for method in [Method::Rk4, Method::Rk4Events, Method::SemiImplicitEuler] {
-        assert_eq!(run(&nine, method, 10), run(&nine, method, 2000), "9 DOF, {method:?}");
-        assert_eq!(run(&half, method, 10), run(&half, method, 2000), "5 DOF rigid, {method:?}");
+        assert_eq!(
+            run(&nine, method, 10),
+            run(&nine, method, 2000),
+            "9 DOF, {method:?}"
+        );
+        assert_eq!(
+            run(&half, method, 10),
+            run(&half, method, 2000),
+            "5 DOF rigid, {method:?}"
+        );
     }
 }

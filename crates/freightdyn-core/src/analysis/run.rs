@@ -1032,7 +1032,14 @@ impl<'a> Recorder<'a> {
     /// [`Recorder::check_events`] for wheel `k` (wheelset k / 2; right wheel at even k) near or
     /// beyond a threshold: wheel lift and Nadal's limit. True when the run stops here.
     #[inline(never)]
-    fn check_wheel(&mut self, k: usize, t: f64, prev_t: Option<f64>, vertical: f64, lv: f64) -> bool {
+    fn check_wheel(
+        &mut self,
+        k: usize,
+        t: f64,
+        prev_t: Option<f64>,
+        vertical: f64,
+        lv: f64,
+    ) -> bool {
         if !(vertical.is_finite() && lv.is_finite()) {
             return false;
         }
