@@ -1387,7 +1387,10 @@ impl SwitchedSystem for ModelSystem<'_> {
                         &mut self.state[self.jenkins[j]]
                     {
                         let z = slider_position.clamp(d - reach, d + reach);
-                        moved |= z != *slider_position;
+                        // Whether the slider moved at all (it keys the evaluation cache): exact.
+                        #[allow(clippy::float_cmp)]
+                        let changed = z != *slider_position;
+                        moved |= changed;
                         *slider_position = z;
                     }
                 }
