@@ -125,6 +125,17 @@ struct Scratch {
     details: bool,
     /// The nonzero pattern of `constrained_minv`.
     constrained_minv_rows: SparseRows,
+    /// Each Jenkins element's deflection d \[m\] or \[rad\] and break-out F \[N\] or \[N·m\] (dither
+    /// included) at the last step end's commit, in `jenkins` order; `jenkins_ready` while they
+    /// belong to the configuration and time the next evaluation is made at (the step end's).
+    jenkins_dc: Vec<(f64, f64)>,
+    jenkins_ready: bool,
+    /// The time and configuration bits of that commit.
+    jenkins_t: u64,
+    jenkins_q: Vec<u64>,
+    /// The fused product's input u and output (padded to whole blocks of four rows).
+    u: Vec<f64>,
+    acc_blocks: Vec<f64>,
     /// The first failure of a force law in this run.
     error: Option<CoreError>,
     /// The inputs of the last evaluation (time bits, state bits, discrete-state version) and
@@ -164,16 +175,74 @@ pub struct ModelSystem<'a> {
     drives: Vec<Drive>,
     /// Indices into `scalar` of the Jenkins elements.
     jenkins: Vec<usize>,
+    /// For each element of `scalar`, its index among the Jenkins elements (unused for others).
+    jenkins_of: Vec<usize>,
+    /// The Jenkins elements' laws and coordinates (`jenkins` order), the coordinates' terms.
+    jenkins_terms: Vec<JenkinsTerm>,
+    jenkins_rows: Vec<(usize, f64)>,
     /// M⁻¹·J_kᵀ of every rigid slider k, slider-major (n each): constant.
     minv_jt: Vec<f64>,
+    /// Without rigid sliders (M⁻¹ fixed), the accelerations in one product: q̈ = A·u with
+    /// u = \[q, q̇, f (each nonlinear one-coordinate element's force, `nonlinear` order), g (each
+    /// wheel/rail element's three generalised forces)\] and A = M⁻¹·\[−K, −C, −J_fᵀ, J_gᵀ\] (the
+    /// same forces, M⁻¹ applied once to their coordinates instead of to their sum).
+    fused: Option<BlockRows>,
     /// Bumped by every change of the discrete state or the inputs (it keys the evaluation cache).
     version: u64,
+    /// Whether the event functions' evaluation also makes the wheels' contact details (a run
+    /// whose derailment checks read them at every step end: that evaluation is then the one the
+    /// checks read, instead of the wheel/rail elements run a second time for them).
+    event_details: bool,
     scratch: RefCell<Scratch>,
+}
+
+/// A Jenkins element's law and coordinates as flat data for the step loop: the same arithmetic
+/// as [`ScalarLaw::Jenkins`] with [`crate::elements::scalar::FrictionSurface::at`].
+#[derive(Debug, Clone, Copy)]
+struct JenkinsTerm {
+    /// Series stiffness k_s \[N/m\] or \[N·m/rad\].
+    ks: f64,
+    /// Constant part of the break-out F₀ \[N\] or \[N·m\].
+    break_out: f64,
+    /// A load-dependent break-out: friction coefficient μ \[-\], static load N₀ \[N\], load per
+    /// unit deflection k_N \[N/m\].
+    loaded: bool,
+    mu: f64,
+    n0: f64,
+    kn: f64,
+    /// Its deflection coordinate's and its normal load's terms in `ModelSystem::jenkins_rows`.
+    coord: (usize, usize),
+    load: (usize, usize),
 }
 
 #[inline(always)]
 fn dot(c: &Sparse, x: &[f64]) -> f64 {
     c.iter().map(|&(i, a)| a * x[i]).sum()
+}
+
+/// [`WheelRailLaw::generalised_forces`], kept out of line so that a profile shows the wheel/rail
+/// element's cost apart from the assembly around it (one call per element and evaluation).
+#[inline(never)]
+fn wheel_rail_generalised(
+    law: &WheelRailLaw,
+    state: &WheelsetState,
+    speed: f64,
+    inputs: &TrackInputs,
+) -> Result<[f64; 3]> {
+    law.generalised_forces(state, speed, inputs)
+}
+
+/// [`WheelRailLaw::forces`] (with the wheels' details), out of line like
+/// [`wheel_rail_generalised`].
+#[inline(never)]
+fn wheel_rail_forces(
+    law: &WheelRailLaw,
+    state: &WheelsetState,
+    speed: f64,
+    inputs: &TrackInputs,
+    out: &mut WheelsetForces,
+) -> Result<()> {
+    law.forces(state, speed, inputs, out)
 }
 
 /// a·b of two equal-length dense rows.
@@ -235,6 +304,63 @@ impl SparseRows {
             .zip(&self.vals[a..b])
             .map(|(&j, &v)| v * x[j])
             .sum()
+    }
+}
+
+/// A matrix by blocks of four rows, each block its nonzero columns in column order with the four
+/// rows' coefficients together: out = A·u sums every row's terms in column order, four rows at a
+/// time (the rows past the matrix's end are zero).
+#[derive(Debug, Clone, Default)]
+struct BlockRows {
+    /// Block b's columns are `start[b]..start[b + 1]`.
+    start: Vec<usize>,
+    cols: Vec<usize>,
+    vals: Vec<[f64; 4]>,
+}
+
+impl BlockRows {
+    /// The blocks of the row-major r × c matrix `a`.
+    fn from_dense(a: &[f64], r: usize, c: usize) -> Self {
+        let blocks = r.div_ceil(4);
+        let mut m = BlockRows {
+            start: vec![0],
+            cols: Vec::new(),
+            vals: Vec::new(),
+        };
+        for b in 0..blocks {
+            for j in 0..c {
+                let mut v = [0.0; 4];
+                for (k, vk) in v.iter_mut().enumerate() {
+                    let i = 4 * b + k;
+                    if i < r {
+                        *vk = a[i * c + j];
+                    }
+                }
+                if v.iter().any(|&x| x != 0.0) {
+                    m.cols.push(j);
+                    m.vals.push(v);
+                }
+            }
+            m.start.push(m.cols.len());
+        }
+        m
+    }
+
+    /// out = A·u, `out` of length 4 × the number of blocks.
+    #[inline]
+    fn apply(&self, u: &[f64], out: &mut [f64]) {
+        for (b, o) in out.chunks_exact_mut(4).enumerate() {
+            let (lo, hi) = (self.start[b], self.start[b + 1]);
+            let mut acc = [0.0; 4];
+            for (&j, v) in self.cols[lo..hi].iter().zip(&self.vals[lo..hi]) {
+                let x = u[j];
+                acc[0] += v[0] * x;
+                acc[1] += v[1] * x;
+                acc[2] += v[2] * x;
+                acc[3] += v[3] * x;
+            }
+            o.copy_from_slice(&acc);
+        }
     }
 }
 
@@ -355,12 +481,41 @@ impl<'a> ModelSystem<'a> {
             slider_of[e] = k;
         }
         let k = sliders.len();
-        let jenkins = scalar
+        let jenkins: Vec<usize> = scalar
             .iter()
             .enumerate()
             .filter(|(_, (_, l))| matches!(l, ScalarLaw::Jenkins(..)))
             .map(|(i, _)| i)
             .collect();
+        let mut jenkins_of = vec![usize::MAX; scalar.len()];
+        let mut jenkins_terms = Vec::with_capacity(jenkins.len());
+        let mut jenkins_rows: Vec<(usize, f64)> = Vec::new();
+        for (j, &e) in jenkins.iter().enumerate() {
+            jenkins_of[e] = j;
+            let (coord, law) = scalar[e];
+            if let ScalarLaw::Jenkins(ks, surface) = law {
+                let a = jenkins_rows.len();
+                jenkins_rows.extend_from_slice(coord);
+                let b = jenkins_rows.len();
+                let (loaded, mu, n0, kn) = match &surface.load {
+                    Some(l) => {
+                        jenkins_rows.extend_from_slice(&l.coordinate);
+                        (true, l.friction_coefficient, l.static_load, l.stiffness)
+                    }
+                    None => (false, 0.0, 0.0, 0.0),
+                };
+                jenkins_terms.push(JenkinsTerm {
+                    ks: *ks,
+                    break_out: surface.break_out,
+                    loaded,
+                    mu,
+                    n0,
+                    kn,
+                    coord: (a, b),
+                    load: (b, jenkins_rows.len()),
+                });
+            }
+        }
         let mut minv_jt = vec![0.0; k * n];
         for (r, &e) in sliders.iter().enumerate() {
             let coord: &Sparse = scalar[e].0;
@@ -386,6 +541,42 @@ impl<'a> ModelSystem<'a> {
                 }
             }
         }
+        // Without rigid sliders: A = M⁻¹·[−K, −C, −J_fᵀ, J_gᵀ] over u = [q, q̇, f, g].
+        let nnl = nonlinear.len();
+        let width = 2 * n + nnl + 3 * wheel_rail.len();
+        let fused = sliders.is_empty().then(|| {
+            let mut b = vec![0.0; n * width];
+            for i in 0..n {
+                for j in 0..n {
+                    b[i * width + j] = -linear_kc[i * n + j];
+                    b[i * width + n + j] = -linear_kc[n * n + i * n + j];
+                }
+            }
+            for (r, &e) in nonlinear.iter().enumerate() {
+                for &(i, c) in scalar[e].0.iter() {
+                    b[i * width + 2 * n + r] -= c;
+                }
+            }
+            for (k, w) in wheel_rail.iter().enumerate() {
+                for (a, row) in w.rows.iter().enumerate() {
+                    for &(i, c) in row.iter().flat_map(|r| r.iter()) {
+                        b[i * width + 2 * n + nnl + 3 * k + a] += c;
+                    }
+                }
+            }
+            let mut a = vec![0.0; n * width];
+            for i in 0..n {
+                for l in 0..n {
+                    let m = minv[i * n + l];
+                    if m != 0.0 {
+                        for j in 0..width {
+                            a[i * width + j] += m * b[l * width + j];
+                        }
+                    }
+                }
+            }
+            BlockRows::from_dense(&a, n, width)
+        });
         let scratch = Scratch {
             q_force: vec![0.0; n],
             acc: vec![0.0; n],
@@ -402,6 +593,12 @@ impl<'a> ModelSystem<'a> {
             jv: Vec::with_capacity(k),
             forces: vec![WheelsetForces::default(); wheel_rail.len()],
             details: false,
+            u: vec![0.0; width],
+            acc_blocks: vec![0.0; 4 * n.div_ceil(4)],
+            jenkins_dc: vec![(0.0, 0.0); jenkins.len()],
+            jenkins_ready: false,
+            jenkins_t: 0,
+            jenkins_q: vec![0; n],
             error: None,
             cached: false,
             key_t: 0,
@@ -428,8 +625,13 @@ impl<'a> ModelSystem<'a> {
             forcers: Vec::new(),
             drives,
             jenkins,
+            jenkins_of,
+            jenkins_terms,
+            jenkins_rows,
             minv_jt,
+            fused,
             version: 0,
+            event_details: false,
             scratch: RefCell::new(scratch),
         })
     }
@@ -457,6 +659,7 @@ impl<'a> ModelSystem<'a> {
     /// angular frequency ω \[rad/s\] (the report's "suspension dither"); `None` removes it.
     pub fn set_dither(&mut self, dither: Option<(f64, f64)>) {
         self.version += 1;
+        self.scratch.get_mut().jenkins_ready = false;
         self.dither = dither;
     }
 
@@ -464,6 +667,14 @@ impl<'a> ModelSystem<'a> {
     pub fn set_forcers(&mut self, forcers: Vec<Forcer>) {
         self.version += 1;
         self.forcers = forcers;
+    }
+
+    /// Make the event functions' evaluation (at the end of every step of a method with located
+    /// events, when the model has rigid sliders) also fill the wheels' contact details, for a run
+    /// that reads them at every step end ([`ModelSystem::wheel_forces`]). The numbers are the same
+    /// either way.
+    pub fn set_event_details(&mut self, on: bool) {
+        self.event_details = on;
     }
 
     /// Forward speed at time `t` \[m/s\].
@@ -511,6 +722,28 @@ impl<'a> ModelSystem<'a> {
                 }
             }
         }
+    }
+
+    /// Jenkins element `j`'s deflection d \[m\] or \[rad\] and break-out F \[N\] or \[N·m\] at
+    /// configuration `q` with the dither factor `dither` \[-\].
+    #[inline(always)]
+    fn jenkins_deflection(&self, j: usize, q: &[f64], dither: f64) -> (f64, f64) {
+        let term = &self.jenkins_terms[j];
+        let rows = &self.jenkins_rows;
+        let d: f64 = rows[term.coord.0..term.coord.1]
+            .iter()
+            .map(|&(i, a)| a * q[i])
+            .sum();
+        let base = if term.loaded {
+            let sum: f64 = rows[term.load.0..term.load.1]
+                .iter()
+                .map(|&(i, c)| c * q[i])
+                .sum();
+            term.break_out + term.mu * (term.n0 + term.kn * sum).max(0.0)
+        } else {
+            term.break_out
+        };
+        (d, base * dither)
     }
 
     /// The break-out factor of the dither at time `t` \[-\].
@@ -582,6 +815,20 @@ impl<'a> ModelSystem<'a> {
         let mut s = self.scratch.borrow_mut();
         self.evaluate(t, y, &mut s, true);
         wheels.copy_from_slice(&s.forces);
+    }
+
+    /// Each wheel's vertical force \[N\] and L/V \[-\] at (`t`, `y`) into `out` (two per
+    /// wheel/rail element, in element order, right wheel first), from the last evaluation with the
+    /// wheels' details when it was at exactly this time, state and discrete state, else
+    /// evaluated: what the derailment checks read at every step end, without copying the rest of
+    /// the details.
+    pub fn wheel_loads(&self, t: f64, y: &[f64], out: &mut [[f64; 2]]) {
+        let mut s = self.scratch.borrow_mut();
+        self.evaluate(t, y, &mut s, true);
+        for (o, f) in out.chunks_exact_mut(2).zip(&s.forces) {
+            o[0] = [f.right.vertical_force, f.right.l_over_v];
+            o[1] = [f.left.vertical_force, f.left.l_over_v];
+        }
     }
 
     /// The compiled model.
@@ -710,25 +957,140 @@ impl<'a> ModelSystem<'a> {
         for (k, w) in self.wheel_rail.iter().enumerate() {
             let state = self.wheelset_state(k, q, v);
             let inputs = self.track_inputs(k, t);
-            if let Err(e) = w.law.forces(&state, speed, &inputs, &mut s.forces[k]) {
+            if let Err(e) = wheel_rail_forces(w.law, &state, speed, &inputs, &mut s.forces[k]) {
                 s.error.get_or_insert(e);
             }
         }
         s.details = true;
     }
 
+    /// [`ModelSystem::evaluate_uncached`] without rigid sliders: every force into `s.u`, then the
+    /// accelerations as one product ([`ModelSystem::fused`]).
+    fn evaluate_fused(&self, op: &BlockRows, t: f64, y: &[f64], s: &mut Scratch, details: bool) {
+        let n = self.n;
+        let (q, v) = (&y[..n], &y[n..2 * n]);
+        let dither = self.dither_factor(t);
+        let speed = self.speed_at(t);
+        let jenkins_ready = s.jenkins_ready
+            && s.jenkins_t == t.to_bits()
+            && s.jenkins_q.iter().zip(q).all(|(k, x)| *k == x.to_bits());
+        let u = &mut s.u;
+        u[..2 * n].copy_from_slice(&y[..2 * n]);
+        let nnl = self.nonlinear.len();
+        for (r, &e) in self.nonlinear.iter().enumerate() {
+            let j = self.jenkins_of[e];
+            u[2 * n + r] = if j != usize::MAX {
+                let (d, cap) = if jenkins_ready {
+                    s.jenkins_dc[j]
+                } else {
+                    self.jenkins_deflection(j, q, dither)
+                };
+                let z = match self.state[e] {
+                    ElementState::Jenkins { slider_position } => slider_position,
+                    _ => 0.0,
+                };
+                (self.jenkins_terms[j].ks * (d - z)).clamp(-cap, cap)
+            } else {
+                let (coord, law) = self.scalar[e];
+                let cap = law.friction().map_or(0.0, |sf| sf.at(q)) * dither;
+                let rate = if law.uses_rate() { dot(coord, v) } else { 0.0 };
+                law.force(dot(coord, q), rate, &self.state[e], cap)
+            };
+        }
+        let mut failed = false;
+        for (k, w) in self.wheel_rail.iter().enumerate() {
+            let state = self.wheelset_state(k, q, v);
+            let inputs = self.track_inputs(k, t);
+            let result = if details {
+                wheel_rail_forces(w.law, &state, speed, &inputs, &mut s.forces[k])
+                    .map(|()| s.forces[k].generalised)
+            } else {
+                wheel_rail_generalised(w.law, &state, speed, &inputs)
+            };
+            match result {
+                Ok(g) => {
+                    s.forces[k].generalised = g;
+                    u[2 * n + nnl + 3 * k..2 * n + nnl + 3 * k + 3].copy_from_slice(&g);
+                }
+                Err(e) => {
+                    s.error.get_or_insert(e);
+                    failed = true;
+                }
+            }
+        }
+        s.details = details;
+        op.apply(u, &mut s.acc_blocks);
+        s.acc.copy_from_slice(&s.acc_blocks[..n]);
+        if failed {
+            s.acc.fill(f64::NAN);
+            return;
+        }
+        if self.drives.is_empty() && self.forcers.is_empty() {
+            return;
+        }
+        // Prescribed forces: their generalised forces through M⁻¹ (the constrained inverse mass,
+        // which is M⁻¹ without rigid sliders).
+        let qf = &mut s.q_force[..n];
+        qf.fill(0.0);
+        for d in &self.drives {
+            let p = d.at(t);
+            for &(i, c) in &d.coordinate {
+                qf[i] += c * p;
+            }
+        }
+        for f in &self.forcers {
+            let p = f.at(t);
+            if p != 0.0 {
+                for &(i, c) in &f.coordinate {
+                    qf[i] += c * p;
+                }
+            }
+        }
+        let qf = &s.q_force[..n];
+        for (i, a) in s.acc.iter_mut().enumerate() {
+            *a += s.constrained_minv_rows.row_dot(i, qf);
+        }
+    }
+
     fn evaluate_uncached(&self, t: f64, y: &[f64], s: &mut Scratch, details: bool) {
         let n = self.n;
         let (q, v) = (&y[..n], &y[n..2 * n]);
         self.ensure_stuck(s);
+        if let Some(op) = &self.fused {
+            return self.evaluate_fused(op, t, y, s, details);
+        }
         let qf = &mut s.q_force[..n];
         let dither = self.dither_factor(t);
         let speed = self.speed_at(t);
+        // The Jenkins elements' deflections and break-outs of the step end's commit, when this
+        // evaluation is at its time and configuration (the same numbers, made once).
+        let jenkins_ready = s.jenkins_ready
+            && s.jenkins_t == t.to_bits()
+            && s.jenkins_q.iter().zip(q).all(|(k, x)| *k == x.to_bits());
         // Springs and dampers: Q = −K·q − C·q̇.
         for (i, f) in qf.iter_mut().enumerate() {
             *f = -self.stiffness.row_dot(i, q) - self.damping.row_dot(i, v);
         }
         for &e in &self.nonlinear {
+            let j = self.jenkins_of[e];
+            if j != usize::MAX {
+                // A Jenkins element from its flat terms: f = k_s·(d − z) capped at ±F.
+                let (d, cap) = if jenkins_ready {
+                    s.jenkins_dc[j]
+                } else {
+                    self.jenkins_deflection(j, q, dither)
+                };
+                let term = &self.jenkins_terms[j];
+                let z = match self.state[e] {
+                    ElementState::Jenkins { slider_position } => slider_position,
+                    _ => 0.0,
+                };
+                let f = (term.ks * (d - z)).clamp(-cap, cap);
+                for &(i, c) in &self.jenkins_rows[term.coord.0..term.coord.1] {
+                    qf[i] -= c * f;
+                }
+                continue;
+            }
             let (coord, law) = self.scalar[e];
             let f = match law {
                 ScalarLaw::Coulomb(surface) => {
@@ -753,11 +1115,10 @@ impl<'a> ModelSystem<'a> {
             let state = self.wheelset_state(k, q, v);
             let inputs = self.track_inputs(k, t);
             let result = if details {
-                w.law
-                    .forces(&state, speed, &inputs, &mut s.forces[k])
+                wheel_rail_forces(w.law, &state, speed, &inputs, &mut s.forces[k])
                     .map(|()| s.forces[k].generalised)
             } else {
-                w.law.generalised_forces(&state, speed, &inputs)
+                wheel_rail_generalised(w.law, &state, speed, &inputs)
             };
             let g = match result {
                 Ok(g) => g,
@@ -989,7 +1350,7 @@ impl SwitchedSystem for ModelSystem<'_> {
             return;
         }
         let mut s = self.scratch.borrow_mut();
-        self.evaluate(t, y, &mut s, false);
+        self.evaluate(t, y, &mut s, self.event_details);
         for (k, value) in values.iter_mut().enumerate().take(self.sliders.len()) {
             *value = if self.direction[k] == 0.0 {
                 self.break_out(k, t, &y[..self.n]) - s.hold[k].abs()
@@ -1010,22 +1371,40 @@ impl SwitchedSystem for ModelSystem<'_> {
 
     fn end_step(&mut self, t: f64, y: &mut [f64], inspect: bool) {
         let n = self.n;
-        let mut moved = false;
-        for &e in &self.jenkins {
-            let (coord, law) = self.scalar[e];
-            if let ScalarLaw::Jenkins(_, surface) = law {
-                let cap = surface.at(&y[..n]) * self.dither_factor(t);
-                let d = dot(coord, &y[..n]);
+        if !self.jenkins.is_empty() {
+            let mut moved = false;
+            let dither = self.dither_factor(t);
+            let q = &y[..n];
+            let mut dcs = std::mem::take(&mut self.scratch.get_mut().jenkins_dc);
+            for (j, dc) in dcs.iter_mut().enumerate() {
+                let (d, cap) = self.jenkins_deflection(j, q, dither);
+                *dc = (d, cap);
                 // A diverged state (NaN) leaves the slider where it was: the run is stopping.
                 if d.is_finite() && cap.is_finite() {
-                    let before = self.state[e];
-                    law.commit(d, &mut self.state[e], cap);
-                    moved |= self.state[e] != before;
+                    // ScalarLaw::commit's rule: the slider moves so that |k_s·(d − z)| ≤ F.
+                    let reach = cap / self.jenkins_terms[j].ks;
+                    if let ElementState::Jenkins { slider_position } =
+                        &mut self.state[self.jenkins[j]]
+                    {
+                        let z = slider_position.clamp(d - reach, d + reach);
+                        // Whether the slider moved at all (it keys the evaluation cache): exact.
+                        #[allow(clippy::float_cmp)]
+                        let changed = z != *slider_position;
+                        moved |= changed;
+                        *slider_position = z;
+                    }
                 }
             }
-        }
-        if moved {
-            self.version += 1;
+            let s = self.scratch.get_mut();
+            s.jenkins_dc = dcs;
+            s.jenkins_ready = true;
+            s.jenkins_t = t.to_bits();
+            for (k, x) in s.jenkins_q.iter_mut().zip(q) {
+                *k = x.to_bits();
+            }
+            if moved {
+                self.version += 1;
+            }
         }
         if inspect {
             for k in 0..self.sliders.len() {
@@ -1094,6 +1473,70 @@ mod tests {
                         model.is_stuck(0)
                     );
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn fused_accelerations_equal_the_mass_solve_of_the_element_forces() {
+        // The one-product accelerations A·[q, q̇, f, g] against M⁻¹·Q assembled element by element
+        // from each element's force (`outputs`) and solved with M's LU factors (no precomputed
+        // product), for the hopper's 9, 17 and 23 DOF models off the centre, every DOF displaced
+        // and moving; tolerance 1e-12 of the largest acceleration.
+        for dofs in ["9dof", "17dof", "23dof"] {
+            let model = crate::model::vehicles::vehicle("ln-hopper", 6, dofs)
+                .unwrap()
+                .compile()
+                .unwrap();
+            let n = model.n();
+            let sys = ModelSystem::new(&model, 20.0, Vec::new()).unwrap();
+            assert!(sys.fused.is_some(), "{dofs}: no rigid slider, one product");
+            let y: Vec<f64> = (0..2 * n)
+                .map(|i| 2e-4 * (0.7 * i as f64 + 0.3).sin())
+                .collect();
+            let mut d = vec![0.0; 2 * n];
+            sys.rhs(0.0, &y, &mut d);
+            let mut forces = vec![0.0; model.elements.len()];
+            let mut wheels = vec![WheelsetForces::default(); sys.wheelset_count()];
+            sys.outputs(0.0, &y, &mut forces, &mut wheels);
+            let mut qf = vec![0.0; n];
+            let mut w = 0;
+            for (e, f) in model.elements.iter().zip(&forces) {
+                match e {
+                    Resolved::Scalar { coordinate, .. } => {
+                        for &(i, c) in coordinate {
+                            qf[i] -= c * f;
+                        }
+                    }
+                    Resolved::WheelRail {
+                        lateral,
+                        yaw,
+                        torsion,
+                        ..
+                    } => {
+                        let g = wheels[w].generalised;
+                        w += 1;
+                        for (row, ga) in [Some(lateral), Some(yaw), torsion.as_ref()].iter().zip(g)
+                        {
+                            for &(i, c) in row.iter().flat_map(|r| r.iter()) {
+                                qf[i] += c * ga;
+                            }
+                        }
+                    }
+                }
+            }
+            let m = DMatrix::from_row_slice(n, n, &model.mass);
+            let acc = m.lu().solve(&nalgebra::DVector::from_vec(qf)).unwrap();
+            let scale = acc.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            assert!(scale > 0.0);
+            assert_eq!(&d[..n], &y[n..]);
+            for i in 0..n {
+                assert!(
+                    (d[n + i] - acc[i]).abs() <= 1e-12 * scale,
+                    "{dofs} DOF {i}: {} vs {} (largest {scale})",
+                    d[n + i],
+                    acc[i]
+                );
             }
         }
     }
