@@ -6,7 +6,7 @@
 use crate::errors::{exception_name, run_cancellable};
 use crate::model::{parse_lin, PyCompiledModel};
 use freightdyn_core::analysis::periodic::{
-    model_branch, ModelFlow, PeriodicBranch, PeriodicOptions,
+    model_branch, model_branch_from_state, ModelFlow, PeriodicBranch, PeriodicOptions,
 };
 use freightdyn_core::analysis::quasilinear::{
     limit_cycle_branch, reference_row, BranchPoint, QuasiLinearBranch, QuasiLinearOptions,
@@ -254,9 +254,72 @@ fn model_limit_cycles_continuation<'py>(
     periodic_dict(py, b)
 }
 
+/// Continuation of the exact periodic orbits in speed from a guess of one orbit (e.g. a cycle
+/// settled in a simulation): `initial_state` \[q, q̇\] (2n values \[m, rad, m/s, rad/s\]) or the
+/// full shooting state \[q, q̇, z\], its `period` \[s\] and `speed` \[m/s\], flowed
+/// `settle_periods` periods before the first correction; otherwise as
+/// `model_limit_cycles_continuation` (the same dict).
+#[pyfunction]
+#[pyo3(signature = (model, reference, initial_state, period, speed, settle_periods, speed_min, speed_max, steps_per_period, max_points, step, direction))]
+#[allow(clippy::too_many_arguments)]
+fn model_limit_cycles_continuation_from<'py>(
+    py: Python<'py>,
+    model: &PyCompiledModel,
+    reference: Option<String>,
+    initial_state: Vec<f64>,
+    period: f64,
+    speed: f64,
+    settle_periods: usize,
+    speed_min: f64,
+    speed_max: f64,
+    steps_per_period: usize,
+    max_points: usize,
+    step: f64,
+    direction: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let b = run_cancellable(py, move || {
+        for (name, v, unit) in [
+            ("period", period, "must be finite and > 0 [s]"),
+            ("speed", speed, "must be finite and > 0 [m/s]"),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(CoreError::InvalidInput {
+                    name,
+                    value: v,
+                    reason: unit,
+                });
+            }
+        }
+        let opts = PeriodicOptions {
+            steps_per_period,
+            max_points,
+            step,
+            step_max: 4.0 * step,
+            param_min: speed_min,
+            param_max: speed_max,
+            direction,
+            ..PeriodicOptions::default()
+        };
+        let name = reference_row(&model.compiled, reference.as_deref())?.0;
+        let b = model_branch_from_state(
+            &model.compiled,
+            reference.as_deref(),
+            &initial_state,
+            period,
+            speed,
+            settle_periods,
+            opts,
+            None,
+        )?;
+        Ok((b, name))
+    })?;
+    periodic_dict(py, b)
+}
+
 /// Add this module's functions to `_core`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model_limit_cycles_quasilinear, m)?)?;
     m.add_function(wrap_pyfunction!(model_limit_cycles_continuation, m)?)?;
+    m.add_function(wrap_pyfunction!(model_limit_cycles_continuation_from, m)?)?;
     Ok(())
 }

@@ -35,9 +35,19 @@ from freightdyn import _args, _core
 from freightdyn.errors import CancelledError, ConvergenceError, FreightDynError, InvalidInputError
 from freightdyn.models.description import Linearization, Model
 
-__all__ = ["BranchPoint", "LimitCycleBranch", "continuation", "plot_limit_cycles", "quasi_linear"]
+__all__ = [
+    "BranchPoint",
+    "LimitCycleBranch",
+    "continuation",
+    "plot_limit_cycles",
+    "quasi_linear",
+    "simulated_cycle",
+]
 
 FloatArray = npt.NDArray[np.float64]
+#: Periods a simulated start is flowed in the shooting's own integrator before the first
+#: correction (the simulation's state carries no Jenkins slider positions; a stable cycle's settle).
+SETTLE_PERIODS = 3
 BoolArray = npt.NDArray[np.bool_]
 ComplexArray = npt.NDArray[np.complex128]
 
@@ -250,11 +260,17 @@ def continuation(
     step: float = 0.05,
     directions: tuple[int, ...] = (-1, 1),
     linearization: Linearization | None = None,
+    start_speed: float | None = None,
+    settle: float = 20.0,
+    settle_step: float = 1e-4,
 ) -> LimitCycleBranch:
     """Exact periodic orbits continued in speed, with their Floquet multipliers.
 
     The first orbit is the quasi-linear cycle of amplitude ``start_amplitude`` corrected by
-    shooting; from there the branch is followed towards lower and then higher speed.
+    shooting, or with ``start_speed`` the cycle a simulation settles on at that speed (from a
+    lateral disturbance ``start_amplitude`` of the leading wheelset, after ``settle``; this reaches
+    stable cycles the quasi-linear start misses, e.g. flange-bounded ones); from there the branch
+    is followed towards lower and then higher speed.
 
     Parameters
     ----------
@@ -279,6 +295,13 @@ def continuation(
         Directions in speed to follow: -1 (down), +1 (up) or both.
     linearization : Linearization, optional
         As for :func:`quasi_linear` (the start point only).
+    start_speed : float, optional
+        Start from the cycle simulated at this speed [m/s] instead of the quasi-linear cycle
+        (:func:`simulated_cycle`; the default reference only).
+    settle : float
+        With ``start_speed``: simulated time before the cycle is taken [s].
+    settle_step : float
+        With ``start_speed``: the simulation's step [s].
 
     Returns
     -------
@@ -306,10 +329,38 @@ def continuation(
     reference_name = reference or ""
     parts: list[dict[str, Any]] = []
     error: tuple[str, str] | None = None
-    for direction in directions:
-        d: dict[str, Any] = _core.model_limit_cycles_continuation(
-            compiled, reference, a0, astep, lo, hi, lin, n_steps, points, ds, float(direction)
+    start: tuple[FloatArray, float, float] | None = None
+    if start_speed is not None:
+        if reference is not None:
+            raise InvalidInputError(
+                f"reference = {reference!r}: a start from a simulated cycle (start_speed) measures the "
+                "leading wheelset; leave reference out"
+            )
+        v0 = _args.positive("start_speed", start_speed, "m/s")
+        state, period = simulated_cycle(
+            compiled, v0, initial_amplitude=a0, settle=settle, step=settle_step
         )
+        start = (state, period, v0)
+    for direction in directions:
+        if start is None:
+            d: dict[str, Any] = _core.model_limit_cycles_continuation(
+                compiled, reference, a0, astep, lo, hi, lin, n_steps, points, ds, float(direction)
+            )
+        else:
+            d = _core.model_limit_cycles_continuation_from(
+                compiled,
+                reference,
+                start[0].tolist(),
+                start[1],
+                start[2],
+                SETTLE_PERIODS,
+                lo,
+                hi,
+                n_steps,
+                points,
+                ds,
+                float(direction),
+            )
         parts.append(d)
         if d["error"] is not None and error is None:
             error = d["error"]
@@ -352,6 +403,73 @@ def continuation(
     )
     _raise_partial(error, branch)
     return branch
+
+
+def simulated_cycle(
+    model: Model | _core.CompiledModel,
+    speed: float,
+    *,
+    initial_amplitude: float = 5e-3,
+    settle: float = 20.0,
+    step: float = 1e-4,
+    sustain: float = 0.99,
+) -> tuple[FloatArray, float]:
+    """A point of the cycle a simulation settles on, as a start for :func:`continuation`.
+
+    Simulates ``settle`` seconds at constant ``speed`` from a lateral disturbance of the leading
+    wheelset and takes the state at the last maximum of its lateral displacement.
+
+    Parameters
+    ----------
+    model : Model or CompiledModel
+        The vehicle model.
+    speed : float
+        Forward speed [m/s].
+    initial_amplitude : float
+        Lateral disturbance of the leading wheelset at the start [m].
+    settle : float
+        Simulated time [s].
+    step : float
+        Simulation step [s] (RK4 with located events).
+    sustain : float
+        The last cycle's amplitude must be at least this fraction of the one five cycles before
+        (a decaying motion is no cycle) [-].
+
+    Returns
+    -------
+    tuple
+        (state [q, q̇] in the model's DOF order [m, rad, m/s, rad/s], period of the last cycle
+        [s]).
+
+    Raises
+    ------
+    InvalidInputError
+        Bad arguments, or no sustained cycle (at least 1e-4 m) after ``settle``, or the run stopped.
+    """
+    from freightdyn.hunting import cycle_measures, leading_wheelset
+    from freightdyn.simulation import simulate
+
+    v = _args.positive("speed", speed, "m/s")
+    a0 = _args.positive("initial_amplitude", initial_amplitude, "m")
+    t_end = _args.positive("settle", settle, "s")
+    h = _args.positive("step", step, "s")
+    compiled = _compiled(model)
+    k, dof, coef = leading_wheelset(compiled)
+    r = simulate(compiled, v, duration=t_end, step=h, decimation=1, initial={dof: a0 / coef})
+    if r.stopped_by is not None:
+        raise InvalidInputError(f"the simulation at speed = {v:g} m/s stopped: {r.stopped_by.message}")
+    y = r.wheelset_lateral[:, k]
+    cm = cycle_measures(r.time, y)
+    if len(cm) < 6 or cm.amplitude[-1] < 1e-4 or cm.amplitude[-1] < sustain * cm.amplitude[-6]:
+        raise InvalidInputError(
+            f"no sustained limit cycle at speed = {v:g} m/s after settle = {t_end:g} s "
+            f"({len(cm)} cycles): a lower speed, a larger initial_amplitude or a longer settle"
+        )
+    period = 1.0 / float(cm.frequency[-1])
+    last = r.time >= r.time[-1] - period
+    i = int(np.flatnonzero(last)[np.argmax(y[last])])
+    state = np.concatenate([r.displacement[i], r.velocity[i]]).astype(np.float64)
+    return state, period
 
 
 def plot_limit_cycles(

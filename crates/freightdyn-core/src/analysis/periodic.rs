@@ -407,6 +407,15 @@ pub const NEUTRAL: f64 = 1e-6;
 /// than round-off.
 pub const NEUTRAL_NONSMOOTH: f64 = 1e-3;
 
+/// Newton tolerance floor (scaled residual and correction) for flows that are not smooth
+/// (friction elements): their discrete flow is continuous but only piecewise smooth — a stage of
+/// an RK4 step passing the corner of a Jenkins clamp or a kink of a force law (a tabulated
+/// flange: linear interpolation between nodes) changes the flow's derivative — so Newton on the
+/// finite-difference Jacobian converges only down to the level those kinks leave, which on the
+/// 5 DOF car's flange-bounded cycles lies above the smooth flows' 1e-10. 1e-8 of the unknowns'
+/// sizes (about 1e-10 m on a 12 mm cycle) is far below the step's own truncation error.
+pub const NONSMOOTH_TOLERANCE: f64 = 1e-8;
+
 /// A branch whose parameter moves by less than this over an arclength step (|dp/ds| in scaled
 /// unknowns at both ends) is vertical there, a neutral family of cycles at one parameter value;
 /// sign changes of dp/ds on it are noise, not folds.
@@ -643,6 +652,15 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
     ) -> Result<Solved> {
         let d = self.d();
         let p_fixed = z[d + 1];
+        // A flow with stick/slip or kinked force laws is only piecewise smooth: Newton on its
+        // finite-difference Jacobian stalls at the level the kinks leave, above a tolerance
+        // meant for round-off (see [`NONSMOOTH_TOLERANCE`]).
+        let tol = if self.flow.smooth() {
+            self.opts.tolerance
+        } else {
+            self.opts.tolerance.max(NONSMOOTH_TOLERANCE)
+        };
+        let mut history: Vec<(f64, f64)> = Vec::new();
         for it in 1..=self.opts.max_newton {
             let (r, jac, _) = self.residual_jacobian(&z, w)?;
             let mut full = DMatrix::zeros(d + 2, d + 2);
@@ -680,6 +698,7 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
                 .zip(w)
                 .map(|(a, b)| (a / b).abs())
                 .fold(0.0, f64::max);
+            history.push((scaled_res, scaled_dz));
             let damp = (self.opts.max_correction / scaled_dz).min(1.0);
             for j in 0..d + 2 {
                 z[j] += damp * dz[j];
@@ -687,9 +706,7 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
             if !(z[d].is_finite() && z[d] > 0.0) {
                 return Err(stopped(z[d + 1], "the period became non-positive"));
             }
-            if damp >= 1.0
-                && (scaled_dz < self.opts.tolerance || scaled_res < 0.1 * self.opts.tolerance)
-            {
+            if damp >= 1.0 && (scaled_dz < tol || scaled_res < 0.1 * tol) {
                 let (_, jac, locked) = self.residual_jacobian(&z, w)?;
                 return Ok(Solved {
                     z,
@@ -699,11 +716,20 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
                 });
             }
         }
+        let last: Vec<String> = history
+            .iter()
+            .rev()
+            .take(3)
+            .rev()
+            .map(|(r, c)| format!("{r:.1e}/{c:.1e}"))
+            .collect();
         Err(stopped(
             z[d + 1],
             format!(
-                "Newton did not converge in {} iterations",
-                self.opts.max_newton
+                "Newton did not converge in {} iterations to {tol:.0e} (scaled residual/correction \
+                 of the last iterations: {})",
+                self.opts.max_newton,
+                last.join(", ")
             ),
         ))
     }
@@ -1001,19 +1027,68 @@ pub fn model_branch(
     options: PeriodicOptions,
     cancel: Option<&CancelToken>,
 ) -> Result<PeriodicBranch> {
+    let (x0, period) = guess_from_quasilinear(start);
+    model_branch_from_state(
+        model,
+        reference,
+        &x0,
+        period,
+        start.speed,
+        0,
+        options,
+        cancel,
+    )
+}
+
+/// Continue the periodic orbits of `model` in speed from a guess of one orbit: a state `x0` on
+/// (or near) the cycle, \[q, q̇\] (2n values; the Jenkins slider positions are then completed by
+/// [`ModelFlow::complete_guess`]) or the full shooting state \[q, q̇, z\], its period `period`
+/// \[s\] and the speed `speed` \[m/s\] (e.g. a cycle settled in a simulation: the phase condition
+/// moves the point to the reference coordinate's extreme). The first orbit is corrected at that
+/// speed, then followed as in [`Shooting::branch`]. With `settle_periods` > 0 the completed guess
+/// is first flowed that many periods (a stable cycle's slider positions and state settle onto
+/// the orbit; a state taken from a simulation carries no slider positions).
+///
+/// # Errors
+/// A bad reference or guess length, the first point's failure; later failures end the branch.
+#[allow(clippy::too_many_arguments)]
+pub fn model_branch_from_state(
+    model: &CompiledModel,
+    reference: Option<&str>,
+    x0: &[f64],
+    period: f64,
+    speed: f64,
+    settle_periods: usize,
+    options: PeriodicOptions,
+    cancel: Option<&CancelToken>,
+) -> Result<PeriodicBranch> {
     let flow = ModelFlow::new(model)?;
+    let n2 = 2 * model.n();
+    if x0.len() != n2 && x0.len() != flow.dim() {
+        return Err(CoreError::InvalidInput {
+            name: "initial_state",
+            value: x0.len() as f64,
+            reason: "needs 2n values [q, q'] or the full shooting state [q, q', z]",
+        });
+    }
     let (_, row) = super::quasilinear::reference_row(model, reference)?;
     let (mut phase, mut refr) = model_functionals(model, &row);
     phase.resize(flow.dim(), 0.0);
     refr.resize(flow.dim(), 0.0);
     let steps = options.steps_per_period;
     let shooting = Shooting::new(&flow, phase, refr, options, cancel)?;
-    let (x0, period) = guess_from_quasilinear(start);
     let token = cancel
         .cloned()
         .unwrap_or_else(|| crate::cancel::ambient().unwrap_or_default());
-    let x0 = flow.complete_guess(start.speed, &x0, period, steps, &token)?;
-    shooting.branch(&x0, period, start.speed)
+    let mut x0 = if x0.len() == n2 {
+        flow.complete_guess(speed, x0, period, steps, &token)?
+    } else {
+        x0.to_vec()
+    };
+    for _ in 0..settle_periods {
+        flow.flow(speed, &mut x0, period, steps, &token, None)?;
+    }
+    shooting.branch(&x0, period, speed)
 }
 
 #[cfg(test)]
