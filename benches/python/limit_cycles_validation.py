@@ -14,7 +14,9 @@ Usage: python benches/python/limit_cycles_validation.py [--no-simulation]
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -23,7 +25,7 @@ import numpy as np
 
 from freightdyn.analysis import eigen
 from freightdyn.analysis.limit_cycles import LimitCycleBranch, continuation, plot_limit_cycles, quasi_linear
-from freightdyn.errors import ConvergenceError
+from freightdyn.errors import ConvergenceError, FreightDynError
 from freightdyn.hunting import cycle_measures, leading_wheelset, limit_cycle_ramp, rate_extrapolation
 from freightdyn.models import vehicles
 from freightdyn.models.builders import restrained_wheelset
@@ -54,9 +56,38 @@ def compare(name: str, ql: LimitCycleBranch, ex: LimitCycleBranch, floor: float)
         )
 
 
+def settled_cycle(
+    compiled, v: float, h: float, disturbance: float = 5e-3, piece: float = 12.0, limit: float = 240.0
+):
+    """A constant-speed run settled on its cycle.
+
+    At v [m/s], step about h [s], from a lateral disturbance [m] of the leading wheelset, continued in pieces of `piece` [s] from the last state until the cycle has
+    settled (amplitude change over the last five cycles below 1e-6), at most `limit` [s] (just
+    above the critical speed the growth from 5 mm to the cycle is slow). A model with Jenkins
+    friction joints should take one piece (each piece restarts their sliders relaxed).
+
+    Returns (cycle measures of the last piece, simulated time [s], the settling drift).
+    """
+    k, dof, coef = leading_wheelset(compiled)
+    spec: dict = {"initial": {dof: disturbance / coef}}
+    total = 0.0
+    h = piece / math.ceil(piece / h)
+    while True:
+        r = simulate(compiled, v, duration=piece, step=h, decimation=5, **spec)
+        total += piece
+        cm = cycle_measures(r.time, r.wheelset_lateral[:, k])
+        drift = abs(cm.amplitude[-1] - cm.amplitude[-6]) / cm.amplitude[-1]
+        if drift < 1e-6 or total >= limit:
+            return cm, total, drift
+        names = compiled.dof_names
+        spec = {
+            "initial": {n: float(x) for n, x in zip(names, r.displacement[-1], strict=True)},
+            "initial_velocity": {n: float(x) for n, x in zip(names, r.velocity[-1], strict=True)},
+        }
+
+
 def against_simulation(name: str, model, ex: LimitCycleBranch, ramp: tuple[float, float], fig) -> None:
     """Settled constant-speed runs at the stable orbits' speeds, and ramp-downs for point A."""
-    k, dof, coef = leading_wheelset(model)
     compiled = model.compile()
     idx = np.flatnonzero(ex.stable)
     idx = idx[np.argsort(ex.speed[idx])]
@@ -69,25 +100,8 @@ def against_simulation(name: str, model, ex: LimitCycleBranch, ramp: tuple[float
     t0 = time.perf_counter()
     for i in pick:
         v = float(ex.speed[i])
-        # Run 12 s from the disturbance, then on from the last state in 12 s pieces until the cycle
-        # has settled (amplitude change over the last five cycles below 1e-6), at most 240 s: just
-        # above the critical speed the growth from 5 mm to the cycle is slow.
-        spec: dict = {"initial": {dof: 5e-3 / coef}}
-        total = 0.0
         h = min(STEP, 1.0 / (1000.0 * float(ex.frequency[i])))
-        h = 12.0 / math.ceil(12.0 / h)
-        while True:
-            r = simulate(compiled, v, duration=12.0, step=h, decimation=5, **spec)
-            total += 12.0
-            cm = cycle_measures(r.time, r.wheelset_lateral[:, k])
-            drift = abs(cm.amplitude[-1] - cm.amplitude[-6]) / cm.amplitude[-1]
-            if drift < 1e-6 or total >= 240.0:
-                break
-            names = compiled.dof_names
-            spec = {
-                "initial": {n: float(x) for n, x in zip(names, r.displacement[-1], strict=True)},
-                "initial_velocity": {n: float(x) for n, x in zip(names, r.velocity[-1], strict=True)},
-            }
+        cm, total, drift = settled_cycle(compiled, v, h)
         e = cm.amplitude[-1] / ex.amplitude[i] - 1.0
         fe = cm.frequency[-1] / ex.frequency[i] - 1.0
         errs.append(abs(e))
@@ -170,6 +184,140 @@ def against_simulation(name: str, model, ex: LimitCycleBranch, ramp: tuple[float
     ax.legend(fontsize=8)
 
 
+N5 = 2000  # RK4 steps per period of the 5 DOF car's orbits (the flange is steep: 1.2e9 N/m)
+RATES5 = (0.4, 0.1, 0.025)  # ramp rates of the 5 DOF car [m/s per s]
+
+
+def five_dof(sim: bool) -> None:
+    """The 5 DOF half car (L&N hopper, configuration 6).
+
+    The quasi-linear curve to the flange, the stable flange-bounded branch by continuation from a simulated cycle at 35 m/s (both ways, down
+    through the fold A onto the unstable branch), settled runs and ramp-downs.
+    """
+    car = vehicles.vehicle("ln-hopper", 6, "5dof")
+    compiled = car.compile()
+    t = time.perf_counter()
+    parts = []
+    # The coarse curve to the flange, then a fine one through the corner at the flange's root.
+    for kw in (
+        {"amplitude_min": 5e-4, "amplitude_step": 2.5e-4},
+        {"amplitude_min": 0.0121, "amplitude_step": 5e-6, "speed_guess": 22.1},
+    ):
+        try:
+            parts.append(quasi_linear(car, amplitude_max=0.0145, speed_max=80.0, **kw))
+        except ConvergenceError as exc:
+            print(f"5dof: quasi-linear from {kw['amplitude_min'] * 1e3:g} mm stopped: {exc}")
+            parts.append(exc.partial)
+    coarse, fine = parts
+    ql = merge_quasi_linear(coarse, fine)
+    print(f"5dof: quasi-linear {len(ql)} points in {time.perf_counter() - t:.2f} s")
+    print(
+        f"   point A {fine.point_a}, point B {fine.point_b}; last {ql.amplitude[-1] * 1e3:.4f} mm {ql.speed[-1]:.3f} m/s"
+    )
+    t = time.perf_counter()
+    try:
+        ex = continuation(
+            compiled,
+            start_speed=35.0,
+            start_amplitude=0.0125,
+            steps_per_period=N5,
+            max_points=int(os.environ.get("FIVEDOF_POINTS", "25")),
+            step=0.05,
+            speed_min=15.0,
+            speed_max=80.0,
+        )
+    except ConvergenceError as exc:
+        print(f"5dof: continuation stopped: {exc}")
+        ex = exc.partial
+    print(f"5dof: continuation {len(ex)} orbits in {time.perf_counter() - t:.1f} s")
+    for i in range(len(ex)):
+        mu = np.sort(np.abs(ex.multipliers[i]))[::-1]
+        print(
+            f"   V {ex.speed[i]:8.4f} A {ex.amplitude[i] * 1e3:8.4f} mm f {ex.frequency[i]:.4f} Hz "
+            f"floquet_max {ex.floquet_max[i]:.4f} stable {bool(ex.stable[i])} |mu| {np.round(mu[:4], 4)}"
+        )
+    print(f"   folds {ex.folds}, PD {ex.period_doublings}, A {ex.point_a}, B {ex.point_b}")
+    compare("5dof", ql, ex, 0.01224)
+    fig = plot_limit_cycles([ql, ex])
+    ax = fig.axes[0]
+    ax.set_title("5 DOF L&N hopper, configuration 6: the flange-bounded branch")
+    if sim:
+        idx = np.flatnonzero(ex.stable)
+        idx = idx[np.argsort(ex.speed[idx])]
+        pick = idx[:: max(1, idx.size // 6)]
+        sv, sa, errs, ferrs = [], [], [], []
+        print("5dof: constant-speed runs (RK4 1e-4 s, 40 s from a 12.5 mm disturbance) vs continuation")
+        for i in pick:
+            v = float(ex.speed[i])
+            cm, total, drift = settled_cycle(compiled, v, STEP, disturbance=0.0125, piece=40.0, limit=40.0)
+            e = cm.amplitude[-1] / ex.amplitude[i] - 1.0
+            fe = cm.frequency[-1] / ex.frequency[i] - 1.0
+            errs.append(abs(e))
+            ferrs.append(abs(fe))
+            sv.append(v)
+            sa.append(cm.amplitude[-1])
+            print(
+                f"   V {v:8.3f} continuation {ex.amplitude[i] * 1e3:8.4f} mm {ex.frequency[i]:7.4f} Hz  "
+                f"simulation {cm.amplitude[-1] * 1e3:8.4f} mm {cm.frequency[-1]:7.4f} Hz  "
+                f"diff {100 * e:+.3f} % / {100 * fe:+.3f} %  drift {drift:.1e}"
+            )
+        print(f"   max |diff| amplitude {100 * max(errs):.3f} %, frequency {100 * max(ferrs):.3f} %")
+        ax.plot(sv, np.array(sa) * 1e3, "x", color="C3", ms=7, label="simulation, settled at constant speed")
+        pa = ex.point_a.speed if ex.point_a is not None else math.nan
+        collapse = []
+        for rate in RATES5:
+            t0 = time.perf_counter()
+            b = limit_cycle_ramp(
+                compiled,
+                28.0,
+                19.0,
+                rate,
+                settle=8.0,
+                initial_amplitude=0.0125,
+                step=STEP,
+                decimation=20,
+                segment=1e4,
+            )
+            collapse.append(b.point_a)
+            print(
+                f"   ramp 28 -> 19 m/s at {rate:g} m/s per s: {b.speed.size} cycles in "
+                f"{time.perf_counter() - t0:.1f} s, collapse at {b.point_a:.4f} m/s "
+                f"({100 * (b.point_a / pa - 1):+.3f} % from the continuation's point A {pa:.4f} m/s)"
+            )
+            if rate == RATES5[-1]:
+                ax.plot(
+                    b.speed, b.amplitude * 1e3, "-", color="C3", lw=0.8, label=f"simulation, ramp {rate} m/s²"
+                )
+        for rs, exp, label in (
+            (RATES5[:2], 2.0 / 3.0, "r, r/4, exponent 2/3"),
+            (RATES5[1:], 2.0 / 3.0, "r/4, r/16, exponent 2/3"),
+            (RATES5, None, "three rates, exponent estimated"),
+        ):
+            vals = [collapse[RATES5.index(r)] for r in rs]
+            try:
+                v0, p = rate_extrapolation(rs, vals, exponent=exp)
+            except FreightDynError as exc:
+                print(f"   point A extrapolated ({label}): {exc}")
+                continue
+            print(
+                f"   point A extrapolated ({label}): {v0:.4f} m/s (p = {p:.3f}), {100 * (v0 / pa - 1):+.3f} %"
+            )
+    ax.set_ylim(11.5, 12.8)
+    ax.set_xlim(15.0, 80.0)
+    ax.legend(fontsize=8)
+    fig.savefig(IMG / "limit_cycles_5dof_stable.png", dpi=110)
+
+
+def merge_quasi_linear(coarse: LimitCycleBranch, fine: LimitCycleBranch) -> LimitCycleBranch:
+    """The coarse quasi-linear curve below the fine one's first amplitude, then the fine one."""
+    keep = coarse.amplitude < fine.amplitude[0]
+    cut = {
+        f: np.concatenate([getattr(coarse, f)[keep], getattr(fine, f)])
+        for f in ("speed", "amplitude", "frequency", "stable", "floquet_max", "growth_slope")
+    }
+    return dataclasses.replace(fine, **cut)
+
+
 def run(
     name: str, model, ql_kw: dict, ex_kw: dict, floor: float, ramp: tuple[float, float], sim: bool
 ) -> None:
@@ -228,22 +376,7 @@ def main() -> None:
         (62.0, 50.0),
         sim,
     )
-    car = vehicles.vehicle("ln-hopper", 6, "5dof")
-    t = time.perf_counter()
-    try:
-        ql = quasi_linear(car, amplitude_min=5e-4, amplitude_max=0.012, amplitude_step=2.5e-4, speed_max=80.0)
-    except ConvergenceError as exc:
-        print(f"5dof: quasi-linear stopped: {exc}")
-        ql = exc.partial
-    print(f"5dof: quasi-linear {len(ql)} points in {time.perf_counter() - t:.2f} s")
-    print(f"   point A {ql.point_a}, point B {ql.point_b}")
-    for i in range(0, len(ql), max(1, len(ql) // 12)):
-        print(
-            f"   A {ql.amplitude[i] * 1e3:7.3f} mm  V {ql.speed[i]:7.3f} m/s  f {ql.frequency[i]:.3f} Hz  stable {ql.stable[i]}"
-        )
-    fig = plot_limit_cycles([ql])
-    fig.axes[0].set_title("5dof L&N hopper, configuration 6 (quasi-linear)")
-    fig.savefig(IMG / "limit_cycles_5dof.png", dpi=110)
+    five_dof(sim)
 
 
 if __name__ == "__main__":

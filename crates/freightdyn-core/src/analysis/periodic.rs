@@ -407,15 +407,6 @@ pub const NEUTRAL: f64 = 1e-6;
 /// than round-off.
 pub const NEUTRAL_NONSMOOTH: f64 = 1e-3;
 
-/// Newton tolerance floor (scaled residual and correction) for flows that are not smooth
-/// (friction elements): their discrete flow is continuous but only piecewise smooth — a stage of
-/// an RK4 step passing the corner of a Jenkins clamp or a kink of a force law (a tabulated
-/// flange: linear interpolation between nodes) changes the flow's derivative — so Newton on the
-/// finite-difference Jacobian converges only down to the level those kinks leave, which on the
-/// 5 DOF car's flange-bounded cycles lies above the smooth flows' 1e-10. 1e-8 of the unknowns'
-/// sizes (about 1e-10 m on a 12 mm cycle) is far below the step's own truncation error.
-pub const NONSMOOTH_TOLERANCE: f64 = 1e-8;
-
 /// A branch whose parameter moves by less than this over an arclength step (|dp/ds| in scaled
 /// unknowns at both ends) is vertical there, a neutral family of cycles at one parameter value;
 /// sign changes of dp/ds on it are noise, not folds.
@@ -652,14 +643,7 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
     ) -> Result<Solved> {
         let d = self.d();
         let p_fixed = z[d + 1];
-        // A flow with stick/slip or kinked force laws is only piecewise smooth: Newton on its
-        // finite-difference Jacobian stalls at the level the kinks leave, above a tolerance
-        // meant for round-off (see [`NONSMOOTH_TOLERANCE`]).
-        let tol = if self.flow.smooth() {
-            self.opts.tolerance
-        } else {
-            self.opts.tolerance.max(NONSMOOTH_TOLERANCE)
-        };
+        let tol = self.opts.tolerance;
         let mut history: Vec<(f64, f64)> = Vec::new();
         for it in 1..=self.opts.max_newton {
             let (r, jac, _) = self.residual_jacobian(&z, w)?;
@@ -1459,6 +1443,100 @@ mod tests {
                 assert!(compared >= 5, "{compared} orbits compared");
             }
             Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// Study (docs/validation/limit_cycles.md, "5 DOF half car"): the shooting Newton on the 5 DOF
+    /// car's flange-bounded cycle, from a state settled in a simulation read from the file in env
+    /// X0 ("speed period q... q'...", written by `freightdyn.analysis.limit_cycles.simulated_cycle`).
+    /// Prints the residual over the settling periods, the finite-difference monodromy's
+    /// multipliers at the guess and Newton's residual/correction history; env N (steps per
+    /// period), MAXN, FD (difference step), MAXC (largest correction), SETTLE vary it.
+    #[test]
+    #[ignore = "a study, not a unit test: run it with --ignored explore_5dof_stable"]
+    fn explore_5dof_stable() {
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "5dof")
+            .unwrap()
+            .compile()
+            .unwrap();
+        let env = |k: &str, d: f64| -> f64 {
+            std::env::var(k)
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(d)
+        };
+        let text = std::fs::read_to_string(std::env::var("X0").unwrap()).unwrap();
+        let vals: Vec<f64> = text
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let (speed, period, x0) = (vals[0], vals[1], &vals[2..]);
+        let flow = ModelFlow::new(&model).unwrap();
+        let steps = env("N", 2000.0) as usize;
+        let token = CancelToken::default();
+        let mut x = flow
+            .complete_guess(speed, x0, period, steps, &token)
+            .unwrap();
+        for _ in 0..env("SETTLE", 3.0) as usize {
+            let before = x.clone();
+            flow.flow(speed, &mut x, period, steps, &token, None)
+                .unwrap();
+            let r: Vec<f64> = x.iter().zip(&before).map(|(a, b)| a - b).collect();
+            println!(
+                "settle residual max {:.3e}",
+                r.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+            );
+        }
+        let (_, row) = super::super::quasilinear::reference_row(&model, None).unwrap();
+        let (mut phase, mut refr) = model_functionals(&model, &row);
+        phase.resize(flow.dim(), 0.0);
+        refr.resize(flow.dim(), 0.0);
+        {
+            let opts = PeriodicOptions {
+                steps_per_period: steps,
+                fd_step: env("FD", 1e-6),
+                ..PeriodicOptions::default()
+            };
+            let shooting = Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+            let (z, w) = shooting.start(&x, period, speed).unwrap();
+            let (r, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
+            let d = flow.dim();
+            let mut mono = vec![0.0; d * d];
+            for i in 0..d {
+                for j in 0..d {
+                    mono[i * d + j] = jac[(i, j)] + if i == j { 1.0 } else { 0.0 };
+                }
+            }
+            let (mu, _, _) = eigen_dense(&mono, d, speed).unwrap();
+            let mut m: Vec<(f64, f64)> = mu.iter().map(|z| (z.norm(), z.arg())).collect();
+            m.sort_by(|a, b| b.0.total_cmp(&a.0));
+            println!("locked {locked:?} w {w:.3?}");
+            println!("r {:.3?}", r);
+            println!("|mu|,arg {m:.4?}");
+            println!(
+                "ell.f {}",
+                (0..d).map(|j| phase[j] * jac[(j, d)]).sum::<f64>()
+            );
+        }
+        for maxn in 1..=env("MAXN", 4.0) as usize {
+            let opts = PeriodicOptions {
+                steps_per_period: steps,
+                max_newton: maxn,
+                fd_step: env("FD", 1e-6),
+                max_correction: env("MAXC", 0.25),
+                ..PeriodicOptions::default()
+            };
+            let shooting = Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+            match shooting.correct(&x, period, speed) {
+                Ok(o) => {
+                    println!(
+                        "converged in {} T {} A {} fmax {} mu {:.4?}",
+                        o.newton_iterations, o.period, o.amplitude, o.floquet_max, o.multipliers
+                    );
+                    break;
+                }
+                Err(e) => println!("max_newton {maxn}: {e}"),
+            }
         }
     }
 
