@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -184,21 +183,24 @@ def against_simulation(name: str, model, ex: LimitCycleBranch, ramp: tuple[float
     ax.legend(fontsize=8)
 
 
-N5 = 2000  # RK4 steps per period of the 5 DOF car's orbits (the flange is steep: 1.2e9 N/m)
-RATES5 = (0.4, 0.1, 0.025)  # ramp rates of the 5 DOF car [m/s per s]
+N5 = 2000  # RK4 steps per period of the shooting attempt on the flange-bounded cycle
+RATES5 = (0.025, 0.00625, 0.0015625)  # ramp rates of the 5 DOF car [m/s per s], ratio 4
+SPEEDS5 = (22.0, 23.0, 25.0, 27.5, 30.0, 32.5, 35.0, 40.0, 45.0, 50.0, 54.0)  # settled runs [m/s]
 
 
 def five_dof(sim: bool) -> None:
     """The 5 DOF half car (L&N hopper, configuration 6).
 
-    The quasi-linear curve to the flange, the stable flange-bounded branch by continuation from a simulated cycle at 35 m/s (both ways, down
-    through the fold A onto the unstable branch), settled runs and ramp-downs.
+    The quasi-linear curve into the flange (coarse, then fine through the corner at the flange's
+    root), the continuation's unstable branch from the quasi-linear cycle at 8 mm down to its end,
+    the shooting attempt on the stable flange-bounded cycle from a simulated start, and the stable
+    branch from long simulations: settled constant-speed runs and ramp-downs extrapolated to zero
+    rate for point A. Writes docs/validation/img/limit_cycles_5dof_stable.png.
     """
     car = vehicles.vehicle("ln-hopper", 6, "5dof")
     compiled = car.compile()
     t = time.perf_counter()
     parts = []
-    # The coarse curve to the flange, then a fine one through the corner at the flange's root.
     for kw in (
         {"amplitude_min": 5e-4, "amplitude_step": 2.5e-4},
         {"amplitude_min": 0.0121, "amplitude_step": 5e-6, "speed_guess": 22.1},
@@ -211,66 +213,101 @@ def five_dof(sim: bool) -> None:
     coarse, fine = parts
     ql = merge_quasi_linear(coarse, fine)
     print(f"5dof: quasi-linear {len(ql)} points in {time.perf_counter() - t:.2f} s")
+    print(f"   fine part: point A {fine.point_a}, point B {fine.point_b}")
+    for i in range(len(fine)):
+        print(
+            f"   A {fine.amplitude[i] * 1e3:8.4f} mm V {fine.speed[i]:8.4f} m/s f {fine.frequency[i]:.4f} Hz "
+            f"stable {bool(fine.stable[i])}"
+        )
+    # Corner of the curve: the last unstable and the first stable point.
+    k = int(np.flatnonzero(fine.stable)[0])
     print(
-        f"   point A {fine.point_a}, point B {fine.point_b}; last {ql.amplitude[-1] * 1e3:.4f} mm {ql.speed[-1]:.3f} m/s"
+        f"   corner between {fine.speed[k - 1]:.4f} m/s and {fine.speed[k]:.4f} m/s ({fine.amplitude[k] * 1e3:.4f} mm)"
     )
     t = time.perf_counter()
     try:
-        ex = continuation(
-            compiled,
-            start_speed=35.0,
-            start_amplitude=0.0125,
-            steps_per_period=N5,
-            max_points=int(os.environ.get("FIVEDOF_POINTS", "25")),
-            step=0.05,
-            speed_min=15.0,
+        un = continuation(
+            car,
+            start_amplitude=0.008,
+            amplitude_step=2.5e-4,
+            max_points=25,
+            directions=(-1,),
+            speed_min=5.0,
             speed_max=80.0,
         )
     except ConvergenceError as exc:
-        print(f"5dof: continuation stopped: {exc}")
-        ex = exc.partial
-    print(f"5dof: continuation {len(ex)} orbits in {time.perf_counter() - t:.1f} s")
-    for i in range(len(ex)):
-        mu = np.sort(np.abs(ex.multipliers[i]))[::-1]
+        print(f"5dof: continuation (unstable branch) stopped: {exc}")
+        un = exc.partial
+    print(f"5dof: continuation from 8 mm down, {len(un)} orbits in {time.perf_counter() - t:.1f} s")
+    for i in range(len(un)):
         print(
-            f"   V {ex.speed[i]:8.4f} A {ex.amplitude[i] * 1e3:8.4f} mm f {ex.frequency[i]:.4f} Hz "
-            f"floquet_max {ex.floquet_max[i]:.4f} stable {bool(ex.stable[i])} |mu| {np.round(mu[:4], 4)}"
+            f"   V {un.speed[i]:8.4f} A {un.amplitude[i] * 1e3:8.4f} mm f {un.frequency[i]:.4f} Hz "
+            f"floquet_max {un.floquet_max[i]:.4f} stable {bool(un.stable[i])}"
         )
-    print(f"   folds {ex.folds}, PD {ex.period_doublings}, A {ex.point_a}, B {ex.point_b}")
-    compare("5dof", ql, ex, 0.01224)
-    fig = plot_limit_cycles([ql, ex])
-    ax = fig.axes[0]
-    ax.set_title("5 DOF L&N hopper, configuration 6: the flange-bounded branch")
+    t = time.perf_counter()
+    try:
+        continuation(
+            compiled,
+            start_speed=25.0,
+            start_amplitude=0.0125,
+            steps_per_period=N5,
+            max_points=3,
+            directions=(1,),
+            speed_min=15.0,
+            speed_max=80.0,
+        )
+        print("5dof: the flange-bounded cycle converged (not expected; see limit_cycles.md)")
+    except ConvergenceError as exc:
+        print(
+            f"5dof: shooting on the flange-bounded cycle from a simulated start at 25 m/s: {exc} ({time.perf_counter() - t:.1f} s)"
+        )
+    from freightdyn._plotting import pyplot
+
+    fig, (ax, zx) = pyplot().subplots(1, 2, figsize=(11, 4.5))
+    for a in (ax, zx):
+        for stable_part, style in ((True, "-"), (False, "--")):
+            a.plot(
+                ql.speed,
+                np.where(ql.stable == stable_part, ql.amplitude, np.nan) * 1e3,
+                style,
+                color="C0",
+                label=f"quasi-linear, {'stable' if stable_part else 'unstable'}",
+            )
+        a.plot(
+            un.speed,
+            un.amplitude * 1e3,
+            "o--",
+            color="C1",
+            ms=3,
+            label="continuation (exact orbits), unstable",
+        )
     if sim:
-        idx = np.flatnonzero(ex.stable)
-        idx = idx[np.argsort(ex.speed[idx])]
-        pick = idx[:: max(1, idx.size // 6)]
-        sv, sa, errs, ferrs = [], [], [], []
-        print("5dof: constant-speed runs (RK4 1e-4 s, 40 s from a 12.5 mm disturbance) vs continuation")
-        for i in pick:
-            v = float(ex.speed[i])
-            cm, total, drift = settled_cycle(compiled, v, STEP, disturbance=0.0125, piece=40.0, limit=40.0)
-            e = cm.amplitude[-1] / ex.amplitude[i] - 1.0
-            fe = cm.frequency[-1] / ex.frequency[i] - 1.0
-            errs.append(abs(e))
-            ferrs.append(abs(fe))
+        sv, sa, sf = [], [], []
+        print("5dof: constant-speed runs (RK4 1e-4 s, 40 s from a 12.5 mm disturbance), last ten cycles")
+        for v in SPEEDS5:
+            cm, _, _ = settled_cycle(compiled, v, STEP, disturbance=0.0125, piece=40.0, limit=40.0)
+            a10 = cm.amplitude[-10:]
+            q = float(np.interp(v, fine.speed[k:], fine.amplitude[k:], left=np.nan, right=np.nan))
+            qf = float(np.interp(v, fine.speed[k:], fine.frequency[k:], left=np.nan, right=np.nan))
+            print(
+                f"   V {v:6.2f} simulation {cm.amplitude[-1] * 1e3:8.4f} mm (spread {np.ptp(a10) * 1e3:.4f} mm) "
+                f"{cm.frequency[-1]:.4f} Hz  quasi-linear {q * 1e3:8.4f} mm {qf:.4f} Hz  "
+                f"diff {100 * (q / cm.amplitude[-1] - 1):+.3f} % / {100 * (qf / cm.frequency[-1] - 1):+.2f} %"
+            )
             sv.append(v)
             sa.append(cm.amplitude[-1])
-            print(
-                f"   V {v:8.3f} continuation {ex.amplitude[i] * 1e3:8.4f} mm {ex.frequency[i]:7.4f} Hz  "
-                f"simulation {cm.amplitude[-1] * 1e3:8.4f} mm {cm.frequency[-1]:7.4f} Hz  "
-                f"diff {100 * e:+.3f} % / {100 * fe:+.3f} %  drift {drift:.1e}"
+            sf.append(cm.frequency[-1])
+        for a in (ax, zx):
+            a.plot(
+                sv, np.array(sa) * 1e3, "x", color="C3", ms=7, label="simulation, settled at constant speed"
             )
-        print(f"   max |diff| amplitude {100 * max(errs):.3f} %, frequency {100 * max(ferrs):.3f} %")
-        ax.plot(sv, np.array(sa) * 1e3, "x", color="C3", ms=7, label="simulation, settled at constant speed")
-        pa = ex.point_a.speed if ex.point_a is not None else math.nan
         collapse = []
         for rate in RATES5:
             t0 = time.perf_counter()
             b = limit_cycle_ramp(
                 compiled,
-                28.0,
-                19.0,
+                23.0,
+                20.5,
                 rate,
                 settle=8.0,
                 initial_amplitude=0.0125,
@@ -280,13 +317,17 @@ def five_dof(sim: bool) -> None:
             )
             collapse.append(b.point_a)
             print(
-                f"   ramp 28 -> 19 m/s at {rate:g} m/s per s: {b.speed.size} cycles in "
-                f"{time.perf_counter() - t0:.1f} s, collapse at {b.point_a:.4f} m/s "
-                f"({100 * (b.point_a / pa - 1):+.3f} % from the continuation's point A {pa:.4f} m/s)"
+                f"   ramp 23 -> 20.5 m/s at {rate:g} m/s per s: {b.speed.size} cycles in "
+                f"{time.perf_counter() - t0:.1f} s, collapse (1 mm) at {b.point_a:.4f} m/s"
             )
             if rate == RATES5[-1]:
-                ax.plot(
-                    b.speed, b.amplitude * 1e3, "-", color="C3", lw=0.8, label=f"simulation, ramp {rate} m/s²"
+                zx.plot(
+                    b.speed,
+                    b.amplitude * 1e3,
+                    "-",
+                    color="C3",
+                    lw=0.8,
+                    label=f"simulation, ramp {rate:g} m/s²",
                 )
         for rs, exp, label in (
             (RATES5[:2], 2.0 / 3.0, "r, r/4, exponent 2/3"),
@@ -300,11 +341,25 @@ def five_dof(sim: bool) -> None:
                 print(f"   point A extrapolated ({label}): {exc}")
                 continue
             print(
-                f"   point A extrapolated ({label}): {v0:.4f} m/s (p = {p:.3f}), {100 * (v0 / pa - 1):+.3f} %"
+                f"   point A extrapolated ({label}): {v0:.4f} m/s (p = {p:.3f}); quasi-linear corner "
+                f"{fine.speed[k - 1]:.4f} m/s: {100 * (fine.speed[k - 1] / v0 - 1):+.2f} %"
             )
-    ax.set_ylim(11.5, 12.8)
-    ax.set_xlim(15.0, 80.0)
-    ax.legend(fontsize=8)
+            if exp is None:
+                zx.axvline(
+                    v0, color="k", ls=":", lw=0.8, label=f"ramps extrapolated to zero rate {v0:.2f} m/s"
+                )
+    ax.set_xlim(15.0, 60.0)
+    ax.set_ylim(4.0, 13.0)
+    zx.set_xlim(20.0, 56.0)
+    zx.set_ylim(12.15, 12.5)
+    for a in (ax, zx):
+        a.set_xlabel("speed [m/s]")
+        a.set_ylabel("leading wheelset amplitude [mm]")
+        a.grid(True, alpha=0.3)
+    ax.set_title("5 DOF L&N hopper, configuration 6")
+    zx.set_title("the flange-bounded branch (zoom)")
+    zx.legend(fontsize=7)
+    fig.tight_layout()
     fig.savefig(IMG / "limit_cycles_5dof_stable.png", dpi=110)
 
 
