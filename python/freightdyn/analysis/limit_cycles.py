@@ -337,9 +337,7 @@ def continuation(
                 "leading wheelset; leave reference out"
             )
         v0 = _args.positive("start_speed", start_speed, "m/s")
-        state, period = simulated_cycle(
-            compiled, v0, initial_amplitude=a0, settle=settle, step=settle_step
-        )
+        state, period = simulated_cycle(compiled, v0, initial_amplitude=a0, settle=settle, step=settle_step)
         start = (state, period, v0)
     for direction in directions:
         if start is None:

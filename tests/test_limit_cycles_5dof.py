@@ -1,0 +1,189 @@
+"""The 5 DOF half car's stable, flange-bounded limit cycles (issue 17 acceptance, 5 DOF case).
+
+The L&N hopper (configuration 6, 5 DOF) hunts on cycles bounded by the flange: the geometry table
+rises from 110 N to 291 kN of lateral force between its nodes at 12.25 and 12.5 mm. Checked here:
+
+* the quasi-linear curve (harmonic balance) into the flange against long constant-speed
+  simulations of the same model (RK4 with the elements' force laws, no describing functions):
+  amplitude within the acceptance's 10 % on the stable branch, the curve's corner (point A, where
+  the unstable branch meets the stable one) inside the simulation's bracket and within 5 % of the
+  slow ramp-downs extrapolated to zero rate (slow);
+* the continuation started from a simulated cycle (``continuation(start_speed=...)``) on the
+  flanged restrained wheelset, a smooth flow, against a settled simulation;
+* the known limitation: the shooting does not converge on the 5 DOF car's flange-bounded cycles
+  (``xfail``, strict: it fails loudly once it does; docs/validation/limit_cycles.md).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from freightdyn.analysis.limit_cycles import LimitCycleBranch, continuation, quasi_linear, simulated_cycle
+from freightdyn.errors import ConvergenceError, InvalidInputError
+from freightdyn.hunting import cycle_measures, leading_wheelset, limit_cycle_ramp, rate_extrapolation
+from freightdyn.models import Model
+from freightdyn.models.builders import restrained_wheelset
+from freightdyn.models.vehicles import vehicle
+from freightdyn.simulation import simulate
+
+STEP = 1e-4  # simulation step [s]
+
+
+@pytest.fixture(scope="module")
+def car() -> Model:
+    return vehicle("ln-hopper", 6, "5dof")
+
+
+@pytest.fixture(scope="module")
+def flange_curve(car: Model) -> LimitCycleBranch:
+    """The quasi-linear curve through the corner at the flange's root, in 5 µm amplitude steps.
+
+    It stops at 12.2988 mm (31.7 m/s), where the element amplitudes' fixed-point iteration no
+    longer converges; what it found is kept.
+    """
+    try:
+        return quasi_linear(
+            car,
+            amplitude_min=0.0121,
+            amplitude_max=0.0145,
+            amplitude_step=5e-6,
+            speed_max=80.0,
+            speed_guess=22.1,
+        )
+    except ConvergenceError as exc:
+        assert isinstance(exc.partial, LimitCycleBranch)
+        return exc.partial
+
+
+def settled(model: Model, speed: float, duration: float = 40.0) -> tuple[float, float, float]:
+    """(amplitude [m], frequency [Hz], spread of the last ten cycles' amplitudes [m]) at `speed`."""
+    k, dof, coef = leading_wheelset(model)
+    r = simulate(model, speed, duration=duration, step=STEP, decimation=5, initial={dof: 0.0125 / coef})
+    assert r.stopped_by is None
+    cm = cycle_measures(r.time, r.wheelset_lateral[:, k])
+    return float(cm.amplitude[-1]), float(cm.frequency[-1]), float(np.ptp(cm.amplitude[-10:]))
+
+
+def corner(b: LimitCycleBranch) -> int:
+    """Index of the curve's lowest speed (point A: the falling branch turns into the rising one)."""
+    k = int(np.argmin(b.speed))
+    assert 0 < k < len(b) - 1
+    return k
+
+
+def test_quasi_linear_curve_turns_at_the_flange_onto_a_stable_branch(flange_curve: LimitCycleBranch) -> None:
+    b = flange_curve
+    k = corner(b)
+    # The corner lies at the table's flange node (12.25 mm), 22.02 m/s: below it the falling
+    # (unstable) branch, above it the stable one rising steeply in speed with amplitude.
+    assert abs(b.amplitude[k] - 0.01225) < 1e-8
+    assert 21.5 < b.speed[k] < 22.5
+    assert np.all(np.diff(b.speed[: k + 1]) < 0) and np.all(np.diff(b.speed[k:]) > 0)
+    assert b.speed[-1] > 30.0  # the stable part reaches at least 30 m/s before the curve stops
+    # Stable (dRe(lambda)/dA < 0) from the corner on; the flag turns two points (10 µm) early.
+    assert np.all(b.stable[k:]) and not b.stable[: k - 2].any()
+
+
+@pytest.mark.parametrize("speed", [25.0, 30.0])
+def test_quasi_linear_stable_branch_against_settled_simulation(
+    car: Model, flange_curve: LimitCycleBranch, speed: float
+) -> None:
+    b = flange_curve
+    k = corner(b)
+    q = float(np.interp(speed, b.speed[k:], b.amplitude[k:]))
+    qf = float(np.interp(speed, b.speed[k:], b.frequency[k:]))
+    amp, freq, spread = settled(car, speed)
+    # Settled: the last ten cycles agree to 1e-4 (measured 3.4e-5 at 25 m/s, 5.3e-5 at 30 m/s: a small
+    # cycle-to-cycle modulation remains, see limit_cycles.md).
+    assert spread < 1e-4 * amp
+    # Acceptance: 10 % in amplitude (measured 0.07 % at 25 and 30 m/s: both are pinned at the flange).
+    assert abs(q - amp) < 0.10 * amp
+    # The frequency is the sharper check: measured -2.0 % (25 m/s) and -1.9 % (30 m/s).
+    assert abs(qf - freq) < 0.05 * freq
+
+
+def test_quasi_linear_point_a_inside_the_simulated_bracket(
+    car: Model, flange_curve: LimitCycleBranch
+) -> None:
+    # At 22 m/s the simulated car hunts on a flange-bounded cycle, at 21 m/s the same disturbance
+    # decays: the lowest hunting speed lies between them, and the quasi-linear corner (22.02 m/s) is
+    # within 5 % of both ends of the bracket.
+    k, dof, coef = leading_wheelset(car)
+    amp, _, spread = settled(car, 22.0)
+    assert amp > 0.0122 and spread < 1e-4 * amp
+    r = simulate(car, 21.0, duration=40.0, step=STEP, decimation=5, initial={dof: 0.0125 / coef})
+    cm = cycle_measures(r.time, r.wheelset_lateral[:, k])
+    assert cm.amplitude[-1] < 1e-3
+    a_ql = float(flange_curve.speed[corner(flange_curve)])
+    for end in (21.0, 22.0):
+        assert abs(a_ql - end) < 0.05 * end
+
+
+@pytest.mark.slow
+def test_quasi_linear_point_a_against_ramp_downs(car: Model, flange_curve: LimitCycleBranch) -> None:
+    # Ramp-downs 23 -> 20.5 m/s at 0.025, 0.00625, 0.0015625 m/s per s from the settled cycle
+    # (about 3 minutes); the collapse speeds extrapolated to zero rate with the exponent estimated.
+    rates = (0.025, 0.00625, 0.0015625)
+    collapse = []
+    for rate in rates:
+        b = limit_cycle_ramp(
+            car, 23.0, 20.5, rate, settle=8.0, initial_amplitude=0.0125, step=STEP, decimation=20, segment=1e4
+        )
+        collapse.append(b.point_a)
+    assert collapse[0] < collapse[1] < collapse[2]  # a slower ramp collapses later (higher speed)
+    v0, _ = rate_extrapolation(rates, collapse)
+    a_ql = float(flange_curve.speed[corner(flange_curve)])
+    assert abs(a_ql - v0) < 0.05 * v0
+
+
+def flanged_wheelset() -> Model:
+    """Wickens' restrained wheelset with the dead-band flange (δ = 9.1 mm, k₀ = 14.6 MN/m)."""
+    return restrained_wheelset().add_clearance("flange", {"wheelset.lateral": 1.0}, 9.1e-3, 1.46e7)
+
+
+def test_continuation_from_a_simulated_cycle_on_the_flanged_wheelset() -> None:
+    ws = flanged_wheelset().compile()
+    b = continuation(
+        ws,
+        start_speed=100.0,
+        start_amplitude=0.012,
+        max_points=2,
+        directions=(1,),
+        speed_min=80.0,
+        speed_max=300.0,
+    )
+    assert len(b) == 2 and b.speed[0] == 100.0
+    assert b.stable[0] and b.floquet_max[0] < 1.0
+    # The same cycle from an independent long simulation (RK4 at 1e-4 s against the shooting's
+    # 1000 steps per period): amplitude and frequency agree to 1e-4 (measured 1e-6 on this model's
+    # other orbits, docs/validation/limit_cycles.md).
+    k, dof, coef = leading_wheelset(ws)
+    r = simulate(ws, 100.0, duration=8.0, step=STEP, decimation=5, initial={dof: 0.012 / coef})
+    cm = cycle_measures(r.time, r.wheelset_lateral[:, k])
+    assert abs(cm.amplitude[-1] / b.amplitude[0] - 1.0) < 1e-4
+    assert abs(cm.frequency[-1] / b.frequency[0] - 1.0) < 1e-4
+
+
+def test_simulated_cycle_and_start_speed_errors() -> None:
+    ws = flanged_wheelset().compile()
+    state, period = simulated_cycle(ws, 100.0, initial_amplitude=0.012, settle=4.0)
+    assert state.shape == (4,) and 0.1 < period < 0.3
+    with pytest.raises(InvalidInputError, match="no sustained limit cycle at speed = 50"):
+        simulated_cycle(ws, 50.0, settle=4.0)  # below the linear critical speed 86.07 m/s: decays
+    with pytest.raises(InvalidInputError, match="reference"):
+        continuation(ws, start_speed=100.0, reference="wheelset.lateral", max_points=1)
+    with pytest.raises(InvalidInputError, match="start_speed"):
+        continuation(ws, start_speed=-1.0, max_points=1)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, raises=ConvergenceError, reason="shooting diverges on flange-bounded cycles")
+def test_continuation_converges_on_the_flange_bounded_cycle(car: Model) -> None:
+    # Open (docs/validation/limit_cycles.md): the finite-difference monodromy at the settled state
+    # has a complex pair of modulus 3.7 and no multiplier near 1, and Newton's first step increases
+    # the residual. Once the shooting converges here, this test fails and the acceptance numbers
+    # against the continuation can be asserted instead.
+    continuation(
+        car, start_speed=25.0, start_amplitude=0.0125, steps_per_period=2000, max_points=1, directions=(1,)
+    )
