@@ -99,7 +99,7 @@ def test_quasi_linear_stable_branch_against_settled_simulation(
     assert spread < 1e-4 * amp
     # Acceptance: 10 % in amplitude (measured 0.07 % at 25 and 30 m/s: both are pinned at the flange).
     assert abs(q - amp) < 0.10 * amp
-    # The frequency is the sharper check: measured -2.0 % (25 m/s) and -1.9 % (30 m/s).
+    # The frequency is the sharper check: measured -3.6 % (25 m/s) and -1.8 % (30 m/s).
     assert abs(qf - freq) < 0.05 * freq
 
 
@@ -123,7 +123,9 @@ def test_quasi_linear_point_a_inside_the_simulated_bracket(
 @pytest.mark.slow
 def test_quasi_linear_point_a_against_ramp_downs(car: Model, flange_curve: LimitCycleBranch) -> None:
     # Ramp-downs 23 -> 20.5 m/s at 0.025, 0.00625, 0.0015625 m/s per s from the settled cycle
-    # (about 3 minutes); the collapse speeds extrapolated to zero rate with the exponent estimated.
+    # (about 5 minutes); the collapse speeds (below 1 mm) extrapolated to zero rate with the exponent
+    # estimated. Measured collapses 20.923, 21.456, 21.617 m/s, extrapolated 21.686 m/s (p = 0.87);
+    # the quasi-linear corner 22.018 m/s is 1.5 % above it.
     rates = (0.025, 0.00625, 0.0015625)
     collapse = []
     for rate in rates:

@@ -3,11 +3,13 @@
 Runs the quasi-linear curve and the periodic-orbit continuation on the flanged restrained wheelset
 and the Cooperrider bogie, and against the continuation long simulations of the same models
 (constant-speed runs settled on the cycle at the continuation's stable orbits' speeds, and ramp-downs
-at three rates for point A, extrapolated to zero rate); the quasi-linear curve on the 5 DOF half car
-(its friction wedges make the shooting inapplicable). Prints the comparison numbers and writes the
+at three rates for point A, extrapolated to zero rate); on the 5 DOF half car the quasi-linear curve
+into the flange, the continuation's unstable branch, the shooting attempt on the flange-bounded
+cycle and the stable branch from settled runs and slow ramp-downs (``five_dof``). Prints the comparison numbers and writes the
 figures into docs/validation/img/.
 
-Usage: python benches/python/limit_cycles_validation.py [--no-simulation]
+Usage: python benches/python/limit_cycles_validation.py [--no-simulation] [--5dof]
+(--5dof: the 5 DOF car's section alone, about 8 minutes on a loaded machine.)
 (about 5 minutes on one quiet core; the simulations are RK4 at 1e-4 s, finer than the continuation's
 1000 steps per period.)
 """
@@ -399,6 +401,9 @@ def run(
 
 def main() -> None:
     sim = "--no-simulation" not in sys.argv[1:]
+    if "--5dof" in sys.argv[1:]:
+        five_dof(sim)
+        return
     ws = restrained_wheelset().add_clearance("flange", {"wheelset.lateral": 1.0}, 9.1e-3, 1.46e7)
     run(
         "wheelset",
