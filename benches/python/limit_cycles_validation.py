@@ -222,9 +222,10 @@ def five_dof(sim: bool) -> None:
             f"stable {bool(fine.stable[i])}"
         )
     # Corner of the curve: the last unstable and the first stable point.
-    k = int(np.flatnonzero(fine.stable)[0])
+    # Point A: the corner (lowest speed), where the falling branch turns into the rising one.
+    k = int(np.argmin(fine.speed))
     print(
-        f"   corner between {fine.speed[k - 1]:.4f} m/s and {fine.speed[k]:.4f} m/s ({fine.amplitude[k] * 1e3:.4f} mm)"
+        f"   corner (point A) {fine.speed[k]:.4f} m/s, {fine.amplitude[k] * 1e3:.4f} mm, {fine.frequency[k]:.4f} Hz"
     )
     t = time.perf_counter()
     try:
@@ -344,7 +345,7 @@ def five_dof(sim: bool) -> None:
                 continue
             print(
                 f"   point A extrapolated ({label}): {v0:.4f} m/s (p = {p:.3f}); quasi-linear corner "
-                f"{fine.speed[k - 1]:.4f} m/s: {100 * (fine.speed[k - 1] / v0 - 1):+.2f} %"
+                f"{fine.speed[k]:.4f} m/s: {100 * (fine.speed[k] / v0 - 1):+.2f} %"
             )
             if exp is None:
                 zx.axvline(

@@ -133,6 +133,12 @@ def _raise_partial(error: tuple[str, str] | None, branch: LimitCycleBranch) -> N
         cancelled = CancelledError(message)
         cancelled.partial = branch
         raise cancelled
+    if len(branch):
+        # A failure after the first point ended the branch (e.g. a corrector's trial orbit left a
+        # geometry table): the branch stopped early, the points found are kept.
+        stopped = ConvergenceError(f"the branch stopped after {len(branch)} points: {message}")
+        stopped.partial = branch
+        raise stopped
     from freightdyn import errors
 
     cls = getattr(errors, name, FreightDynError)

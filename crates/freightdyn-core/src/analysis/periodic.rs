@@ -1517,6 +1517,15 @@ mod tests {
                 "ell.f {}",
                 (0..d).map(|j| phase[j] * jac[(j, d)]).sum::<f64>()
             );
+            // The period column by differences in T against f(φ_T) of the [q, q̇] part.
+            let end = shooting.flow_end(&z[..d], z[d], speed).unwrap();
+            let mut f = vec![0.0; d];
+            flow.rhs(speed, &end, &mut f).unwrap();
+            let n2 = 2 * model.n();
+            let col = |c: usize| (0..n2).map(|i| jac[(i, c)]).collect::<Vec<f64>>();
+            println!("dphi/dT by differences {:.4?}", col(d));
+            println!("f(phi_T)               {:.4?}", &f[..n2]);
+            println!("dphi/dp {:.4?}", col(d + 1));
         }
         for maxn in 1..=env("MAXN", 4.0) as usize {
             let opts = PeriodicOptions {
