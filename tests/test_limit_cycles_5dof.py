@@ -8,6 +8,8 @@ rises from 110 N to 291 kN of lateral force between its nodes at 12.25 and 12.5 
   amplitude within the acceptance's 10 % on the stable branch, the curve's corner (point A, where
   the unstable branch meets the stable one) inside the simulation's bracket and within 5 % of the
   slow ramp-downs extrapolated to zero rate (slow);
+* the continuation's unstable branch, which ends at the flange node: its last orbit against the
+  ramps' point A (0.5 %) and the quasi-linear corner (5 %) (slow);
 * the continuation started from a simulated cycle (``continuation(start_speed=...)``) on the
   flanged restrained wheelset, a smooth flow, against a settled simulation;
 * the known limitation: the shooting does not converge on the 5 DOF car's flange-bounded cycles
@@ -121,7 +123,7 @@ def test_quasi_linear_point_a_inside_the_simulated_bracket(
 
 
 @pytest.mark.slow
-def test_quasi_linear_point_a_against_ramp_downs(car: Model, flange_curve: LimitCycleBranch) -> None:
+def test_point_a_against_ramp_downs(car: Model, flange_curve: LimitCycleBranch) -> None:
     # Ramp-downs 23 -> 20.5 m/s at 0.025, 0.00625, 0.0015625 m/s per s from the settled cycle
     # (about 5 minutes); the collapse speeds (below 1 mm) extrapolated to zero rate with the exponent
     # estimated. Measured collapses 20.923, 21.456, 21.617 m/s, extrapolated 21.686 m/s (p = 0.87);
@@ -137,6 +139,20 @@ def test_quasi_linear_point_a_against_ramp_downs(car: Model, flange_curve: Limit
     v0, _ = rate_extrapolation(rates, collapse)
     a_ql = float(flange_curve.speed[corner(flange_curve)])
     assert abs(a_ql - v0) < 0.05 * v0
+    # The continuation's unstable branch from the quasi-linear cycle at 8 mm down to the flange
+    # node, where the corrector's trials leave the table and the branch stops (about 75 s): its
+    # last orbit (measured 12.2497 mm, 21.6812 m/s) is point A of the exact orbits. Acceptance:
+    # 0.5 % against the ramps (measured -0.02 %), 5 % against the quasi-linear corner (+1.55 %).
+    with pytest.raises(ConvergenceError, match="stopped after") as info:
+        continuation(car, start_amplitude=0.008, amplitude_step=2.5e-4, max_points=25, directions=(-1,))
+    ex = info.value.partial
+    assert isinstance(ex, LimitCycleBranch) and len(ex) >= 8
+    assert not ex.stable.any()
+    end = int(np.argmin(ex.speed))
+    assert end == len(ex) - 1 and abs(ex.amplitude[end] - 0.01225) < 2e-5
+    a_ex = float(ex.speed[end])
+    assert abs(a_ex - v0) < 0.005 * v0
+    assert abs(a_ql - a_ex) < 0.05 * a_ex
 
 
 def flanged_wheelset() -> Model:
