@@ -18,10 +18,14 @@ rises from 110 N to 291 kN of lateral force between its nodes at 12.25 and 12.5 
 
 from __future__ import annotations
 
+import csv
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from freightdyn.analysis.limit_cycles import LimitCycleBranch, continuation, quasi_linear, simulated_cycle
+from freightdyn.cli import main
 from freightdyn.errors import ConvergenceError, InvalidInputError
 from freightdyn.hunting import cycle_measures, leading_wheelset, limit_cycle_ramp, rate_extrapolation
 from freightdyn.models import Model
@@ -205,3 +209,28 @@ def test_continuation_converges_on_the_flange_bounded_cycle(car: Model) -> None:
     continuation(
         car, start_speed=25.0, start_amplitude=0.0125, steps_per_period=2000, max_points=1, directions=(1,)
     )
+
+
+def test_cli_start_speed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    model_file = tmp_path / "ws.toml"
+    flanged_wheelset().save(model_file)
+    out = tmp_path / "branch.csv"
+    args = [
+        "limit-cycles",
+        "--model-file",
+        str(model_file),
+        "--method",
+        "continuation",
+        "--speeds",
+        "288:1080",
+    ]
+    args += ["--units", "km/h", "--start-speed", "360", "--start-amplitude", "0.012", "--max-points", "1"]
+    assert main([*args, "--settle", "4", "--out", str(out)]) == 0
+    capsys.readouterr()
+    with out.open() as fh:
+        rows = list(csv.DictReader(fh))
+    # One orbit per direction from the simulated start at 360 km/h (100 m/s).
+    assert [float(r["speed"]) for r in rows] == pytest.approx([360.0], rel=1e-12)
+    assert float(rows[0]["amplitude"]) > 0.0091
+    assert main([*args, "--settle-step", "0"]) == 2  # argparse: must be > 0
+    assert "settle-step" in capsys.readouterr().err

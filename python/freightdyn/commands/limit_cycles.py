@@ -86,6 +86,27 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="continuation: amplitude of the quasi-linear cycle to start from [m]",
     )
     p.add_argument(
+        "--start-speed",
+        type=_args.cli_positive,
+        default=None,
+        help=(
+            "continuation: start from the cycle simulated at this speed (in --units; --start-amplitude "
+            "is then the disturbance of the leading wheelset [m]) instead of the quasi-linear cycle"
+        ),
+    )
+    p.add_argument(
+        "--settle",
+        type=_args.cli_positive,
+        default=20.0,
+        help="continuation with --start-speed: simulated time before the cycle is taken [s]",
+    )
+    p.add_argument(
+        "--settle-step",
+        type=_args.cli_positive,
+        default=1e-4,
+        help="continuation with --start-speed: the simulation's step [s]",
+    )
+    p.add_argument(
         "--steps-per-period",
         type=_args.cli_positive_int,
         default=1000,
@@ -154,6 +175,9 @@ def _run(args: argparse.Namespace) -> int:
                 max_points=args.max_points,
                 step=args.arclength_step,
                 linearization=lin,
+                start_speed=None if args.start_speed is None else args.start_speed * SPEED_UNITS[args.units],
+                settle=args.settle,
+                settle_step=args.settle_step,
             )
     except ConvergenceError as exc:
         partial = exc.partial
