@@ -274,9 +274,10 @@ def continuation(
 
     The first orbit is the quasi-linear cycle of amplitude ``start_amplitude`` corrected by
     shooting, or with ``start_speed`` the cycle a simulation settles on at that speed (from a
-    lateral disturbance ``start_amplitude`` of the leading wheelset, after ``settle``; this reaches
-    stable cycles the quasi-linear start misses, e.g. flange-bounded ones); from there the branch
-    is followed towards lower and then higher speed.
+    lateral disturbance ``start_amplitude`` of the leading wheelset, after ``settle``: a start on a
+    stable cycle the quasi-linear curve may not reach; on the 5 DOF freight car's flange-bounded
+    cycles the shooting does not converge, see ``docs/validation/limit_cycles.md``); from there the
+    branch is followed towards lower and then higher speed.
 
     Parameters
     ----------
@@ -318,6 +319,8 @@ def continuation(
 
     Raises
     ------
+    InvalidInputError
+        Bad arguments; with ``start_speed``, no sustained cycle in the simulation.
     InvalidModelError
         The model cannot be simulated (a singular mass matrix).
     ConvergenceError

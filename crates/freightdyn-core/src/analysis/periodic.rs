@@ -1446,9 +1446,69 @@ mod tests {
         }
     }
 
+    #[test]
+    fn a_branch_from_a_given_state_finds_the_same_orbit() {
+        // The flanged wheelset's orbit from the quasi-linear start, then from its own state
+        // perturbed by 1 % (and its period by 1 %): the same orbit to the Newton tolerance.
+        let model = flanged_wheelset().compile().unwrap();
+        let q = QuasiLinearOptions {
+            amplitude_min: 0.014,
+            amplitude_max: 0.015,
+            amplitude_step: 5e-4,
+            speed_max: 400.0,
+            ..QuasiLinearOptions::default()
+        };
+        let ql = limit_cycle_branch(&model, &q, None).unwrap();
+        let opts = PeriodicOptions {
+            max_points: 1,
+            ..PeriodicOptions::default()
+        };
+        let start = ql.points.last().unwrap();
+        let a = model_branch(&model, None, start, opts.clone(), None).unwrap();
+        let o = &a.points[0];
+        let x: Vec<f64> = o.initial_state.iter().map(|v| 1.01 * v).collect();
+        let b = model_branch_from_state(
+            &model,
+            None,
+            &x,
+            1.01 * o.period,
+            o.parameter,
+            0,
+            opts.clone(),
+            None,
+        )
+        .unwrap();
+        let p = &b.points[0];
+        assert!((p.period - o.period).abs() < 1e-9 * o.period);
+        assert!((p.amplitude - o.amplitude).abs() < 1e-9 * o.amplitude);
+        assert!((p.floquet_max - o.floquet_max).abs() < 1e-6);
+        // Settling a stable orbit's own state keeps it.
+        let c = model_branch_from_state(
+            &model,
+            None,
+            &o.initial_state,
+            o.period,
+            o.parameter,
+            2,
+            opts.clone(),
+            None,
+        )
+        .unwrap();
+        assert!((c.points[0].amplitude - o.amplitude).abs() < 1e-9 * o.amplitude);
+        let bad =
+            model_branch_from_state(&model, None, &x[..3], o.period, o.parameter, 0, opts, None);
+        assert!(matches!(
+            bad,
+            Err(CoreError::InvalidInput {
+                name: "initial_state",
+                ..
+            })
+        ));
+    }
+
     /// Study (docs/validation/limit_cycles.md, "5 DOF half car"): the shooting Newton on the 5 DOF
     /// car's flange-bounded cycle, from a state settled in a simulation read from the file in env
-    /// X0 ("speed period q... q'...", written by `freightdyn.analysis.limit_cycles.simulated_cycle`).
+    /// X0 ("speed period q... q'...", e.g. from `freightdyn.analysis.limit_cycles.simulated_cycle`).
     /// Prints the residual over the settling periods, the finite-difference monodromy's
     /// multipliers at the guess and Newton's residual/correction history; env N (steps per
     /// period), MAXN, FD (difference step), MAXC (largest correction), SETTLE vary it.
