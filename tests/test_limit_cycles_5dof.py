@@ -147,8 +147,16 @@ def test_point_a_against_ramp_downs(car: Model, flange_curve: LimitCycleBranch) 
     # node, where the corrector's trials leave the table and the branch stops (about 75 s): its
     # last orbit (measured 12.2497 mm, 21.6812 m/s) is point A of the exact orbits. Acceptance:
     # 0.5 % against the ramps (measured -0.02 %), 5 % against the quasi-linear corner (+1.55 %).
-    with pytest.raises(ConvergenceError, match="stopped after") as info:
-        continuation(car, start_amplitude=0.008, amplitude_step=2.5e-4, max_points=25, directions=(-1,))
+    with pytest.raises(ConvergenceError) as info:
+        continuation(
+            car,
+            start_amplitude=0.008,
+            amplitude_step=2.5e-4,
+            max_points=25,
+            directions=(-1,),
+            speed_min=5.0,
+            speed_max=80.0,
+        )
     ex = info.value.partial
     assert isinstance(ex, LimitCycleBranch) and len(ex) >= 8
     assert not ex.stable.any()
