@@ -643,6 +643,8 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
     ) -> Result<Solved> {
         let d = self.d();
         let p_fixed = z[d + 1];
+        let tol = self.opts.tolerance;
+        let mut history: Vec<(f64, f64)> = Vec::new();
         for it in 1..=self.opts.max_newton {
             let (r, jac, _) = self.residual_jacobian(&z, w)?;
             let mut full = DMatrix::zeros(d + 2, d + 2);
@@ -680,6 +682,7 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
                 .zip(w)
                 .map(|(a, b)| (a / b).abs())
                 .fold(0.0, f64::max);
+            history.push((scaled_res, scaled_dz));
             let damp = (self.opts.max_correction / scaled_dz).min(1.0);
             for j in 0..d + 2 {
                 z[j] += damp * dz[j];
@@ -687,9 +690,7 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
             if !(z[d].is_finite() && z[d] > 0.0) {
                 return Err(stopped(z[d + 1], "the period became non-positive"));
             }
-            if damp >= 1.0
-                && (scaled_dz < self.opts.tolerance || scaled_res < 0.1 * self.opts.tolerance)
-            {
+            if damp >= 1.0 && (scaled_dz < tol || scaled_res < 0.1 * tol) {
                 let (_, jac, locked) = self.residual_jacobian(&z, w)?;
                 return Ok(Solved {
                     z,
@@ -699,11 +700,20 @@ impl<'a, F: ParametricFlow> Shooting<'a, F> {
                 });
             }
         }
+        let last: Vec<String> = history
+            .iter()
+            .rev()
+            .take(3)
+            .rev()
+            .map(|(r, c)| format!("{r:.1e}/{c:.1e}"))
+            .collect();
         Err(stopped(
             z[d + 1],
             format!(
-                "Newton did not converge in {} iterations",
-                self.opts.max_newton
+                "Newton did not converge in {} iterations to {tol:.0e} (scaled residual/correction \
+                 of the last iterations: {})",
+                self.opts.max_newton,
+                last.join(", ")
             ),
         ))
     }
@@ -1001,19 +1011,68 @@ pub fn model_branch(
     options: PeriodicOptions,
     cancel: Option<&CancelToken>,
 ) -> Result<PeriodicBranch> {
+    let (x0, period) = guess_from_quasilinear(start);
+    model_branch_from_state(
+        model,
+        reference,
+        &x0,
+        period,
+        start.speed,
+        0,
+        options,
+        cancel,
+    )
+}
+
+/// Continue the periodic orbits of `model` in speed from a guess of one orbit: a state `x0` on
+/// (or near) the cycle, \[q, q̇\] (2n values; the Jenkins slider positions are then completed by
+/// [`ModelFlow::complete_guess`]) or the full shooting state \[q, q̇, z\], its period `period`
+/// \[s\] and the speed `speed` \[m/s\] (e.g. a cycle settled in a simulation: the phase condition
+/// moves the point to the reference coordinate's extreme). The first orbit is corrected at that
+/// speed, then followed as in [`Shooting::branch`]. With `settle_periods` > 0 the completed guess
+/// is first flowed that many periods (a stable cycle's slider positions and state settle onto
+/// the orbit; a state taken from a simulation carries no slider positions).
+///
+/// # Errors
+/// A bad reference or guess length, the first point's failure; later failures end the branch.
+#[allow(clippy::too_many_arguments)]
+pub fn model_branch_from_state(
+    model: &CompiledModel,
+    reference: Option<&str>,
+    x0: &[f64],
+    period: f64,
+    speed: f64,
+    settle_periods: usize,
+    options: PeriodicOptions,
+    cancel: Option<&CancelToken>,
+) -> Result<PeriodicBranch> {
     let flow = ModelFlow::new(model)?;
+    let n2 = 2 * model.n();
+    if x0.len() != n2 && x0.len() != flow.dim() {
+        return Err(CoreError::InvalidInput {
+            name: "initial_state",
+            value: x0.len() as f64,
+            reason: "needs 2n values [q, q'] or the full shooting state [q, q', z]",
+        });
+    }
     let (_, row) = super::quasilinear::reference_row(model, reference)?;
     let (mut phase, mut refr) = model_functionals(model, &row);
     phase.resize(flow.dim(), 0.0);
     refr.resize(flow.dim(), 0.0);
     let steps = options.steps_per_period;
     let shooting = Shooting::new(&flow, phase, refr, options, cancel)?;
-    let (x0, period) = guess_from_quasilinear(start);
     let token = cancel
         .cloned()
         .unwrap_or_else(|| crate::cancel::ambient().unwrap_or_default());
-    let x0 = flow.complete_guess(start.speed, &x0, period, steps, &token)?;
-    shooting.branch(&x0, period, start.speed)
+    let mut x0 = if x0.len() == n2 {
+        flow.complete_guess(speed, x0, period, steps, &token)?
+    } else {
+        x0.to_vec()
+    };
+    for _ in 0..settle_periods {
+        flow.flow(speed, &mut x0, period, steps, &token, None)?;
+    }
+    shooting.branch(&x0, period, speed)
 }
 
 #[cfg(test)]
@@ -1384,6 +1443,169 @@ mod tests {
                 assert!(compared >= 5, "{compared} orbits compared");
             }
             Err(e) => panic!("{e}"),
+        }
+    }
+
+    #[test]
+    fn a_branch_from_a_given_state_finds_the_same_orbit() {
+        // The flanged wheelset's orbit from the quasi-linear start, then from its own state
+        // perturbed by 1 % (and its period by 1 %): the same orbit to the Newton tolerance.
+        let model = flanged_wheelset().compile().unwrap();
+        let q = QuasiLinearOptions {
+            amplitude_min: 0.014,
+            amplitude_max: 0.015,
+            amplitude_step: 5e-4,
+            speed_max: 400.0,
+            ..QuasiLinearOptions::default()
+        };
+        let ql = limit_cycle_branch(&model, &q, None).unwrap();
+        let opts = PeriodicOptions {
+            max_points: 1,
+            ..PeriodicOptions::default()
+        };
+        let start = ql.points.last().unwrap();
+        let a = model_branch(&model, None, start, opts.clone(), None).unwrap();
+        let o = &a.points[0];
+        let x: Vec<f64> = o.initial_state.iter().map(|v| 1.01 * v).collect();
+        let b = model_branch_from_state(
+            &model,
+            None,
+            &x,
+            1.01 * o.period,
+            o.parameter,
+            0,
+            opts.clone(),
+            None,
+        )
+        .unwrap();
+        let p = &b.points[0];
+        assert!((p.period - o.period).abs() < 1e-9 * o.period);
+        assert!((p.amplitude - o.amplitude).abs() < 1e-9 * o.amplitude);
+        assert!((p.floquet_max - o.floquet_max).abs() < 1e-6);
+        // Settling a stable orbit's own state keeps it.
+        let c = model_branch_from_state(
+            &model,
+            None,
+            &o.initial_state,
+            o.period,
+            o.parameter,
+            2,
+            opts.clone(),
+            None,
+        )
+        .unwrap();
+        assert!((c.points[0].amplitude - o.amplitude).abs() < 1e-9 * o.amplitude);
+        let bad =
+            model_branch_from_state(&model, None, &x[..3], o.period, o.parameter, 0, opts, None);
+        assert!(matches!(
+            bad,
+            Err(CoreError::InvalidInput {
+                name: "initial_state",
+                ..
+            })
+        ));
+    }
+
+    /// Study (docs/validation/limit_cycles.md, "5 DOF half car"): the shooting Newton on the 5 DOF
+    /// car's flange-bounded cycle, from a state settled in a simulation read from the file in env
+    /// X0 ("speed period q... q'...", e.g. from `freightdyn.analysis.limit_cycles.simulated_cycle`).
+    /// Prints the residual over the settling periods, the finite-difference monodromy's
+    /// multipliers at the guess and Newton's residual/correction history; env N (steps per
+    /// period), MAXN, FD (difference step), MAXC (largest correction), SETTLE vary it.
+    #[test]
+    #[ignore = "a study, not a unit test: run it with --ignored explore_5dof_stable"]
+    fn explore_5dof_stable() {
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "5dof")
+            .unwrap()
+            .compile()
+            .unwrap();
+        let env = |k: &str, d: f64| -> f64 {
+            std::env::var(k)
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(d)
+        };
+        let text = std::fs::read_to_string(std::env::var("X0").unwrap()).unwrap();
+        let vals: Vec<f64> = text
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let (speed, period, x0) = (vals[0], vals[1], &vals[2..]);
+        let flow = ModelFlow::new(&model).unwrap();
+        let steps = env("N", 2000.0) as usize;
+        let token = CancelToken::default();
+        let mut x = flow
+            .complete_guess(speed, x0, period, steps, &token)
+            .unwrap();
+        for _ in 0..env("SETTLE", 3.0) as usize {
+            let before = x.clone();
+            flow.flow(speed, &mut x, period, steps, &token, None)
+                .unwrap();
+            let r: Vec<f64> = x.iter().zip(&before).map(|(a, b)| a - b).collect();
+            println!(
+                "settle residual max {:.3e}",
+                r.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+            );
+        }
+        let (_, row) = super::super::quasilinear::reference_row(&model, None).unwrap();
+        let (mut phase, mut refr) = model_functionals(&model, &row);
+        phase.resize(flow.dim(), 0.0);
+        refr.resize(flow.dim(), 0.0);
+        {
+            let opts = PeriodicOptions {
+                steps_per_period: steps,
+                fd_step: env("FD", 1e-6),
+                ..PeriodicOptions::default()
+            };
+            let shooting = Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+            let (z, w) = shooting.start(&x, period, speed).unwrap();
+            let (r, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
+            let d = flow.dim();
+            let mut mono = vec![0.0; d * d];
+            for i in 0..d {
+                for j in 0..d {
+                    mono[i * d + j] = jac[(i, j)] + if i == j { 1.0 } else { 0.0 };
+                }
+            }
+            let (mu, _, _) = eigen_dense(&mono, d, speed).unwrap();
+            let mut m: Vec<(f64, f64)> = mu.iter().map(|z| (z.norm(), z.arg())).collect();
+            m.sort_by(|a, b| b.0.total_cmp(&a.0));
+            println!("locked {locked:?} w {w:.3?}");
+            println!("r {:.3?}", r);
+            println!("|mu|,arg {m:.4?}");
+            println!(
+                "ell.f {}",
+                (0..d).map(|j| phase[j] * jac[(j, d)]).sum::<f64>()
+            );
+            // The period column by differences in T against f(φ_T) of the [q, q̇] part.
+            let end = shooting.flow_end(&z[..d], z[d], speed).unwrap();
+            let mut f = vec![0.0; d];
+            flow.rhs(speed, &end, &mut f).unwrap();
+            let n2 = 2 * model.n();
+            let col = |c: usize| (0..n2).map(|i| jac[(i, c)]).collect::<Vec<f64>>();
+            println!("dphi/dT by differences {:.4?}", col(d));
+            println!("f(phi_T)               {:.4?}", &f[..n2]);
+            println!("dphi/dp {:.4?}", col(d + 1));
+        }
+        for maxn in 1..=env("MAXN", 4.0) as usize {
+            let opts = PeriodicOptions {
+                steps_per_period: steps,
+                max_newton: maxn,
+                fd_step: env("FD", 1e-6),
+                max_correction: env("MAXC", 0.25),
+                ..PeriodicOptions::default()
+            };
+            let shooting = Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+            match shooting.correct(&x, period, speed) {
+                Ok(o) => {
+                    println!(
+                        "converged in {} T {} A {} fmax {} mu {:.4?}",
+                        o.newton_iterations, o.period, o.amplitude, o.floquet_max, o.multipliers
+                    );
+                    break;
+                }
+                Err(e) => println!("max_newton {maxn}: {e}"),
+            }
         }
     }
 
