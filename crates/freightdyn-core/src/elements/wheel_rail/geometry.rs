@@ -97,76 +97,6 @@ impl GeometryGains {
     }
 }
 
-/// A position in a table: segment `k` (between rows k−1 and k), fraction `t`, and the node when
-/// the position is exactly an interior row (where the slope is the mean of both segments').
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Cursor {
-    pub(crate) k: usize,
-    pub(crate) t: f64,
-    node: bool,
-}
-
-/// Locate `x` \[m\] in the strictly increasing `y`; beyond the table is an `InvalidInput` error.
-#[inline]
-pub(crate) fn locate(y: &[f64], x: f64) -> Result<Cursor> {
-    let n = y.len();
-    if !(x >= y[0] && x <= y[n - 1]) {
-        return Err(CoreError::InvalidInput {
-            name: "lateral displacement relative to the rail",
-            value: x,
-            reason: "lies beyond the wheel/rail geometry table [m]",
-        });
-    }
-    // The segment guessed as on a uniform grid (exact for the usual evenly spaced tables) and
-    // checked with its neighbours; otherwise the binary search. Both give the same segment.
-    let guess = (((x - y[0]) / (y[n - 1] - y[0])) * (n - 1) as f64) as usize;
-    let g = guess.min(n.saturating_sub(2));
-    let holds = |i: usize| i + 1 < n && y[i] <= x && x < y[i + 1];
-    let k = if holds(g) {
-        g + 1
-    } else if holds(g + 1) {
-        g + 2
-    } else if g >= 1 && holds(g - 1) {
-        g
-    } else {
-        y.partition_point(|&v| v <= x)
-    }
-    .clamp(1, n - 1);
-    let t = (x - y[k - 1]) / (y[k] - y[k - 1]);
-    Ok(Cursor {
-        k,
-        t,
-        node: t == 0.0 && k >= 2,
-    })
-}
-
-impl Cursor {
-    /// Interpolated value of column `f`.
-    #[inline(always)]
-    pub(crate) fn value(&self, f: &[f64]) -> f64 {
-        f[self.k - 1] + self.t * (f[self.k] - f[self.k - 1])
-    }
-
-    /// Slope of the interpolant of column `f` over `y` \[unit of f per m\].
-    pub(crate) fn slope(&self, y: &[f64], f: &[f64]) -> f64 {
-        let k = self.k;
-        let s = (f[k] - f[k - 1]) / (y[k] - y[k - 1]);
-        if self.node {
-            0.5 * (s + (f[k - 1] - f[k - 2]) / (y[k - 1] - y[k - 2]))
-        } else {
-            s
-        }
-    }
-
-    /// The nearest row's entry of a boolean column.
-    pub(crate) fn nearest(&self, f: &[bool]) -> bool {
-        if f.is_empty() {
-            return false;
-        }
-        f[if self.t < 0.5 { self.k - 1 } else { self.k }]
-    }
-}
-
 /// One wheel's rigid contact at a displacement: everything the force law needs.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct WheelContact {
@@ -179,7 +109,7 @@ pub struct WheelContact {
     /// Depth of the contact below the axle centre h \[m\].
     pub vertical_arm: f64,
     /// sin δ and cos δ of the contact angle \[-\] (from the table's rows by the angle-addition
-    /// formula, `AngleRows`, or the libm functions).
+    /// formula, `TableRows`, or the libm functions).
     pub sin_cos: (f64, f64),
     /// Relative curvature terms A (rolling direction), B (across) for Hertz \[1/m\]; NaN when the
     /// geometry gives no curvatures or the element needs no Hertz ellipse (no axle load).
@@ -199,38 +129,6 @@ pub(crate) struct Pose {
     /// Lateral force of the normal loads from the element's numbers or the table's column \[N\];
     /// NaN when it follows from the per-wheel statics instead.
     pub lateral_force: f64,
-}
-
-/// The sines and cosines of a table's contact angles at its rows, made once when the element is
-/// built: the right and left wheel's columns, or ±½ of the contact-angle difference for a table
-/// without per-wheel columns. At a position between rows k−1 and k the angle is
-/// δ = δ_{k−1} + u with u = t·(δ_k − δ_{k−1}), and [`sin_cos_from`] gives its sine and cosine
-/// from the row's ones and a short series in u instead of the libm functions.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct AngleRows {
-    /// (sin δ, cos δ) of each row, right wheel \[-\].
-    right: Vec<(f64, f64)>,
-    /// (sin δ, cos δ) of each row, left wheel \[-\].
-    left: Vec<(f64, f64)>,
-}
-
-impl AngleRows {
-    /// The rows of `g`.
-    pub(crate) fn new(g: &ConstraintFunctions) -> AngleRows {
-        let rows = |angles: &mut dyn Iterator<Item = f64>| -> Vec<(f64, f64)> {
-            angles.map(f64::sin_cos).collect()
-        };
-        match (&g.right, &g.left) {
-            (Some(wr), Some(wl)) => AngleRows {
-                right: rows(&mut wr.contact_angle.iter().copied()),
-                left: rows(&mut wl.contact_angle.iter().copied()),
-            },
-            _ => AngleRows {
-                right: rows(&mut g.contact_angle_difference.iter().map(|d| 0.5 * d)),
-                left: rows(&mut g.contact_angle_difference.iter().map(|d| -0.5 * d)),
-            },
-        }
-    }
 }
 
 /// Largest angle increment |u| \[rad\] that [`sin_cos_from`] takes by its series.
@@ -263,15 +161,242 @@ pub(crate) fn sin_cos_from(row: (f64, f64), angle: f64, u: f64) -> (f64, f64) {
     (sa + (ca * su - sa * vu), ca - (sa * su + ca * vu))
 }
 
+/// A geometry table prepared for the force law when the element is built: one record per segment
+/// (between rows k and k+1) with everything an evaluation reads there — both rows' ends, the
+/// reciprocal of the segment's width, the roll slope, and the sines and cosines of the contact
+/// angles at the segment's first row — so that a position is found by one guess on the table's
+/// mean spacing and one comparison, and every column is interpolated from the one record. The
+/// interpolated values are those of the columns themselves: f_k + t·(f_{k+1} − f_k) with the
+/// differences taken as the table gives them, t = (x − y_k)·(1/(y_{k+1} − y_k)).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct TableRows {
+    /// The table's rows y \[m\] (for the search when the guess misses).
+    y: Vec<f64>,
+    /// y of the first row \[m\].
+    first: f64,
+    /// y of the last row \[m\].
+    last: f64,
+    /// Segments per metre of the mean spacing, (n − 1)/(y_{n−1} − y_0) \[1/m\].
+    guess_scale: f64,
+    /// The segments.
+    segments: Segments,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Segments {
+    /// A table without per-wheel columns: both wheels from the difference columns.
+    Difference(Vec<DifferenceSegment>),
+    /// Per-wheel columns.
+    PerWheel {
+        /// The segments.
+        segments: Vec<PerWheelSegment>,
+        /// Whether each wheel's columns give the wheel and rail curvatures (right, left).
+        curvatures: [bool; 2],
+    },
+}
+
+/// What every segment holds: its ends, 1/width and the roll slope.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SegmentBase {
+    /// y at the first row and the next \[m\].
+    y: [f64; 2],
+    /// 1/(y_{k+1} − y_k) \[1/m\].
+    inv_width: f64,
+    /// The slope of the roll column over the segment \[rad/m\], and at the segment's first row
+    /// when it is an interior row (the mean of both segments' slopes) \[rad/m\].
+    roll_slope: [f64; 2],
+    /// The lateral-force column at the first row and its increment over the segment \[N\].
+    lateral_force: [f64; 2],
+}
+
+/// A segment of a table without per-wheel columns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct DifferenceSegment {
+    base: SegmentBase,
+    /// Δr at the first row and its increment \[m\].
+    delta_r: [f64; 2],
+    /// The right wheel's contact angle ½(δ_R − δ_L) at the first row and its increment \[rad\]
+    /// (the left wheel's is its negative).
+    angle: [f64; 2],
+    /// sin and cos of the right wheel's angle at the first row \[-\].
+    sin_cos: (f64, f64),
+}
+
+/// One wheel's columns over a segment of a table with per-wheel columns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct WheelSegment {
+    /// Rolling radius \[m\], contact angle \[rad\], contact lateral \[m\] and vertical \[m\]
+    /// positions, wheel and rail curvatures \[1/m\] (0 when not given): at the first row.
+    at: [f64; 6],
+    /// Their increments over the segment.
+    step: [f64; 6],
+    /// sin and cos of the contact angle at the first row \[-\].
+    sin_cos: (f64, f64),
+    /// Two-point contact at the first row and the next.
+    two_point: [bool; 2],
+}
+
+/// A segment of a table with per-wheel columns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PerWheelSegment {
+    base: SegmentBase,
+    /// Right wheel, left wheel.
+    wheels: [WheelSegment; 2],
+}
+
+/// The displacement `x` \[m\] beyond the table.
+#[cold]
+fn beyond_table(x: f64) -> CoreError {
+    CoreError::InvalidInput {
+        name: "lateral displacement relative to the rail",
+        value: x,
+        reason: "lies beyond the wheel/rail geometry table [m]",
+    }
+}
+
+impl TableRows {
+    /// The table `g` prepared (its columns checked by the model's validation: y strictly
+    /// increasing, at least two rows, equal lengths).
+    pub(crate) fn new(g: &ConstraintFunctions) -> TableRows {
+        let y = &g.y;
+        let n = y.len();
+        let pair = |f: &[f64], k: usize| [f[k], f[k + 1] - f[k]];
+        let slope = |k: usize| (g.roll[k + 1] - g.roll[k]) / (y[k + 1] - y[k]);
+        let base = |k: usize| {
+            let s = slope(k);
+            SegmentBase {
+                y: [y[k], y[k + 1]],
+                inv_width: 1.0 / (y[k + 1] - y[k]),
+                roll_slope: [s, if k >= 1 { 0.5 * (s + slope(k - 1)) } else { s }],
+                lateral_force: pair(&g.lateral_force, k),
+            }
+        };
+        let segments = match (&g.right, &g.left) {
+            (Some(wr), Some(wl)) => {
+                let wheel = |w: &crate::model::WheelColumns, k: usize| {
+                    let col = |f: &[f64], i: usize| if f.is_empty() { 0.0 } else { f[i] };
+                    let row = |i: usize| {
+                        [
+                            w.rolling_radius[i],
+                            w.contact_angle[i],
+                            w.contact_lateral[i],
+                            w.contact_vertical[i],
+                            col(&w.wheel_curvature, i),
+                            col(&w.rail_curvature, i),
+                        ]
+                    };
+                    let (a, b) = (row(k), row(k + 1));
+                    let tp = |i: usize| w.two_point.get(i).copied().unwrap_or(false);
+                    WheelSegment {
+                        at: a,
+                        step: std::array::from_fn(|j| b[j] - a[j]),
+                        sin_cos: a[1].sin_cos(),
+                        two_point: [tp(k), tp(k + 1)],
+                    }
+                };
+                Segments::PerWheel {
+                    segments: (0..n - 1)
+                        .map(|k| PerWheelSegment {
+                            base: base(k),
+                            wheels: [wheel(wr, k), wheel(wl, k)],
+                        })
+                        .collect(),
+                    curvatures: [wr.has_curvatures(), wl.has_curvatures()],
+                }
+            }
+            _ => Segments::Difference(
+                (0..n - 1)
+                    .map(|k| {
+                        let d = &g.contact_angle_difference;
+                        let (a, b) = (0.5 * d[k], 0.5 * d[k + 1]);
+                        DifferenceSegment {
+                            base: base(k),
+                            delta_r: pair(&g.delta_r, k),
+                            angle: [a, b - a],
+                            sin_cos: a.sin_cos(),
+                        }
+                    })
+                    .collect(),
+            ),
+        };
+        TableRows {
+            y: y.clone(),
+            first: y[0],
+            last: y[n - 1],
+            guess_scale: (n - 1) as f64 / (y[n - 1] - y[0]),
+            segments,
+        }
+    }
+
+    /// Whether the table has per-wheel columns.
+    #[inline(always)]
+    pub(crate) fn per_wheel(&self) -> bool {
+        matches!(self.segments, Segments::PerWheel { .. })
+    }
+
+    /// The segment holding `x` \[m\] (index k: between rows k and k+1; the last segment for the
+    /// last row), the same as a bisection of the rows finds; beyond the table an `InvalidInput`
+    /// error.
+    #[inline(always)]
+    pub(crate) fn segment(&self, x: f64) -> Result<usize> {
+        if !(x >= self.first && x <= self.last) {
+            return Err(beyond_table(x));
+        }
+        let bases = match &self.segments {
+            Segments::Difference(s) => s.len(),
+            Segments::PerWheel { segments, .. } => segments.len(),
+        };
+        // The guess on a uniform grid (exact for the usual evenly spaced tables).
+        let g = (((x - self.first) * self.guess_scale) as usize).min(bases - 1);
+        let b = self.base(g);
+        if b.y[0] <= x && x < b.y[1] {
+            Ok(g)
+        } else {
+            Ok(self.search(x, g))
+        }
+    }
+
+    /// [`Self::segment`] when the guess misses: bisection of the rows.
+    #[cold]
+    #[inline(never)]
+    fn search(&self, x: f64, guess: usize) -> usize {
+        let y = &self.y;
+        let n = y.len();
+        let holds = |k: usize| k + 1 < n && y[k] <= x && x < y[k + 1];
+        if holds(guess + 1) {
+            guess + 1
+        } else if guess >= 1 && holds(guess - 1) {
+            guess - 1
+        } else {
+            y.partition_point(|&v| v <= x).clamp(1, n - 1) - 1
+        }
+    }
+
+    #[inline(always)]
+    fn base(&self, k: usize) -> &SegmentBase {
+        match &self.segments {
+            Segments::Difference(s) => &s[k].base,
+            Segments::PerWheel { segments, .. } => &segments[k].base,
+        }
+    }
+
+    /// The fraction t \[-\] of `x` \[m\] along segment `k`.
+    #[inline(always)]
+    pub(crate) fn fraction(&self, k: usize, x: f64) -> f64 {
+        let b = self.base(k);
+        (x - b.y[0]) * b.inv_width
+    }
+}
+
 /// Evaluate the geometry: wheel displacements relative to their rails `y_right`, `y_left` \[m\],
-/// the wheelset's displacement relative to the track centre `y_mid` \[m\]; `angles` are the rows'
-/// sines and cosines of `g` ([`AngleRows::new`]). The three positions are located once when they
+/// the wheelset's displacement relative to the track centre `y_mid` \[m\]; `table` is the
+/// element's prepared table ([`TableRows::new`]). The three positions are located once when they
 /// coincide (no gauge input). Curvatures are filled only with `statics` (an axle load, the only
 /// case a Hertz ellipse is made from them).
 #[inline(always)]
 pub(crate) fn pose(
     p: &WheelRailParams,
-    g: Option<(&ConstraintFunctions, &AngleRows)>,
+    table: Option<&TableRows>,
     statics: bool,
     y_right: f64,
     y_left: f64,
@@ -279,7 +404,7 @@ pub(crate) fn pose(
 ) -> Result<Pose> {
     let (r0, l) = (p.rolling_radius, p.contact_half_spacing);
     let nan2 = [f64::NAN; 2];
-    let Some((g, angles)) = g else {
+    let Some(table) = table else {
         // A cone of conicity λ on knife-edge rails at ±l (the linear element's numbers).
         let wheel = |s: f64, yw: f64| {
             let contact_angle = 0.5 * p.contact_angle_slope * yw * s;
@@ -299,87 +424,113 @@ pub(crate) fn pose(
             lateral_force: -p.gravitational_stiffness * y_mid,
         });
     };
-    let cm = locate(&g.y, y_mid)?;
-    let (cr, cl) = if y_right.to_bits() == y_mid.to_bits() && y_left.to_bits() == y_mid.to_bits() {
-        (cm, cm)
+    let km = table.segment(y_mid)?;
+    let tm = table.fraction(km, y_mid);
+    let same = y_right.to_bits() == y_mid.to_bits() && y_left.to_bits() == y_mid.to_bits();
+    let ((kr, tr), (kl, tl)) = if same {
+        ((km, tm), (km, tm))
     } else {
-        (locate(&g.y, y_right)?, locate(&g.y, y_left)?)
+        let (kr, kl) = (table.segment(y_right)?, table.segment(y_left)?);
+        (
+            (kr, table.fraction(kr, y_right)),
+            (kl, table.fraction(kl, y_left)),
+        )
     };
-    let roll_slope = cm.slope(&g.y, &g.roll);
-    let wheels = match (&g.right, &g.left) {
-        (Some(wr), Some(wl)) => {
-            let wheel = |c: &Cursor, w: &crate::model::WheelColumns, rows: &[(f64, f64)]| {
-                let r = c.value(&w.rolling_radius);
-                let (delta, sc) = row_angle(c, &w.contact_angle, rows, 1.0);
-                let curvature = if statics && w.has_curvatures() {
-                    let kx = 0.5 * sc.1 / r;
-                    let ky = 0.5 * (c.value(&w.wheel_curvature) + c.value(&w.rail_curvature));
-                    [kx, ky]
-                } else {
-                    nan2
-                };
-                WheelContact {
-                    rolling_radius: r,
-                    contact_angle: delta,
-                    sin_cos: sc,
-                    lateral_arm: c.value(&w.contact_lateral),
-                    vertical_arm: c.value(&w.contact_vertical),
-                    curvature,
-                    two_point: c.nearest(&w.two_point),
-                }
+    // The slope at an interior row is the mean of both segments'.
+    let mb = table.base(km);
+    let roll_slope = mb.roll_slope[usize::from(tm == 0.0)];
+    let lateral = |b: &SegmentBase, t: f64| b.lateral_force[0] + t * b.lateral_force[1];
+    match &table.segments {
+        Segments::Difference(segments) => {
+            let (right, left, lateral_force) = if same {
+                let (right, left) = difference_wheels(r0, l, &segments[km], tm);
+                (right, left, lateral(mb, tm))
+            } else {
+                let (sr, sl) = (&segments[kr], &segments[kl]);
+                (
+                    difference_wheels(r0, l, sr, tr).0,
+                    difference_wheels(r0, l, sl, tl).1,
+                    0.5 * (lateral(&sr.base, tr) + lateral(&sl.base, tl)),
+                )
             };
-            [wheel(&cr, wr, &angles.right), wheel(&cl, wl, &angles.left)]
+            Ok(Pose {
+                wheels: [right, left],
+                roll_slope,
+                lateral_force,
+            })
         }
-        _ => [
-            difference_wheel(r0, l, g, &cr, 1.0, &angles.right),
-            difference_wheel(r0, l, g, &cl, -1.0, &angles.left),
-        ],
-    };
-    // Each wheel carries half of the (odd) lateral force of its own offset.
-    let lateral_force = if statics && g.right.is_some() {
-        f64::NAN
-    } else {
-        0.5 * (cr.value(&g.lateral_force) + cl.value(&g.lateral_force))
-    };
-    Ok(Pose {
-        wheels,
-        roll_slope,
-        lateral_force,
-    })
+        Segments::PerWheel {
+            segments,
+            curvatures,
+        } => {
+            let (sr, sl) = (&segments[kr], &segments[kl]);
+            let wheels = [
+                per_wheel(&sr.wheels[0], tr, statics && curvatures[0]),
+                per_wheel(&sl.wheels[1], tl, statics && curvatures[1]),
+            ];
+            // Each wheel carries half of the (odd) lateral force of its own offset.
+            let lateral_force = if statics {
+                f64::NAN
+            } else {
+                0.5 * (lateral(&sr.base, tr) + lateral(&sl.base, tl))
+            };
+            Ok(Pose {
+                wheels,
+                roll_slope,
+                lateral_force,
+            })
+        }
+    }
 }
 
-/// Wheel `s` (+1 right, −1 left) at cursor `c` of a table without per-wheel columns: the rolling
-/// radius r₀ ± Δr/2 (nominal radius `r0` \[m\]), the contact angle ±½(δ_R − δ_L), the arm ±l
-/// (`l` \[m\]) and the depth r.
+/// Both wheels at fraction `t` of segment `seg` of a table without per-wheel columns: the
+/// rolling radii r₀ ± Δr/2 (nominal radius `r0` \[m\]), the contact angles ±½(δ_R − δ_L), the
+/// arms ±l (`l` \[m\]) and the depths r. The left wheel's angle, increment and row sine are the
+/// right wheel's negated exactly, so its sine is the right one's negated and its cosine the same.
 #[inline(always)]
-fn difference_wheel(
+fn difference_wheels(
     r0: f64,
     l: f64,
-    g: &ConstraintFunctions,
-    c: &Cursor,
-    s: f64,
-    rows: &[(f64, f64)],
-) -> WheelContact {
-    let r = r0 + 0.5 * s * c.value(&g.delta_r);
-    let (delta, sc) = row_angle(c, &g.contact_angle_difference, rows, 0.5 * s);
-    WheelContact {
+    seg: &DifferenceSegment,
+    t: f64,
+) -> (WheelContact, WheelContact) {
+    let half = 0.5 * (seg.delta_r[0] + t * seg.delta_r[1]);
+    let u = t * seg.angle[1];
+    let delta = seg.angle[0] + u;
+    let (sd, cd) = sin_cos_from(seg.sin_cos, delta, u);
+    let wheel = |r: f64, s: f64| WheelContact {
         rolling_radius: r,
-        contact_angle: delta,
-        sin_cos: sc,
+        contact_angle: s * delta,
+        sin_cos: (s * sd, cd),
         lateral_arm: s * l,
         vertical_arm: r,
         curvature: [f64::NAN; 2],
         two_point: false,
-    }
+    };
+    (wheel(r0 + half, 1.0), wheel(r0 - half, -1.0))
 }
 
-/// The contact angle `scale`·f at cursor `c` and its sine and cosine from the rows' `rows`.
+/// A wheel at fraction `t` of its columns over a segment `w`; curvatures with `curvatures`.
 #[inline(always)]
-fn row_angle(c: &Cursor, f: &[f64], rows: &[(f64, f64)], scale: f64) -> (f64, (f64, f64)) {
-    let (a, b) = (scale * f[c.k - 1], scale * f[c.k]);
-    let u = c.t * (b - a);
-    let delta = a + u;
-    (delta, sin_cos_from(rows[c.k - 1], delta, u))
+fn per_wheel(w: &WheelSegment, t: f64, curvatures: bool) -> WheelContact {
+    let v: [f64; 6] = std::array::from_fn(|j| w.at[j] + t * w.step[j]);
+    let u = t * w.step[1];
+    let delta = w.at[1] + u;
+    let sc = sin_cos_from(w.sin_cos, delta, u);
+    let curvature = if curvatures {
+        [0.5 * sc.1 / v[0], 0.5 * (v[4] + v[5])]
+    } else {
+        [f64::NAN; 2]
+    };
+    WheelContact {
+        rolling_radius: v[0],
+        contact_angle: delta,
+        sin_cos: sc,
+        lateral_arm: v[2],
+        vertical_arm: v[3],
+        curvature,
+        two_point: w.two_point[usize::from(t >= 0.5)],
+    }
 }
 
 /// Normal forces (N_R, N_L) \[N\] of the rigid frictionless wheelset under the axle load `w` \[N\]:

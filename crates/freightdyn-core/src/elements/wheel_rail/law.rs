@@ -38,14 +38,14 @@
 //! lateral creepage and forces).
 
 use super::creep::ResolvedCreepLaw;
-use super::geometry::{geometry_gains, normal_forces, pose, AngleRows, Pose, WheelContact};
+use super::geometry::{geometry_gains, normal_forces, pose, Pose, TableRows, WheelContact};
 use super::WheelRailParams;
 use crate::analysis::linear::Excitation;
 use crate::elements::ScalarLaw;
 use crate::error::{CoreError, Result};
 use crate::model::{ConstraintFunctions, EllipseSemiAxes, FlangeSpring, WheelRailContact};
 use freightdyn_contact::creep::{
-    CreepCoefficients, CreepForces, CreepMaterial, Creepage, KalkerTable,
+    linear_forces, CreepCoefficients, CreepForces, CreepMaterial, Creepage, KalkerTable,
 };
 use freightdyn_contact::hertz_semi_axes;
 
@@ -141,8 +141,8 @@ pub struct WheelsetForces {
 pub struct WheelRailLaw {
     /// The linear element's parameters (creep scale applied).
     pub params: WheelRailParams,
-    /// Tabulated constraint functions, if given (the sines and cosines of their contact angles
-    /// are made from them in [`WheelRailLaw::new`]: build a new element for other tables).
+    /// Tabulated constraint functions, if given (the element prepares its own copy of them for
+    /// the evaluations in [`WheelRailLaw::new`]: build a new element for other tables).
     pub geometry: Option<Box<ConstraintFunctions>>,
     /// Creep law.
     pub creep_law: ResolvedCreepLaw,
@@ -164,30 +164,54 @@ pub struct WheelRailLaw {
     pub creep_scale: f64,
     /// Kalker's Table E.3 read at the material's Poisson's ratio, once.
     kalker: KalkerTable,
-    /// The sines and cosines of the geometry table's contact angles at its rows, once.
-    angles: Option<Box<AngleRows>>,
+    /// The geometry table prepared for the evaluations (segments with their rows' values and
+    /// increments, 1/width, the roll slope, the sines and cosines of the contact angles), once.
+    table: Option<Box<TableRows>>,
     /// Whether the creep forces need each wheel's ellipse or coefficients at it (the laws of
     /// the ellipse, `creep_at_ellipse`).
     wheel_ellipse: bool,
 }
 
-/// Where the evaluation of the force law puts each wheel's [`ContactDetail`]: nowhere (the
-/// right-hand side of a simulation needs only the generalised forces) or a [`WheelsetForces`].
-/// The same code computes the forces either way; the details' own arithmetic is skipped when they
-/// are not wanted.
+/// The wheels' vertical forces and L/V with the generalised forces: what a simulation's
+/// derailment checks read at every step end ([`WheelRailLaw::wheel_loads`]), without the rest of
+/// the contact details. The same numbers as [`WheelRailLaw::forces`] gives, bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelLoads {
+    /// Generalised forces on (y, ψ, ϑ): \[N\], \[N·m\], \[N·m\].
+    pub generalised: [f64; 3],
+    /// Vertical force of the rail on the right and the left wheel, upwards \[N\] (NaN when no
+    /// axle load is given).
+    pub vertical_force: [f64; 2],
+    /// L/V of the right and the left wheel: lateral force towards the track centre over the
+    /// vertical force \[-\].
+    pub l_over_v: [f64; 2],
+}
+
+/// Where the evaluation of the force law puts each wheel's outputs: nowhere (the right-hand
+/// side of a simulation needs only the generalised forces), the vertical force and L/V
+/// ([`WheelLoads`]), or every [`ContactDetail`] ([`WheelsetForces`]). The same code computes the
+/// forces and the outputs either way; the arithmetic of outputs not wanted is compiled out.
 trait Details {
-    const WANTED: bool;
+    /// Every field of [`ContactDetail`].
+    const FULL: bool;
+    /// The lateral and vertical forces and L/V (implied by `FULL`).
+    const LOADS: bool;
     fn put(&mut self, wheel: usize, detail: ContactDetail);
+    fn put_loads(&mut self, wheel: usize, vertical: f64, l_over_v: f64);
 }
 
 impl Details for () {
-    const WANTED: bool = false;
+    const FULL: bool = false;
+    const LOADS: bool = false;
     #[inline(always)]
     fn put(&mut self, _wheel: usize, _detail: ContactDetail) {}
+    #[inline(always)]
+    fn put_loads(&mut self, _wheel: usize, _vertical: f64, _l_over_v: f64) {}
 }
 
 impl Details for WheelsetForces {
-    const WANTED: bool = true;
+    const FULL: bool = true;
+    const LOADS: bool = true;
     #[inline(always)]
     fn put(&mut self, wheel: usize, detail: ContactDetail) {
         if wheel == 0 {
@@ -196,6 +220,26 @@ impl Details for WheelsetForces {
             self.left = detail;
         }
     }
+    #[inline(always)]
+    fn put_loads(&mut self, _wheel: usize, _vertical: f64, _l_over_v: f64) {}
+}
+
+impl Details for WheelLoads {
+    const FULL: bool = false;
+    const LOADS: bool = true;
+    #[inline(always)]
+    fn put(&mut self, _wheel: usize, _detail: ContactDetail) {}
+    #[inline(always)]
+    fn put_loads(&mut self, wheel: usize, vertical: f64, l_over_v: f64) {
+        self.vertical_force[wheel] = vertical;
+        self.l_over_v[wheel] = l_over_v;
+    }
+}
+
+/// A speed that is not finite and > 0.
+#[cold]
+fn bad_speed(speed: f64) -> CoreError {
+    bad("speed", speed, "must be finite and > 0 [m/s]")
 }
 
 fn invalid(msg: String) -> CoreError {
@@ -297,7 +341,7 @@ impl WheelRailLaw {
             )));
         }
         let wheel_ellipse = creep_law.needs_ellipse() || c.creep_at_ellipse;
-        let angles = geometry.as_deref().map(|g| Box::new(AngleRows::new(g)));
+        let table = geometry.as_deref().map(|g| Box::new(TableRows::new(g)));
         let law = WheelRailLaw {
             params,
             geometry,
@@ -312,7 +356,7 @@ impl WheelRailLaw {
             creep_scale,
             kalker: KalkerTable::new(nu)
                 .map_err(|err| invalid(format!("{ctx}: contact.material: {err}")))?,
-            angles,
+            table,
             wheel_ellipse,
         };
         if law.creep_at_ellipse {
@@ -370,21 +414,20 @@ impl WheelRailLaw {
         if self.axle_load <= 0.0 {
             return (f64::NAN, f64::NAN);
         }
-        let per_wheel = self.geometry.as_ref().is_some_and(|g| g.right.is_some());
-        if per_wheel {
+        if self.table.as_ref().is_some_and(|t| t.per_wheel()) {
             normal_forces(self.axle_load, &wheels[0], &wheels[1])
         } else {
             (0.5 * self.axle_load, 0.5 * self.axle_load)
         }
     }
 
-    /// One wheel's creep coefficients and ellipse semi-axes (NaN when unknown) at normal force
-    /// `n` \[N\]: the Hertz ellipse of the wheel's relative curvatures at its own normal force
-    /// (its shape from the curvature ratio alone, its size ∝ n^{1/3}: [`hertz_semi_axes`], equal
-    /// to the full Hertz solve to ~1e-15) and Kalker's coefficients at its a/b from the table
-    /// read at the element's ν when it was built (bit for bit `kalker_coefficients`).
-    fn coefficients(&self, w: &WheelContact, n: f64) -> Result<(CreepCoefficients, [f64; 2])> {
-        let ab = if w.curvature[0].is_finite() && n > 0.0 {
+    /// One wheel's ellipse semi-axes (NaN when unknown) at normal force `n` \[N\]: the Hertz
+    /// ellipse of the wheel's relative curvatures at its own normal force (its shape from the
+    /// curvature ratio alone, its size ∝ n^{1/3}: [`hertz_semi_axes`], equal to the full Hertz
+    /// solve to ~1e-15), else the given nominal ellipse scaled by (2n/W)^{1/3}.
+    #[inline]
+    fn semi_axes(&self, w: &WheelContact, n: f64) -> Result<[f64; 2]> {
+        Ok(if w.curvature[0].is_finite() && n > 0.0 {
             hertz_semi_axes(w.curvature[0], w.curvature[1], self.effective_modulus, n)?
         } else if let Some(el) = &self.ellipse {
             let k = if n > 0.0 && self.axle_load > 0.0 {
@@ -395,7 +438,15 @@ impl WheelRailLaw {
             [el.a * k, el.b * k]
         } else {
             [f64::NAN; 2]
-        };
+        })
+    }
+
+    /// One wheel's creep coefficients and ellipse semi-axes (NaN when unknown) at normal force
+    /// `n` \[N\]: [`Self::semi_axes`] and Kalker's coefficients at its a/b from the table read at
+    /// the element's ν when it was built (bit for bit `kalker_coefficients`) with
+    /// `creep_at_ellipse`, else the given coefficients.
+    fn coefficients(&self, w: &WheelContact, n: f64) -> Result<(CreepCoefficients, [f64; 2])> {
+        let ab = self.semi_axes(w, n)?;
         let f = if self.creep_at_ellipse && ab[0].is_finite() {
             let k = self.kalker.coefficients(ab[0] / ab[1])?;
             let (g, s) = (self.material.shear_modulus, ab[0] * ab[1]);
@@ -407,7 +458,7 @@ impl WheelRailLaw {
                 kalker: k,
             }
         } else {
-            self.given_coefficients()
+            given_coefficients(&self.params)
         };
         Ok((f, ab))
     }
@@ -416,33 +467,14 @@ impl WheelRailLaw {
     /// the wheelset's relative to the track centre `y_mid` \[m\].
     #[inline(always)]
     pub(crate) fn pose(&self, y_right: f64, y_left: f64, y_mid: f64) -> Result<Pose> {
-        let g = self.geometry.as_deref().zip(self.angles.as_deref());
         pose(
             &self.params,
-            g,
+            self.table.as_deref(),
             self.axle_load > 0.0,
             y_right,
             y_left,
             y_mid,
         )
-    }
-
-    /// The element's creep coefficients as the creep laws take them (Kalker's c_ij unknown).
-    #[inline]
-    fn given_coefficients(&self) -> CreepCoefficients {
-        let given = self.params.creep;
-        CreepCoefficients {
-            f11: given.f11,
-            f22: given.f22,
-            f23: given.f23,
-            f33: given.f33,
-            kalker: freightdyn_contact::creep::KalkerCoefficients {
-                c11: f64::NAN,
-                c22: f64::NAN,
-                c23: f64::NAN,
-                c33: f64::NAN,
-            },
-        }
     }
 
     /// Forces at `state`, forward speed `speed` \[m/s\] and track inputs `inputs`, written into
@@ -528,9 +560,31 @@ impl WheelRailLaw {
         Ok(())
     }
 
-    /// The force law at forward speed `speed` \[m/s\] and axle spin `spin` \[rad/s\]: the
-    /// generalised forces, each wheel's details into `details`.
+    /// The wheels' vertical forces and L/V with the generalised forces at `state`, forward speed
+    /// `speed` \[m/s\] and track inputs `inputs`, into `out`: the derailment checks' outputs,
+    /// the same evaluation as [`WheelRailLaw::forces`] (bit for bit the same numbers) without
+    /// the other contact details.
+    ///
+    /// # Errors
+    /// As [`WheelRailLaw::forces`].
     #[inline]
+    pub fn wheel_loads(
+        &self,
+        state: &WheelsetState,
+        speed: f64,
+        inputs: &TrackInputs,
+        out: &mut WheelLoads,
+    ) -> Result<()> {
+        let spin = speed / self.params.rolling_radius;
+        out.generalised = self.evaluate(state, speed, spin, inputs, out)?;
+        Ok(())
+    }
+
+    /// The force law at forward speed `speed` \[m/s\] and axle spin `spin` \[rad/s\]: the
+    /// generalised forces, each wheel's outputs into `details`. The creep law is chosen here,
+    /// once per call: the linear and Vermeulen–Johnson laws are evaluated inline (they cannot
+    /// fail), the others through [`ResolvedCreepLaw::forces`].
+    #[inline(always)]
     fn evaluate<D: Details>(
         &self,
         state: &WheelsetState,
@@ -539,8 +593,38 @@ impl WheelRailLaw {
         inputs: &TrackInputs,
         details: &mut D,
     ) -> Result<[f64; 3]> {
+        match &self.creep_law {
+            ResolvedCreepLaw::Linear => {
+                self.evaluate_with(state, speed, spin, inputs, details, |f, _, _, c| {
+                    Ok(linear_forces(f, c))
+                })
+            }
+            ResolvedCreepLaw::VermeulenJohnson => {
+                let mu = self.friction;
+                self.evaluate_with(state, speed, spin, inputs, details, |f, _, n, c| {
+                    Ok(super::creep::vermeulen_johnson(f, c, n, mu))
+                })
+            }
+            law => self.evaluate_with(state, speed, spin, inputs, details, |f, ab, n, c| {
+                law.forces(f, ab, n, self.friction, &self.material, c)
+            }),
+        }
+    }
+
+    /// [`Self::evaluate`] with the creep law `creep` (coefficients, semi-axes \[m\], normal
+    /// force \[N\], creepages → the wheel's creep forces).
+    #[inline(always)]
+    fn evaluate_with<D: Details>(
+        &self,
+        state: &WheelsetState,
+        speed: f64,
+        spin: f64,
+        inputs: &TrackInputs,
+        details: &mut D,
+        creep: impl Fn(&CreepCoefficients, [f64; 2], f64, &Creepage) -> Result<CreepForces>,
+    ) -> Result<[f64; 3]> {
         if !(speed.is_finite() && speed > 0.0) {
-            return Err(bad("speed", speed, "must be finite and > 0 [m/s]"));
+            return Err(bad_speed(speed));
         }
         // One test of the sum (non-finite if any value is; finite values that overflow it are
         // looked at one by one and pass).
@@ -559,12 +643,12 @@ impl WheelRailLaw {
         }
         let p = &self.params;
         let v = speed;
+        let inv_v = 1.0 / v;
         let y_mid = state.y - inputs.alignment;
         let half_gauge = 0.5 * inputs.gauge;
         let pose = self.pose(y_mid - half_gauge, y_mid + half_gauge, y_mid)?;
         let (nr, nl) = self.loads(&pose.wheels);
         let roll_rate = pose.roll_slope * (state.lateral_rate - inputs.alignment_rate);
-        let mut q = [0.0; 3];
         let grav_lateral = if pose.lateral_force.is_nan() {
             // Lateral components of the statics' normal forces (towards the track centre).
             [
@@ -581,64 +665,78 @@ impl WheelRailLaw {
                 flange_force[if y_mid > 0.0 { 0 } else { 1 }] = force;
             }
         }
-        for (i, (w, n, s)) in [(&pose.wheels[0], nr, 1.0), (&pose.wheels[1], nl, -1.0)]
-            .into_iter()
-            .enumerate()
-        {
+        // 1/(V cos δ) of each wheel, one division when both wheels' angles have the same cosine
+        // (always for tables without per-wheel columns and no gauge input).
+        let (cr, cl) = (pose.wheels[0].sin_cos.1, pose.wheels[1].sin_cos.1);
+        let inv_right = 1.0 / (v * cr);
+        let inv_left = if cl.to_bits() == cr.to_bits() {
+            inv_right
+        } else {
+            1.0 / (v * cl)
+        };
+        let mut q = [0.0; 3];
+        let mut wheel = |i: usize, w: &WheelContact, n: f64, s: f64, inv_vc: f64| -> Result<()> {
             let (sd, cd) = w.sin_cos;
             let omega = spin + s * 0.5 * state.torsion_rate;
             let creepage = Creepage {
                 longitudinal: 1.0
-                    - omega * w.rolling_radius / v
-                    - w.lateral_arm * state.yaw_rate / v,
-                lateral: (state.lateral_rate - w.vertical_arm * roll_rate - v * state.yaw)
-                    / (v * cd),
-                spin: (state.yaw_rate * cd - s * omega * sd) / v,
+                    - omega * w.rolling_radius * inv_v
+                    - w.lateral_arm * state.yaw_rate * inv_v,
+                lateral: (state.lateral_rate - w.vertical_arm * roll_rate - v * state.yaw) * inv_vc,
+                spin: (state.yaw_rate * cd - s * omega * sd) * inv_v,
             };
             let lost = n <= 0.0;
-            // The wheel's own ellipse and coefficients only where the forces or the details
-            // need them (otherwise they are the given coefficients).
-            let (f, ab) = if D::WANTED || self.wheel_ellipse {
+            // The wheel's own ellipse and coefficients only where the forces need them, its
+            // semi-axes also where the details do (otherwise the given coefficients).
+            let (f, ab) = if self.wheel_ellipse {
                 self.coefficients(w, n)?
+            } else if D::FULL {
+                (given_coefficients(&self.params), self.semi_axes(w, n)?)
             } else {
-                (self.given_coefficients(), [f64::NAN; 2])
+                (given_coefficients(&self.params), [f64::NAN; 2])
             };
             let forces = if lost {
                 CreepForces::default()
             } else {
-                self.creep_law
-                    .forces(&f, ab, n, self.friction, &self.material, &creepage)?
+                creep(&f, ab, n, &creepage)?
             };
             q[0] += forces.fy * cd;
             q[1] += -w.lateral_arm * forces.fx + forces.mz * cd;
             q[2] += -0.5 * s * w.rolling_radius * forces.fx;
-            if D::WANTED {
+            if D::LOADS {
                 let lateral = grav_lateral[i] + forces.fy * cd + flange_force[i];
                 let vertical = if n.is_nan() {
                     f64::NAN
                 } else {
                     n.max(0.0) * cd + s * forces.fy * sd
                 };
-                details.put(
-                    i,
-                    ContactDetail {
-                        lateral_position: state.y + w.lateral_arm,
-                        rolling_radius: w.rolling_radius,
-                        contact_angle: w.contact_angle,
-                        normal_force: if lost { n.max(0.0) } else { n },
-                        creepage,
-                        forces,
-                        semi_axes: ab,
-                        flange: flange_force[i] != 0.0
-                            || w.contact_angle > FLANGE_ANGLE
-                            || w.two_point,
-                        lateral_force: lateral,
-                        vertical_force: vertical,
-                        l_over_v: -s * lateral / vertical,
-                    },
-                );
+                let l_over_v = -s * lateral / vertical;
+                details.put_loads(i, vertical, l_over_v);
+                if D::FULL {
+                    details.put(
+                        i,
+                        ContactDetail {
+                            lateral_position: state.y + w.lateral_arm,
+                            rolling_radius: w.rolling_radius,
+                            contact_angle: w.contact_angle,
+                            normal_force: if lost { n.max(0.0) } else { n },
+                            creepage,
+                            forces,
+                            semi_axes: ab,
+                            flange: flange_force[i] != 0.0
+                                || w.contact_angle > FLANGE_ANGLE
+                                || w.two_point,
+                            lateral_force: lateral,
+                            vertical_force: vertical,
+                            l_over_v,
+                        },
+                    );
+                }
             }
-        }
+            Ok(())
+        };
+        wheel(0, &pose.wheels[0], nr, 1.0, inv_right)?;
+        wheel(1, &pose.wheels[1], nl, -1.0, inv_left)?;
         let cant = inputs.cross_level / (2.0 * p.contact_half_spacing);
         q[0] += grav_lateral[0]
             + grav_lateral[1]
@@ -651,5 +749,24 @@ impl WheelRailLaw {
             };
         q[1] -= p.gravitational_yaw_stiffness * state.yaw;
         Ok(q)
+    }
+}
+
+/// The element's creep coefficients `p.creep` as the creep laws take them (Kalker's c_ij
+/// unknown).
+#[inline(always)]
+fn given_coefficients(p: &WheelRailParams) -> CreepCoefficients {
+    let given = p.creep;
+    CreepCoefficients {
+        f11: given.f11,
+        f22: given.f22,
+        f23: given.f23,
+        f33: given.f33,
+        kalker: freightdyn_contact::creep::KalkerCoefficients {
+            c11: f64::NAN,
+            c22: f64::NAN,
+            c23: f64::NAN,
+            c33: f64::NAN,
+        },
     }
 }

@@ -11,7 +11,9 @@ pub mod law;
 pub use creep::{vermeulen_johnson, ResolvedCreepLaw};
 pub use geometry::{geometry_gains, GeometryGains, WheelContact};
 pub use inputs::{InputGains, LATERAL_INPUTS};
-pub use law::{ContactDetail, TrackInputs, WheelRailLaw, WheelsetForces, WheelsetState};
+pub use law::{
+    ContactDetail, TrackInputs, WheelLoads, WheelRailLaw, WheelsetForces, WheelsetState,
+};
 
 use crate::model::CreepCoefficients;
 

@@ -680,27 +680,41 @@ fn wheel_ellipse_scales_with_the_cube_root_of_its_load() {
 
 #[test]
 fn table_rows_are_found_as_by_bisection() {
-    // The row guess from the mean spacing against partition_point, on a uniform grid (the
-    // geometry tables of the C ABI) and an uneven one, at nodes, between them and at the ends.
-    use super::geometry::locate;
+    // The segment guessed from the mean spacing against partition_point, on a uniform grid (the
+    // geometry tables of the C ABI) and an uneven one, at nodes, between them and at the ends;
+    // the fraction from the segment's 1/width within 2 ulp of 1 of the division's.
+    use super::geometry::TableRows;
     let uniform: Vec<f64> = (0..97).map(|k| -0.012 + 2.5e-4 * k as f64).collect();
     let uneven: Vec<f64> = (0..40).map(|k| (k as f64 / 39.0).powi(3) - 0.3).collect();
     for y in [&uniform, &uneven] {
         let n = y.len();
+        let zero = vec![0.0; n];
+        let table = TableRows::new(&ConstraintFunctions {
+            y: y.clone(),
+            delta_r: zero.clone(),
+            contact_angle_difference: zero.clone(),
+            roll: zero.clone(),
+            lateral_force: zero,
+            right: None,
+            left: None,
+        });
         let mut xs: Vec<f64> = y.clone();
         xs.extend(y.windows(2).map(|w| 0.5 * (w[0] + w[1])));
         xs.extend(y.windows(2).map(|w| w[0] + 1e-3 * (w[1] - w[0])));
+        xs.extend(y.windows(2).map(|w| w[1] - 1e-3 * (w[1] - w[0])));
         for x in xs {
-            let c = locate(y, x).unwrap();
-            let k = y.partition_point(|&v| v <= x).clamp(1, n - 1);
-            let t = (x - y[k - 1]) / (y[k] - y[k - 1]);
-            assert_eq!(
-                c.value(y).to_bits(),
-                (y[k - 1] + t * (y[k] - y[k - 1])).to_bits()
-            );
-            assert_eq!((c.k, c.t.to_bits()), (k, t.to_bits()), "{x}");
+            let k = table.segment(x).unwrap();
+            let want = y.partition_point(|&v| v <= x).clamp(1, n - 1);
+            assert_eq!(k + 1, want, "{x}");
+            let t = table.fraction(k, x);
+            let t0 = (x - y[k]) / (y[k + 1] - y[k]);
+            assert!((t - t0).abs() <= 2.0 * f64::EPSILON, "{x}: {t} vs {t0}");
+            if x == y[k] {
+                assert_eq!(t.to_bits(), 0.0f64.to_bits());
+            }
         }
-        assert!(locate(y, y[0] - 1e-9).is_err() && locate(y, y[n - 1] + 1e-9).is_err());
+        assert!(table.segment(y[0] - 1e-9).is_err() && table.segment(y[n - 1] + 1e-9).is_err());
+        assert!(table.segment(f64::NAN).is_err());
     }
 }
 
@@ -766,5 +780,154 @@ fn generalised_forces_equal_the_detailed_evaluation_bit_for_bit() {
             out.generalised.map(f64::to_bits),
             "{state:?}"
         );
+    }
+}
+
+#[test]
+fn table_pose_equals_the_columns_interpolated_directly() {
+    // The prepared table (segment records, 1/width, the rows' sines and cosines, the left wheel
+    // mirrored from the right one) against the columns interpolated here from the rows by
+    // bisection and division, with libm's sine and cosine of the interpolated angle: per-wheel
+    // and difference tables of the CONE_1_20 profile, with and without a gauge input, on rows,
+    // between them and at the ends. Asserted within 1e-15 of each quantity's scale (a few
+    // roundings: the fraction from 1/width, the angle series).
+    let t = profile_table();
+    let w = 1.4e5;
+    let r0 = t.states[t.len() / 2].right.radius;
+    for per_wheel in [true, false] {
+        let g = ConstraintFunctions::from_table(&t, w, per_wheel);
+        let c = WheelRailContact {
+            axle_load: Some(w),
+            ..WheelRailContact::default()
+        };
+        let p = WheelRailParams {
+            rolling_radius: r0,
+            ..tabulated(&params())
+        };
+        let l = law(p, Some(g.clone()), Some(c));
+        let y = &g.y;
+        let n = y.len();
+        let interp = |f: &[f64], x: f64| {
+            let k = y.partition_point(|&v| v <= x).clamp(1, n - 1);
+            let s = (x - y[k - 1]) / (y[k] - y[k - 1]);
+            f[k - 1] + s * (f[k] - f[k - 1])
+        };
+        let mut worst = [0.0f64; 4];
+        let mut seen = 0;
+        for i in 0..=400 {
+            let x = y[0] + (y[n - 1] - y[0]) * i as f64 / 400.0;
+            for gauge in [0.0, 3e-4] {
+                let (yr, yl) = (x - 0.5 * gauge, x + 0.5 * gauge);
+                if yr < y[0] || yl > y[n - 1] {
+                    continue;
+                }
+                seen += 1;
+                let pose = l.pose(yr, yl, x).unwrap();
+                for (wheel, yw, s) in [(&pose.wheels[0], yr, 1.0), (&pose.wheels[1], yl, -1.0)] {
+                    let (r, delta, e, h) = match (&g.right, &g.left) {
+                        (Some(wr), Some(wl)) => {
+                            let c = if s > 0.0 { wr } else { wl };
+                            (
+                                interp(&c.rolling_radius, yw),
+                                interp(&c.contact_angle, yw),
+                                interp(&c.contact_lateral, yw),
+                                interp(&c.contact_vertical, yw),
+                            )
+                        }
+                        _ => {
+                            let r = r0 + 0.5 * s * interp(&g.delta_r, yw);
+                            let d = 0.5 * s * interp(&g.contact_angle_difference, yw);
+                            (r, d, s * p.contact_half_spacing, r)
+                        }
+                    };
+                    let (sd, cd) = delta.sin_cos();
+                    worst[0] = worst[0].max(
+                        ((wheel.rolling_radius - r).abs()).max((wheel.vertical_arm - h).abs())
+                            / r0,
+                    );
+                    worst[1] = worst[1].max((wheel.lateral_arm - e).abs() / 0.75);
+                    worst[2] = worst[2].max(
+                        (wheel.contact_angle - delta)
+                            .abs()
+                            .max((wheel.sin_cos.0 - sd).abs())
+                            .max((wheel.sin_cos.1 - cd).abs()),
+                    );
+                }
+                if !per_wheel {
+                    let f = 0.5 * (interp(&g.lateral_force, yr) + interp(&g.lateral_force, yl));
+                    worst[3] = worst[3].max((pose.lateral_force - f).abs() / w);
+                } else {
+                    assert!(pose.lateral_force.is_nan(), "statics give the lateral force");
+                }
+            }
+        }
+        assert!(seen > 700);
+        for (what, e) in ["radius", "arm", "angle", "force"].iter().zip(worst) {
+            assert!(e <= 1e-15, "per_wheel {per_wheel}: {what} {e:e}");
+        }
+    }
+}
+
+#[test]
+fn wheel_loads_and_generalised_forces_equal_the_details_bit_for_bit() {
+    // The three outputs (generalised forces alone, vertical force and L/V, every detail) are one
+    // evaluation: the same bits for the linear, Vermeulen–Johnson and Shen–Hedrick–Elkins laws
+    // (the first two evaluated inline, the last through the creep-law dispatch), on per-wheel
+    // and difference tables, with and without gauge and cross-level inputs.
+    let t = profile_table();
+    let w = 1.4e5;
+    for per_wheel in [true, false] {
+        for kind in [
+            CreepLaw::Linear,
+            CreepLaw::VermeulenJohnson,
+            CreepLaw::ShenHedrickElkins,
+        ] {
+            let mut p = WheelRailParams {
+                rolling_radius: t.states[t.len() / 2].right.radius,
+                ..tabulated(&params())
+            };
+            if matches!(kind, CreepLaw::VermeulenJohnson) {
+                p.creep.f23 = 0.0;
+                p.creep.f33 = 0.0;
+            }
+            let l = law(
+                p,
+                Some(ConstraintFunctions::from_table(&t, w, per_wheel)),
+                Some(saturating(kind)),
+            );
+            let mut out = WheelsetForces::default();
+            let mut loads = WheelLoads::default();
+            let mut finite = 0;
+            for i in 0..120 {
+                let x = i as f64 / 120.0;
+                let state = WheelsetState {
+                    y: -9e-3 + 18e-3 * x,
+                    yaw: 1e-3 * (7.0 * x).sin(),
+                    torsion: 0.0,
+                    lateral_rate: 0.03 * (3.0 * x).cos(),
+                    yaw_rate: 0.02 * (5.0 * x).sin(),
+                    torsion_rate: 0.01 * x,
+                };
+                let inputs = TrackInputs {
+                    alignment: 1e-3 * (11.0 * x).sin(),
+                    alignment_rate: 0.01,
+                    cross_level: if i % 3 == 0 { 0.0 } else { 2e-3 },
+                    gauge: if i % 2 == 0 { 0.0 } else { 1e-3 },
+                };
+                l.forces(&state, V, &inputs, &mut out).unwrap();
+                l.wheel_loads(&state, V, &inputs, &mut loads).unwrap();
+                let g = l.generalised_forces(&state, V, &inputs).unwrap();
+                let bits = |v: [f64; 3]| v.map(f64::to_bits);
+                assert_eq!(bits(g), bits(out.generalised), "{state:?}");
+                assert_eq!(bits(loads.generalised), bits(out.generalised));
+                for (k, d) in [&out.right, &out.left].into_iter().enumerate() {
+                    finite += usize::from(d.vertical_force.is_finite() && d.l_over_v.is_finite());
+                    assert_eq!(loads.vertical_force[k].to_bits(), d.vertical_force.to_bits());
+                    assert_eq!(loads.l_over_v[k].to_bits(), d.l_over_v.to_bits());
+                }
+            }
+            // Most wheels keep their load (a lifted wheel's L/V is not finite).
+            assert!(finite >= 200, "{finite} of 240");
+        }
     }
 }
