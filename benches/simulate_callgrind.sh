@@ -12,9 +12,9 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-cargo build --release -p freightdyn-benches --example simulate_profile
+[ -n "${SIMULATE_PROFILE_BIN:-}" ] || cargo build --release -p freightdyn-benches --example simulate_profile
 bin=${SIMULATE_PROFILE_BIN:-target/release/examples/simulate_profile}
-out=target/simulate-callgrind
+out=${SIMULATE_CALLGRIND_OUT:-target/simulate-callgrind}
 mkdir -p "$out"
 total() {
     valgrind --tool=callgrind --callgrind-out-file="$out/cg.out" "$bin" "$1" "$2" "$3" > /dev/null 2>&1

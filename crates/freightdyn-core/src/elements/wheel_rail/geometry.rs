@@ -388,20 +388,59 @@ impl TableRows {
     }
 }
 
+/// Where the wheels' and the wheelset's positions lie in a table: segment and fraction of each,
+/// and whether the three coincide (no gauge input).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Located {
+    mid: (usize, f64),
+    right: (usize, f64),
+    left: (usize, f64),
+    same: bool,
+}
+
+impl TableRows {
+    /// Locate the wheel displacements relative to their rails `y_right`, `y_left` \[m\] and the
+    /// wheelset's relative to the track centre `y_mid` \[m\] (once when they coincide).
+    ///
+    /// # Errors
+    /// `InvalidInput` for a position beyond the table.
+    #[inline(always)]
+    pub(crate) fn locate(&self, y_right: f64, y_left: f64, y_mid: f64) -> Result<Located> {
+        let km = self.segment(y_mid)?;
+        let mid = (km, self.fraction(km, y_mid));
+        let same = y_right.to_bits() == y_mid.to_bits() && y_left.to_bits() == y_mid.to_bits();
+        if same {
+            return Ok(Located {
+                mid,
+                right: mid,
+                left: mid,
+                same,
+            });
+        }
+        let (kr, kl) = (self.segment(y_right)?, self.segment(y_left)?);
+        Ok(Located {
+            mid,
+            right: (kr, self.fraction(kr, y_right)),
+            left: (kl, self.fraction(kl, y_left)),
+            same,
+        })
+    }
+}
+
 /// Evaluate the geometry: wheel displacements relative to their rails `y_right`, `y_left` \[m\],
 /// the wheelset's displacement relative to the track centre `y_mid` \[m\]; `table` is the
-/// element's prepared table ([`TableRows::new`]). The three positions are located once when they
-/// coincide (no gauge input). Curvatures are filled only with `statics` (an axle load, the only
+/// element's prepared table ([`TableRows::new`]) with the positions located in it
+/// ([`TableRows::locate`]). Curvatures are filled only with `statics` (an axle load, the only
 /// case a Hertz ellipse is made from them).
 #[inline(always)]
 pub(crate) fn pose(
     p: &WheelRailParams,
-    table: Option<&TableRows>,
+    table: Option<(&TableRows, &Located)>,
     statics: bool,
     y_right: f64,
     y_left: f64,
     y_mid: f64,
-) -> Result<Pose> {
+) -> Pose {
     let (r0, l) = (p.rolling_radius, p.contact_half_spacing);
     let nan2 = [f64::NAN; 2];
     let Some(table) = table else {
@@ -418,24 +457,14 @@ pub(crate) fn pose(
                 two_point: false,
             }
         };
-        return Ok(Pose {
+        return Pose {
             wheels: [wheel(1.0, y_right), wheel(-1.0, y_left)],
             roll_slope: p.roll_slope,
             lateral_force: -p.gravitational_stiffness * y_mid,
-        });
+        };
     };
-    let km = table.segment(y_mid)?;
-    let tm = table.fraction(km, y_mid);
-    let same = y_right.to_bits() == y_mid.to_bits() && y_left.to_bits() == y_mid.to_bits();
-    let ((kr, tr), (kl, tl)) = if same {
-        ((km, tm), (km, tm))
-    } else {
-        let (kr, kl) = (table.segment(y_right)?, table.segment(y_left)?);
-        (
-            (kr, table.fraction(kr, y_right)),
-            (kl, table.fraction(kl, y_left)),
-        )
-    };
+    let (table, at) = table;
+    let ((km, tm), (kr, tr), (kl, tl), same) = (at.mid, at.right, at.left, at.same);
     // The slope at an interior row is the mean of both segments'.
     let mb = table.base(km);
     let roll_slope = mb.roll_slope[usize::from(tm == 0.0)];
@@ -453,11 +482,11 @@ pub(crate) fn pose(
                     0.5 * (lateral(&sr.base, tr) + lateral(&sl.base, tl)),
                 )
             };
-            Ok(Pose {
+            Pose {
                 wheels: [right, left],
                 roll_slope,
                 lateral_force,
-            })
+            }
         }
         Segments::PerWheel {
             segments,
@@ -474,11 +503,11 @@ pub(crate) fn pose(
             } else {
                 0.5 * (lateral(&sr.base, tr) + lateral(&sl.base, tl))
             };
-            Ok(Pose {
+            Pose {
                 wheels,
                 roll_slope,
                 lateral_force,
-            })
+            }
         }
     }
 }

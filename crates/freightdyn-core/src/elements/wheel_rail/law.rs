@@ -236,6 +236,19 @@ impl Details for WheelLoads {
     }
 }
 
+/// What both wheels of one evaluation share: the state, forward speed V \[m/s\] and 1/V
+/// \[s/m\], the axle's spin Ω \[rad/s\], the roll rate σ·(ẏ − ẏ_a) \[rad/s\], each wheel's
+/// lateral force of the normal loads and of the flange spring \[N\].
+struct Kinematics<'a> {
+    state: &'a WheelsetState,
+    speed: f64,
+    inv_speed: f64,
+    spin: f64,
+    roll_rate: f64,
+    grav_lateral: [f64; 2],
+    flange_force: [f64; 2],
+}
+
 /// A speed that is not finite and > 0.
 #[cold]
 fn bad_speed(speed: f64) -> CoreError {
@@ -467,14 +480,18 @@ impl WheelRailLaw {
     /// the wheelset's relative to the track centre `y_mid` \[m\].
     #[inline(always)]
     pub(crate) fn pose(&self, y_right: f64, y_left: f64, y_mid: f64) -> Result<Pose> {
-        pose(
+        let at = match self.table.as_deref() {
+            Some(t) => Some((t, t.locate(y_right, y_left, y_mid)?)),
+            None => None,
+        };
+        Ok(pose(
             &self.params,
-            self.table.as_deref(),
+            at.as_ref().map(|(t, a)| (*t, a)),
             self.axle_load > 0.0,
             y_right,
             y_left,
             y_mid,
-        )
+        ))
     }
 
     /// Forces at `state`, forward speed `speed` \[m/s\] and track inputs `inputs`, written into
@@ -646,7 +663,20 @@ impl WheelRailLaw {
         let inv_v = 1.0 / v;
         let y_mid = state.y - inputs.alignment;
         let half_gauge = 0.5 * inputs.gauge;
-        let pose = self.pose(y_mid - half_gauge, y_mid + half_gauge, y_mid)?;
+        let (y_right, y_left) = (y_mid - half_gauge, y_mid + half_gauge);
+        // The positions located first (the only error of the geometry), then the geometry.
+        let at = match self.table.as_deref() {
+            Some(t) => Some((t, t.locate(y_right, y_left, y_mid)?)),
+            None => None,
+        };
+        let pose = pose(
+            &self.params,
+            at.as_ref().map(|(t, a)| (*t, a)),
+            self.axle_load > 0.0,
+            y_right,
+            y_left,
+            y_mid,
+        );
         let (nr, nl) = self.loads(&pose.wheels);
         let roll_rate = pose.roll_slope * (state.lateral_rate - inputs.alignment_rate);
         let grav_lateral = if pose.lateral_force.is_nan() {
@@ -675,68 +705,17 @@ impl WheelRailLaw {
             1.0 / (v * cl)
         };
         let mut q = [0.0; 3];
-        let mut wheel = |i: usize, w: &WheelContact, n: f64, s: f64, inv_vc: f64| -> Result<()> {
-            let (sd, cd) = w.sin_cos;
-            let omega = spin + s * 0.5 * state.torsion_rate;
-            let creepage = Creepage {
-                longitudinal: 1.0
-                    - omega * w.rolling_radius * inv_v
-                    - w.lateral_arm * state.yaw_rate * inv_v,
-                lateral: (state.lateral_rate - w.vertical_arm * roll_rate - v * state.yaw) * inv_vc,
-                spin: (state.yaw_rate * cd - s * omega * sd) * inv_v,
-            };
-            let lost = n <= 0.0;
-            // The wheel's own ellipse and coefficients only where the forces need them, its
-            // semi-axes also where the details do (otherwise the given coefficients).
-            let (f, ab) = if self.wheel_ellipse {
-                self.coefficients(w, n)?
-            } else if D::FULL {
-                (given_coefficients(&self.params), self.semi_axes(w, n)?)
-            } else {
-                (given_coefficients(&self.params), [f64::NAN; 2])
-            };
-            let forces = if lost {
-                CreepForces::default()
-            } else {
-                creep(&f, ab, n, &creepage)?
-            };
-            q[0] += forces.fy * cd;
-            q[1] += -w.lateral_arm * forces.fx + forces.mz * cd;
-            q[2] += -0.5 * s * w.rolling_radius * forces.fx;
-            if D::LOADS {
-                let lateral = grav_lateral[i] + forces.fy * cd + flange_force[i];
-                let vertical = if n.is_nan() {
-                    f64::NAN
-                } else {
-                    n.max(0.0) * cd + s * forces.fy * sd
-                };
-                let l_over_v = -s * lateral / vertical;
-                details.put_loads(i, vertical, l_over_v);
-                if D::FULL {
-                    details.put(
-                        i,
-                        ContactDetail {
-                            lateral_position: state.y + w.lateral_arm,
-                            rolling_radius: w.rolling_radius,
-                            contact_angle: w.contact_angle,
-                            normal_force: if lost { n.max(0.0) } else { n },
-                            creepage,
-                            forces,
-                            semi_axes: ab,
-                            flange: flange_force[i] != 0.0
-                                || w.contact_angle > FLANGE_ANGLE
-                                || w.two_point,
-                            lateral_force: lateral,
-                            vertical_force: vertical,
-                            l_over_v,
-                        },
-                    );
-                }
-            }
-            Ok(())
+        let k = Kinematics {
+            state,
+            speed: v,
+            inv_speed: inv_v,
+            spin,
+            roll_rate,
+            grav_lateral,
+            flange_force,
         };
-        wheel(0, &pose.wheels[0], nr, 1.0, inv_right)?;
-        wheel(1, &pose.wheels[1], nl, -1.0, inv_left)?;
+        self.wheel(&k, 0, &pose.wheels[0], nr, inv_right, &creep, details, &mut q)?;
+        self.wheel(&k, 1, &pose.wheels[1], nl, inv_left, &creep, details, &mut q)?;
         let cant = inputs.cross_level / (2.0 * p.contact_half_spacing);
         q[0] += grav_lateral[0]
             + grav_lateral[1]
@@ -749,6 +728,85 @@ impl WheelRailLaw {
             };
         q[1] -= p.gravitational_yaw_stiffness * state.yaw;
         Ok(q)
+    }
+
+    /// Wheel `i` (0 right, 1 left) of the evaluation `k`: its contact `w`, normal force `n`
+    /// \[N\], 1/(V cos δ) `inv_vc` \[s/m\]; its creepages and creep forces (law `creep`), its
+    /// share of the generalised forces added to `q`, its outputs into `details`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn wheel<D: Details>(
+        &self,
+        k: &Kinematics<'_>,
+        i: usize,
+        w: &WheelContact,
+        n: f64,
+        inv_vc: f64,
+        creep: &impl Fn(&CreepCoefficients, [f64; 2], f64, &Creepage) -> Result<CreepForces>,
+        details: &mut D,
+        q: &mut [f64; 3],
+    ) -> Result<()> {
+        let state = k.state;
+        let s = if i == 0 { 1.0 } else { -1.0 };
+        let (sd, cd) = w.sin_cos;
+        let omega = k.spin + s * 0.5 * state.torsion_rate;
+        let creepage = Creepage {
+            longitudinal: 1.0
+                - omega * w.rolling_radius * k.inv_speed
+                - w.lateral_arm * state.yaw_rate * k.inv_speed,
+            lateral: (state.lateral_rate - w.vertical_arm * k.roll_rate - k.speed * state.yaw)
+                * inv_vc,
+            spin: (state.yaw_rate * cd - s * omega * sd) * k.inv_speed,
+        };
+        let lost = n <= 0.0;
+        // The wheel's own ellipse and coefficients only where the forces need them, its
+        // semi-axes also where the details do (otherwise the given coefficients).
+        let (f, ab) = if self.wheel_ellipse {
+            self.coefficients(w, n)?
+        } else if D::FULL {
+            (given_coefficients(&self.params), self.semi_axes(w, n)?)
+        } else {
+            (given_coefficients(&self.params), [f64::NAN; 2])
+        };
+        let forces = if lost {
+            CreepForces::default()
+        } else {
+            creep(&f, ab, n, &creepage)?
+        };
+        q[0] += forces.fy * cd;
+        q[1] += -w.lateral_arm * forces.fx + forces.mz * cd;
+        q[2] += -0.5 * s * w.rolling_radius * forces.fx;
+        if D::LOADS {
+            let lateral = k.grav_lateral[i] + forces.fy * cd + k.flange_force[i];
+            let vertical = if n.is_nan() {
+                f64::NAN
+            } else {
+                n.max(0.0) * cd + s * forces.fy * sd
+            };
+            let l_over_v = -s * lateral / vertical;
+            details.put_loads(i, vertical, l_over_v);
+            if D::FULL {
+                details.put(
+                    i,
+                    ContactDetail {
+                        lateral_position: state.y + w.lateral_arm,
+                        rolling_radius: w.rolling_radius,
+                        contact_angle: w.contact_angle,
+                        normal_force: if lost { n.max(0.0) } else { n },
+                        creepage,
+                        forces,
+                        semi_axes: ab,
+                        flange: k.flange_force[i] != 0.0
+                            || w.contact_angle > FLANGE_ANGLE
+                            || w.two_point,
+                        lateral_force: lateral,
+                        vertical_force: vertical,
+                        l_over_v,
+                    },
+                );
+            }
+        }
+        Ok(())
     }
 }
 
