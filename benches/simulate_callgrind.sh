@@ -9,6 +9,9 @@
 #   bash benches/simulate_callgrind.sh                 # every case
 #   bash benches/simulate_callgrind.sh 9dof sie        # one model, one method (rk4-events, rk4,
 #                                                      # semi-implicit-euler, dopri5)
+#   SIMULATE_PROFILE_BIN=path bash benches/simulate_callgrind.sh 9dof sie   # count another build
+#                                                      # (no cargo build); SIMULATE_CALLGRIND_OUT
+#                                                      # = directory of the callgrind files
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"

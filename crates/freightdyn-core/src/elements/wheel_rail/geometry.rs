@@ -178,6 +178,9 @@ pub(crate) struct TableRows {
     last: f64,
     /// Segments per metre of the mean spacing, (n − 1)/(y_{n−1} − y_0) \[1/m\].
     guess_scale: f64,
+    /// Each segment's ends, 1/width, roll slope and lateral force (the same as in `segments`,
+    /// for the search).
+    bases: Vec<SegmentBase>,
     /// The segments.
     segments: Segments,
 }
@@ -320,6 +323,7 @@ impl TableRows {
             ),
         };
         TableRows {
+            bases: (0..n - 1).map(base).collect(),
             y: y.clone(),
             first: y[0],
             last: y[n - 1],
@@ -342,13 +346,9 @@ impl TableRows {
         if !(x >= self.first && x <= self.last) {
             return Err(beyond_table(x));
         }
-        let bases = match &self.segments {
-            Segments::Difference(s) => s.len(),
-            Segments::PerWheel { segments, .. } => segments.len(),
-        };
-        // The guess on a uniform grid (exact for the usual evenly spaced tables).
-        let g = (((x - self.first) * self.guess_scale) as usize).min(bases - 1);
-        let b = self.base(g);
+        // The guess on a uniform grid (exact for the usual evenly spaced tables); x − y₀ ≥ 0.
+        let g = (((x - self.first) * self.guess_scale) as u32 as usize).min(self.bases.len() - 1);
+        let b = &self.bases[g];
         if b.y[0] <= x && x < b.y[1] {
             Ok(g)
         } else {
@@ -374,10 +374,7 @@ impl TableRows {
 
     #[inline(always)]
     fn base(&self, k: usize) -> &SegmentBase {
-        match &self.segments {
-            Segments::Difference(s) => &s[k].base,
-            Segments::PerWheel { segments, .. } => &segments[k].base,
-        }
+        &self.bases[k]
     }
 
     /// The fraction t \[-\] of `x` \[m\] along segment `k`.

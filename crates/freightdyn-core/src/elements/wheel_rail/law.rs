@@ -714,17 +714,18 @@ impl WheelRailLaw {
             grav_lateral,
             flange_force,
         };
-        self.wheel(&k, 0, &pose.wheels[0], nr, inv_right, &creep, details, &mut q)?;
-        self.wheel(&k, 1, &pose.wheels[1], nl, inv_left, &creep, details, &mut q)?;
-        let cant = inputs.cross_level / (2.0 * p.contact_half_spacing);
+        let [right, left] = pose.wheels;
+        self.wheel(&k, 0, right, nr, inv_right, &creep, details, &mut q)?;
+        self.wheel(&k, 1, left, nl, inv_left, &creep, details, &mut q)?;
+        // The cant θ = c/(2l) only with a cross-level (no division otherwise).
         q[0] += grav_lateral[0]
             + grav_lateral[1]
             + flange_force[0]
             + flange_force[1]
-            + if cant == 0.0 {
+            + if inputs.cross_level == 0.0 {
                 0.0
             } else {
-                self.axle_load * cant.sin()
+                self.axle_load * (inputs.cross_level / (2.0 * p.contact_half_spacing)).sin()
             };
         q[1] -= p.gravitational_yaw_stiffness * state.yaw;
         Ok(q)
@@ -739,7 +740,7 @@ impl WheelRailLaw {
         &self,
         k: &Kinematics<'_>,
         i: usize,
-        w: &WheelContact,
+        w: WheelContact,
         n: f64,
         inv_vc: f64,
         creep: &impl Fn(&CreepCoefficients, [f64; 2], f64, &Creepage) -> Result<CreepForces>,
@@ -762,9 +763,9 @@ impl WheelRailLaw {
         // The wheel's own ellipse and coefficients only where the forces need them, its
         // semi-axes also where the details do (otherwise the given coefficients).
         let (f, ab) = if self.wheel_ellipse {
-            self.coefficients(w, n)?
+            self.coefficients(&w, n)?
         } else if D::FULL {
-            (given_coefficients(&self.params), self.semi_axes(w, n)?)
+            (given_coefficients(&self.params), self.semi_axes(&w, n)?)
         } else {
             (given_coefficients(&self.params), [f64::NAN; 2])
         };

@@ -842,8 +842,7 @@ fn table_pose_equals_the_columns_interpolated_directly() {
                     };
                     let (sd, cd) = delta.sin_cos();
                     worst[0] = worst[0].max(
-                        ((wheel.rolling_radius - r).abs()).max((wheel.vertical_arm - h).abs())
-                            / r0,
+                        ((wheel.rolling_radius - r).abs()).max((wheel.vertical_arm - h).abs()) / r0,
                     );
                     worst[1] = worst[1].max((wheel.lateral_arm - e).abs() / 0.75);
                     worst[2] = worst[2].max(
@@ -857,7 +856,10 @@ fn table_pose_equals_the_columns_interpolated_directly() {
                     let f = 0.5 * (interp(&g.lateral_force, yr) + interp(&g.lateral_force, yl));
                     worst[3] = worst[3].max((pose.lateral_force - f).abs() / w);
                 } else {
-                    assert!(pose.lateral_force.is_nan(), "statics give the lateral force");
+                    assert!(
+                        pose.lateral_force.is_nan(),
+                        "statics give the lateral force"
+                    );
                 }
             }
         }
@@ -922,7 +924,10 @@ fn wheel_loads_and_generalised_forces_equal_the_details_bit_for_bit() {
                 assert_eq!(bits(loads.generalised), bits(out.generalised));
                 for (k, d) in [&out.right, &out.left].into_iter().enumerate() {
                     finite += usize::from(d.vertical_force.is_finite() && d.l_over_v.is_finite());
-                    assert_eq!(loads.vertical_force[k].to_bits(), d.vertical_force.to_bits());
+                    assert_eq!(
+                        loads.vertical_force[k].to_bits(),
+                        d.vertical_force.to_bits()
+                    );
                     assert_eq!(loads.l_over_v[k].to_bits(), d.l_over_v.to_bits());
                 }
             }
