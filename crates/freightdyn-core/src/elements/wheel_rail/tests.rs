@@ -709,7 +709,7 @@ fn table_rows_are_found_as_by_bisection() {
             let t = table.fraction(k, x);
             let t0 = (x - y[k]) / (y[k + 1] - y[k]);
             assert!((t - t0).abs() <= 2.0 * f64::EPSILON, "{x}: {t} vs {t0}");
-            if x == y[k] {
+            if x.to_bits() == y[k].to_bits() {
                 assert_eq!(t.to_bits(), 0.0f64.to_bits());
             }
         }
