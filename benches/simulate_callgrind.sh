@@ -9,16 +9,19 @@
 #   bash benches/simulate_callgrind.sh                 # every case
 #   bash benches/simulate_callgrind.sh 9dof sie        # one model, one method (rk4-events, rk4,
 #                                                      # semi-implicit-euler, dopri5)
+#   SIMULATE_PROFILE_BIN=path bash benches/simulate_callgrind.sh 9dof sie   # count another build
+#                                                      # (no cargo build); SIMULATE_CALLGRIND_OUT
+#                                                      # = directory of the callgrind files
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-cargo build --release -p freightdyn-benches --example simulate_profile
+[ -n "${SIMULATE_PROFILE_BIN:-}" ] || cargo build --release -p freightdyn-benches --example simulate_profile
 bin=${SIMULATE_PROFILE_BIN:-target/release/examples/simulate_profile}
-out=target/simulate-callgrind
+out=${SIMULATE_CALLGRIND_OUT:-target/simulate-callgrind}
 mkdir -p "$out"
 total() {
     valgrind --tool=callgrind --callgrind-out-file="$out/cg.out" "$bin" "$1" "$2" "$3" > /dev/null 2>&1
-    callgrind_annotate "$out/cg.out" 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1; exit}'
+    callgrind_annotate "$out/cg.out" 2>/dev/null | awk '/PROGRAM TOTALS/ && !done {gsub(",", "", $1); print $1; done = 1}'
 }
 case_ir() {
     local a b

@@ -16,7 +16,9 @@ pub use creep_df::{
 };
 pub use geometry::{geometry_gains, GeometryGains, WheelContact};
 pub use inputs::{InputGains, LATERAL_INPUTS};
-pub use law::{ContactDetail, TrackInputs, WheelRailLaw, WheelsetForces, WheelsetState};
+pub use law::{
+    ContactDetail, TrackInputs, WheelLoads, WheelRailLaw, WheelsetForces, WheelsetState,
+};
 
 use crate::model::CreepCoefficients;
 
