@@ -46,6 +46,7 @@ use crate::integrate::{
     Method, Observer, RunStats, Sample,
 };
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -611,23 +612,26 @@ impl RunResult {
     }
 }
 
-/// The estimated largest stable step of `method` \[s\] for `model` at speed `speed` \[m/s\]:
-/// the smallest over the eigenvalues λ of the linearised model (default linearisation, rigid
-/// sliders free, i.e. their equivalent damping zero) of RK4's limit |R(hλ)| ≤ 1
-/// ([`rk4_stable_step`]) or the semi-implicit Euler limit of the equivalent oscillator
-/// ω² = |λ|², c/m = −2 Re λ ([`sie_stable_step`]). `None` when no eigenvalue limits it.
-pub fn stable_step(model: &CompiledModel, speed: f64, method: Method) -> Result<Option<f64>> {
-    let mut lin = Linearization::default();
-    for (name, e) in model.element_names.iter().zip(&model.elements) {
-        if let Resolved::Scalar {
-            law: ScalarLaw::Coulomb(_),
-            ..
-        } = e
-        {
-            lin.overrides.insert(format!("{name}.damping"), 0.0);
-        }
-    }
-    let modes = model.modes(&[speed], &lin, None)?;
+/// The stability limit of a fixed-step method and the linearised state that sets it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepLimit {
+    /// The estimated largest stable step \[s\].
+    pub step: f64,
+    /// The linearisation whose eigenvalue sets it, in words (e.g. "flange contact of
+    /// front_truck.leading_contact, ... (table segment y = 12.25 to 12.50 mm), friction joints
+    /// stuck").
+    pub state: String,
+}
+
+/// The smallest stable step of `method` over the eigenvalues of one linearisation `lin` at
+/// `speed` \[m/s\] (`None`: no eigenvalue limits it).
+fn eigen_step_limit(
+    model: &CompiledModel,
+    speed: f64,
+    method: Method,
+    lin: &Linearization,
+) -> Result<Option<f64>> {
+    let modes = model.modes(&[speed], lin, None)?;
     let mut limit = f64::INFINITY;
     for z in &modes.eigenvalues {
         let h = match method {
@@ -637,6 +641,199 @@ pub fn stable_step(model: &CompiledModel, speed: f64, method: Method) -> Result<
         limit = limit.min(h);
     }
     Ok(limit.is_finite().then_some(limit))
+}
+
+/// Slope of column `f` over segment `j` (rows j, j + 1) of the grid `y` \[unit of f per m\].
+fn segment_slope(y: &[f64], f: &[f64], j: usize) -> f64 {
+    (f[j + 1] - f[j]) / (y[j + 1] - y[j])
+}
+
+/// Whether a table row `j` is a flange contact: a contact angle above
+/// [`crate::elements::wheel_rail::law::FLANGE_ANGLE`] on either wheel (per-wheel columns, or ±½
+/// of the contact-angle difference).
+fn flange_row(g: &crate::model::ConstraintFunctions, j: usize) -> bool {
+    use crate::elements::wheel_rail::law::FLANGE_ANGLE;
+    match (&g.right, &g.left) {
+        (Some(r), Some(l)) => r.contact_angle[j] > FLANGE_ANGLE || l.contact_angle[j] > FLANGE_ANGLE,
+        _ => 0.5 * g.contact_angle_difference[j].abs() > FLANGE_ANGLE,
+    }
+}
+
+/// The linearisations whose eigenvalues bound the step (see [`stable_step`]), each with its
+/// description: the centred one and, for each group of wheel/rail elements sharing a table grid,
+/// every segment of the table (each element of the group at its own table's slopes there, the
+/// dead-band flange spring added where the segment lies beyond its clearance), and the elements
+/// with a flange spring and no table in flange contact; each with the friction joints at their
+/// describing functions and stuck.
+fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
+    let mut free = Linearization::default();
+    let mut stuck = BTreeMap::new();
+    for (name, e) in model.element_names.iter().zip(&model.elements) {
+        if let Resolved::Scalar { law, .. } = e {
+            match law {
+                // Rigid sliders free: their equivalent damping zero (stuck, they are a constraint
+                // the simulator solves exactly).
+                ScalarLaw::Coulomb(_) => {
+                    free.overrides.insert(format!("{name}.damping"), 0.0);
+                }
+                // Jenkins joints stuck: their stick stiffness k_s (0 without a break-out), no
+                // damping — the gains at rest.
+                ScalarLaw::Jenkins(..) => {
+                    let (k, c) = law.linear_gains().unwrap_or((0.0, 0.0));
+                    stuck.insert(format!("{name}.stiffness"), k);
+                    stuck.insert(format!("{name}.damping"), c);
+                }
+                _ => {}
+            }
+        }
+    }
+    // Wheel/rail states: (description, overrides).
+    let mut contact: Vec<(String, BTreeMap<String, f64>)> = Vec::new();
+    let mut grids: Vec<(&[f64], Vec<usize>)> = Vec::new();
+    let mut springs_only: Vec<usize> = Vec::new();
+    for (i, e) in model.elements.iter().enumerate() {
+        if let Resolved::WheelRail { element, .. } = e {
+            match &element.geometry {
+                Some(g) => {
+                    let y = g.y.as_slice();
+                    match grids.iter_mut().find(|(gy, _)| {
+                        gy.len() == y.len() && gy.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits())
+                    }) {
+                        Some((_, members)) => members.push(i),
+                        None => grids.push((y, vec![i])),
+                    }
+                }
+                None if element.flange.is_some() => springs_only.push(i),
+                None => {}
+            }
+        }
+    }
+    for (y, members) in &grids {
+        let names: Vec<&str> = members.iter().map(|&i| model.element_names[i].as_str()).collect();
+        for j in 0..y.len() - 1 {
+            let mut ov = BTreeMap::new();
+            let mut flange = false;
+            for &i in members {
+                let Resolved::WheelRail { element, .. } = &model.elements[i] else {
+                    continue;
+                };
+                let Some(g) = element.geometry.as_deref() else {
+                    continue;
+                };
+                let name = &model.element_names[i];
+                let mut kg = -segment_slope(y, &g.lateral_force, j);
+                if let Some(f) = &element.flange {
+                    if y[j].abs().max(y[j + 1].abs()) > f.clearance {
+                        kg += f.stiffness;
+                        flange = true;
+                    }
+                }
+                flange |= flange_row(g, j) || flange_row(g, j + 1);
+                ov.insert(format!("{name}.conicity"), 0.5 * segment_slope(y, &g.delta_r, j));
+                ov.insert(format!("{name}.gravitational_stiffness"), kg);
+                ov.insert(
+                    format!("{name}.contact_angle_slope"),
+                    segment_slope(y, &g.contact_angle_difference, j),
+                );
+                ov.insert(format!("{name}.roll_slope"), segment_slope(y, &g.roll, j));
+            }
+            let what = if flange { "flange contact" } else { "contact" };
+            contact.push((
+                format!(
+                    "{what} of {} (geometry table segment y = {:.2} to {:.2} mm)",
+                    names.join(", "),
+                    1e3 * y[j],
+                    1e3 * y[j + 1]
+                ),
+                ov,
+            ));
+        }
+    }
+    if !springs_only.is_empty() {
+        let mut ov = BTreeMap::new();
+        let mut names = Vec::new();
+        for &i in &springs_only {
+            if let Resolved::WheelRail { element, .. } = &model.elements[i] {
+                let name = &model.element_names[i];
+                let k = element.flange.map_or(0.0, |f| f.stiffness);
+                ov.insert(
+                    format!("{name}.gravitational_stiffness"),
+                    element.params.gravitational_stiffness + k,
+                );
+                names.push(name.as_str());
+            }
+        }
+        contact.push((format!("flange-spring contact of {}", names.join(", ")), ov));
+    }
+    let mut out = Vec::with_capacity(2 * (contact.len() + 1));
+    let joints = |free: &Linearization, ov: &BTreeMap<String, f64>, stuck_joints: bool| {
+        let mut lin = free.clone();
+        lin.overrides.extend(ov.iter().map(|(k, v)| (k.clone(), *v)));
+        if stuck_joints {
+            lin.overrides.extend(stuck.iter().map(|(k, v)| (k.clone(), *v)));
+        }
+        lin
+    };
+    let none = BTreeMap::new();
+    out.push((
+        "the centred linearisation, friction joints at their describing functions".to_string(),
+        free.clone(),
+    ));
+    if !stuck.is_empty() {
+        out.push((
+            "the centred linearisation, friction joints stuck".to_string(),
+            joints(&free, &none, true),
+        ));
+    }
+    for (what, ov) in &contact {
+        out.push((
+            format!("{what}, friction joints at their describing functions"),
+            joints(&free, ov, false),
+        ));
+        if !stuck.is_empty() {
+            out.push((format!("{what}, friction joints stuck"), joints(&free, ov, true)));
+        }
+    }
+    out
+}
+
+/// The estimated largest stable step of `method` \[s\] for `model` at speed `speed` \[m/s\] and
+/// the state that sets it: the smallest over the eigenvalues λ of several linearisations of
+/// RK4's limit |R(hλ)| ≤ 1 ([`rk4_stable_step`]) or the semi-implicit Euler limit of the
+/// equivalent oscillator ω² = |λ|², c/m = −2 Re λ ([`sie_stable_step`]). The linearisations:
+///
+/// * the centred one (the default [`Linearization`]: nonlinear elements at their describing
+///   functions), rigid sliders free (their equivalent damping zero);
+/// * the same with every Jenkins joint stuck (its stick stiffness k_s, no damping);
+/// * for every segment of each wheel/rail element's geometry table, the element's gains at that
+///   segment's local slopes (conicity ½·dΔr/dy, gravitational stiffness −dQ_y/dy plus a dead-band
+///   flange spring beyond its clearance, contact-angle slope, roll slope), every element sharing
+///   the table grid at the same segment, joints at their describing functions and stuck. The
+///   flange root of a table is where these slopes jump (a contact-angle and lateral-force jump
+///   over one row): a very stiff lateral spring and, through the roll slope, a large lateral creep
+///   damping while a wheelset is in flange contact, which the centred linearisation never sees;
+/// * wheel/rail elements without tables but with a flange spring: its stiffness added.
+///
+/// Eigenvalues with Re λ > 0 (a growing mode of a destabilising segment) limit nothing.
+/// `None` when no eigenvalue limits the step.
+pub fn step_limit(model: &CompiledModel, speed: f64, method: Method) -> Result<Option<StepLimit>> {
+    let mut best: Option<StepLimit> = None;
+    for (state, lin) in step_linearisations(model) {
+        if let Some(h) = eigen_step_limit(model, speed, method, &lin)? {
+            if best.as_ref().map_or(true, |b| h < b.step) {
+                best = Some(StepLimit { step: h, state });
+            }
+        }
+    }
+    Ok(best)
+}
+
+/// The estimated largest stable step of `method` \[s\] for `model` at speed `speed` \[m/s\]: the
+/// step of [`step_limit`] (the smallest over the centred linearisation, the friction joints
+/// stuck and every geometry-table segment, flange contact included). `None` when no eigenvalue
+/// limits it.
+pub fn stable_step(model: &CompiledModel, speed: f64, method: Method) -> Result<Option<f64>> {
+    Ok(step_limit(model, speed, method)?.map(|l| l.step))
 }
 
 /// What [`check`] found: the resolved settings of a valid run.
@@ -820,28 +1017,31 @@ pub fn check(model: &CompiledModel, spec: &RunSpec) -> Result<Checked> {
     }
     let stable = if let (true, Some(method)) = (spec.check_stability, spec.method.fixed()) {
         let (lo, hi) = spec.speed.range(spec.duration);
-        let a = stable_step(model, lo, method)?;
+        let a = step_limit(model, lo, method)?.map(|l| (l, lo));
         // The same speed gives the same limit: skip the second eigen analysis.
         let b = if hi.to_bits() != lo.to_bits() {
-            stable_step(model, hi, method)?
+            step_limit(model, hi, method)?.map(|l| (l, hi))
         } else {
-            a
+            None
         };
         let limit = match (a, b) {
-            (Some(x), Some(y)) => Some(x.min(y)),
+            (Some(x), Some(y)) => Some(if y.0.step < x.0.step { y } else { x }),
             (x, None) => x,
             (None, y) => y,
         };
-        if let Some(limit) = limit {
-            if spec.step > limit {
-                return Err(CoreError::StepTooLarge {
-                    step: spec.step,
-                    limit,
-                    method: spec.method.name(),
-                });
+        if let Some((limit, speed)) = &limit {
+            if spec.step > limit.step {
+                return Err(arg(format!(
+                    "step = {:e} s is above the stability limit {:e} s of {} for this system, set by {} at {speed} m/s; give a step of at most {:.3e} s",
+                    spec.step,
+                    limit.step,
+                    spec.method.name(),
+                    limit.state,
+                    limit.step
+                )));
             }
         }
-        limit
+        limit.map(|(l, _)| l.step)
     } else {
         None
     };

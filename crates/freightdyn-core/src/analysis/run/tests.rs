@@ -253,7 +253,8 @@ fn batches_equal_serial_runs_bit_for_bit() {
     let specs: Vec<RunSpec> = [12.0, 15.0, 18.0, 21.0]
         .iter()
         .map(|&v| {
-            let mut s = RunSpec::new(v, 1.0, 1e-3);
+            // 0.5 ms: at 12 m/s the flange root of the hopper's table limits RK4 below 1 ms.
+            let mut s = RunSpec::new(v, 1.0, 5e-4);
             s.track = Some(track.clone());
             s.dither = Some(Dither {
                 amplitude: 0.2,
@@ -323,7 +324,7 @@ fn bad_input_is_refused_before_running() {
     let compiled = hopper();
     let mut spec = RunSpec::new(15.0, 1.0, 0.05);
     let e = check(&compiled, &spec).unwrap_err();
-    assert!(matches!(e, CoreError::StepTooLarge { .. }), "{e}");
+    assert!(e.to_string().contains("stability limit"), "{e}");
     spec.step = 1e-3;
     spec.speed = SpeedProfile::Constant(-3.0);
     assert!(check(&compiled, &spec).is_err());
@@ -518,4 +519,136 @@ fn crossings_are_interpolated_linearly() {
     assert!((crossing(None, 2.0, -2.0) - 2.0).abs() < 1e-15);
     // Already beyond at the previous sample: the present time.
     assert!((crossing(Some((1.0, -1.0)), 2.0, -2.0) - 2.0).abs() < 1e-15);
+}
+
+/// A restrained wheelset (lateral spring k_y, mass m) whose wheel/rail element has no creep (so
+/// it is a pure lateral force of its table) and a table that is a soft spring k_t over the tread
+/// and, over the one flange-root segment [g, g + Δy] on each side, a stiff spring k_f (the
+/// lateral force's jump while the contact angle jumps to the flange): in flange contact the
+/// wheelset is a mass on the spring k_y + k_f, λ = ±i·ω, and RK4's limit is exactly
+/// h = 2√2/ω (the imaginary-axis end of its stability region, R(iy) of modulus 1 at y = 2√2).
+fn flange_wheelset(k_tread: f64, k_flange: f64) -> CompiledModel {
+    use crate::model::{ConstraintFunctions, CreepCoefficients, Element, Model};
+    let (dy, g) = (0.25e-3, 10.0e-3);
+    let y: Vec<f64> = (-60..=60).map(|i| i as f64 * dy).collect();
+    // Q_y(y) odd: −k_t·y over the tread, −k_f over the flange-root segment, −k_t beyond.
+    let force = |x: f64| {
+        let a = x.abs();
+        let q = if a <= g {
+            k_tread * a
+        } else if a <= g + dy {
+            k_tread * g + k_flange * (a - g)
+        } else {
+            k_tread * (a - dy) + k_flange * dy
+        };
+        -q * x.signum()
+    };
+    let angle = |x: f64| {
+        // δ_R − δ_L: a tread slope, then each wheel at 1.2 rad on its flange.
+        if x.abs() <= g {
+            5.0 * x
+        } else {
+            2.4 * x.signum()
+        }
+    };
+    let geometry = ConstraintFunctions {
+        delta_r: vec![0.0; y.len()],
+        contact_angle_difference: y.iter().map(|&x| angle(x)).collect(),
+        roll: vec![0.0; y.len()],
+        lateral_force: y.iter().map(|&x| force(x)).collect(),
+        right: None,
+        left: None,
+        y,
+    };
+    let mut m = Model::from_toml(crate::model::tests::WHEELSET).unwrap();
+    m.elements.pop();
+    m.elements.push(Element::WheelRail {
+        name: "contact".into(),
+        lateral: [("ws.lateral".to_string(), 1.0)].into_iter().collect(),
+        yaw: [("ws.yaw".to_string(), 1.0)].into_iter().collect(),
+        torsion: None,
+        creep: CreepCoefficients {
+            f11: 0.0,
+            f22: 0.0,
+            f23: 0.0,
+            f33: 0.0,
+        },
+        creep_scale: 1.0,
+        conicity: 0.0,
+        rolling_radius: 0.457,
+        contact_half_spacing: 0.75,
+        gravitational_stiffness: 0.0,
+        gravitational_yaw_stiffness: 0.0,
+        contact_angle_slope: 0.0,
+        roll_slope: 0.0,
+        geometry: Some(Box::new(geometry)),
+        contact: None,
+        position: 0.0,
+    });
+    m.compile().unwrap()
+}
+
+#[test]
+fn the_step_limit_sees_the_flange_root_of_the_table() {
+    let (m, ky) = (1250.0, 1.0e6); // the restrained wheelset's mass [kg] and spring [N/m]
+    let (kt, kf) = (2.0e6, 4.0e9);
+    let model = flange_wheelset(kt, kf);
+    let closed = |k: f64| 2.0 * 2f64.sqrt() / (k / m).sqrt();
+    for method in [Method::Rk4, Method::Rk4Events] {
+        let limit = step_limit(&model, 20.0, method).unwrap().unwrap();
+        let want = closed(ky + kf);
+        assert!(
+            (limit.step - want).abs() < 1e-6 * want,
+            "{} vs {want}",
+            limit.step
+        );
+        // The root segment of either flange (the table is odd: both give the same gains).
+        assert!(
+            limit.state.contains("flange contact of contact")
+                && (limit.state.contains("y = 10.00 to 10.25 mm")
+                    || limit.state.contains("y = -10.25 to -10.00 mm")),
+            "{}",
+            limit.state
+        );
+        assert_eq!(stable_step(&model, 20.0, method).unwrap(), Some(limit.step));
+    }
+    // The centred linearisation alone (the tread's describing function at 3.175 mm: k_t) gives
+    // the much larger step the check used to allow.
+    let centred = eigen_step_limit(&model, 20.0, Method::Rk4, &Linearization::default())
+        .unwrap()
+        .unwrap();
+    assert!((centred - closed(ky + kt)).abs() < 1e-6 * centred);
+    // Semi-implicit Euler: h²ω² = 4, h = 2/ω.
+    let sie = step_limit(&model, 20.0, Method::SemiImplicitEuler).unwrap().unwrap();
+    let want = 2.0 / ((ky + kf) / m).sqrt();
+    assert!((sie.step - want).abs() < 1e-6 * want, "{} vs {want}", sie.step);
+    // The check refuses a step just above the limit, naming the state, and takes one below.
+    let h = closed(ky + kf);
+    let spec = RunSpec::new(20.0, 0.01, 1.01 * h);
+    let e = check(&model, &spec).unwrap_err().to_string();
+    assert!(
+        e.contains("stability limit") && e.contains("flange contact of contact"),
+        "{e}"
+    );
+    let ok = check(&model, &RunSpec::new(20.0, 0.01, 0.99 * h)).unwrap();
+    assert_eq!(ok.stable_step, Some(limit_of(&model)));
+}
+
+fn limit_of(model: &CompiledModel) -> f64 {
+    stable_step(model, 20.0, Method::Rk4Events).unwrap().unwrap()
+}
+
+#[test]
+fn the_hopper_step_limit_is_set_by_the_flange_root() {
+    // The 9 DOF L&N hopper with its tabulated AAR-1B geometry at 25 mph: the flange-root segment
+    // of its table (12.25–12.50 mm) sets the limit, well below the centred 2.6 ms; 1 ms is
+    // refused (docs/validation/simulation.md: the runs at 0.8 ms and above are unstable there).
+    let model = hopper();
+    let v = 25.0 * 0.44704;
+    let limit = step_limit(&model, v, Method::Rk4Events).unwrap().unwrap();
+    assert!(limit.step > 0.7e-3 && limit.step < 0.76e-3, "{limit:?}");
+    assert!(limit.state.contains("flange contact of front_truck.leading_contact"), "{limit:?}");
+    let e = check(&model, &RunSpec::new(v, 1.0, 1e-3)).unwrap_err().to_string();
+    assert!(e.contains("flange contact"), "{e}");
+    assert!(check(&model, &RunSpec::new(v, 1.0, 5e-4)).is_ok());
 }
