@@ -624,19 +624,40 @@ pub struct StepLimit {
 }
 
 /// The smallest stable step of `method` over the eigenvalues of one linearisation `lin` at
-/// `speed` \[m/s\] (`None`: no eigenvalue limits it).
+/// `speed` \[m/s\] (`None`: no eigenvalue limits it). Eigenvalues only: the real Schur form of the
+/// state matrix (nalgebra), or the modal analysis should that not converge.
 fn eigen_step_limit(
     model: &CompiledModel,
     speed: f64,
     method: Method,
     lin: &Linearization,
 ) -> Result<Option<f64>> {
-    let modes = model.modes(&[speed], lin, None)?;
+    let a = model.linearise(lin)?.state_matrix(speed)?;
+    let m = 2 * model.n();
+    let values: Vec<(f64, f64)> = match nalgebra::linalg::Schur::try_new(
+        nalgebra::DMatrix::from_row_slice(m, m, &a),
+        f64::EPSILON,
+        100 * m,
+    ) {
+        Some(schur) => schur
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| (z.re, z.im))
+            .collect(),
+        None => model
+            .modes(&[speed], lin, None)?
+            .eigenvalues
+            .iter()
+            .map(|z| (z.re, z.im))
+            .collect(),
+    };
     let mut limit = f64::INFINITY;
-    for z in &modes.eigenvalues {
+    for (re, im) in values {
         let h = match method {
-            Method::Rk4 | Method::Rk4Events => rk4_stable_step(z.re, z.im),
-            Method::SemiImplicitEuler => sie_stable_step(1.0, (-2.0 * z.re).max(0.0), z.norm_sqr()),
+            Method::Rk4 | Method::Rk4Events => rk4_stable_step(re, im),
+            Method::SemiImplicitEuler => {
+                sie_stable_step(1.0, (-2.0 * re).max(0.0), re * re + im * im)
+            }
         };
         limit = limit.min(h);
     }
@@ -654,7 +675,9 @@ fn segment_slope(y: &[f64], f: &[f64], j: usize) -> f64 {
 fn flange_row(g: &crate::model::ConstraintFunctions, j: usize) -> bool {
     use crate::elements::wheel_rail::law::FLANGE_ANGLE;
     match (&g.right, &g.left) {
-        (Some(r), Some(l)) => r.contact_angle[j] > FLANGE_ANGLE || l.contact_angle[j] > FLANGE_ANGLE,
+        (Some(r), Some(l)) => {
+            r.contact_angle[j] > FLANGE_ANGLE || l.contact_angle[j] > FLANGE_ANGLE
+        }
         _ => 0.5 * g.contact_angle_difference[j].abs() > FLANGE_ANGLE,
     }
 }
@@ -697,7 +720,8 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
                 Some(g) => {
                     let y = g.y.as_slice();
                     match grids.iter_mut().find(|(gy, _)| {
-                        gy.len() == y.len() && gy.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits())
+                        gy.len() == y.len()
+                            && gy.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits())
                     }) {
                         Some((_, members)) => members.push(i),
                         None => grids.push((y, vec![i])),
@@ -709,7 +733,10 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
         }
     }
     for (y, members) in &grids {
-        let names: Vec<&str> = members.iter().map(|&i| model.element_names[i].as_str()).collect();
+        let names: Vec<&str> = members
+            .iter()
+            .map(|&i| model.element_names[i].as_str())
+            .collect();
         for j in 0..y.len() - 1 {
             let mut ov = BTreeMap::new();
             let mut flange = false;
@@ -729,13 +756,21 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
                     }
                 }
                 flange |= flange_row(g, j) || flange_row(g, j + 1);
-                ov.insert(format!("{name}.conicity"), 0.5 * segment_slope(y, &g.delta_r, j));
+                ov.insert(
+                    format!("{name}.conicity"),
+                    0.5 * segment_slope(y, &g.delta_r, j),
+                );
                 ov.insert(format!("{name}.gravitational_stiffness"), kg);
                 ov.insert(
                     format!("{name}.contact_angle_slope"),
                     segment_slope(y, &g.contact_angle_difference, j),
                 );
                 ov.insert(format!("{name}.roll_slope"), segment_slope(y, &g.roll, j));
+            }
+            // A segment with the same slopes as an earlier one (a linear stretch of the table)
+            // gives the same eigenvalues.
+            if contact.iter().any(|(_, o)| *o == ov) {
+                continue;
             }
             let what = if flange { "flange contact" } else { "contact" };
             contact.push((
@@ -768,9 +803,11 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
     let mut out = Vec::with_capacity(2 * (contact.len() + 1));
     let joints = |free: &Linearization, ov: &BTreeMap<String, f64>, stuck_joints: bool| {
         let mut lin = free.clone();
-        lin.overrides.extend(ov.iter().map(|(k, v)| (k.clone(), *v)));
+        lin.overrides
+            .extend(ov.iter().map(|(k, v)| (k.clone(), *v)));
         if stuck_joints {
-            lin.overrides.extend(stuck.iter().map(|(k, v)| (k.clone(), *v)));
+            lin.overrides
+                .extend(stuck.iter().map(|(k, v)| (k.clone(), *v)));
         }
         lin
     };
@@ -791,7 +828,10 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
             joints(&free, ov, false),
         ));
         if !stuck.is_empty() {
-            out.push((format!("{what}, friction joints stuck"), joints(&free, ov, true)));
+            out.push((
+                format!("{what}, friction joints stuck"),
+                joints(&free, ov, true),
+            ));
         }
     }
     out

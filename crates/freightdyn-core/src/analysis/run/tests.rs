@@ -283,7 +283,7 @@ fn batches_equal_serial_runs_bit_for_bit() {
         assert_eq!(a, b);
         assert!(a.state.iter().any(|&v| v != 0.0));
     }
-    assert_eq!(progress.load(Ordering::Relaxed), 4 * 1000);
+    assert_eq!(progress.load(Ordering::Relaxed), 4 * 2000);
 }
 
 #[test]
@@ -619,9 +619,15 @@ fn the_step_limit_sees_the_flange_root_of_the_table() {
         .unwrap();
     assert!((centred - closed(ky + kt)).abs() < 1e-6 * centred);
     // Semi-implicit Euler: h²ω² = 4, h = 2/ω.
-    let sie = step_limit(&model, 20.0, Method::SemiImplicitEuler).unwrap().unwrap();
+    let sie = step_limit(&model, 20.0, Method::SemiImplicitEuler)
+        .unwrap()
+        .unwrap();
     let want = 2.0 / ((ky + kf) / m).sqrt();
-    assert!((sie.step - want).abs() < 1e-6 * want, "{} vs {want}", sie.step);
+    assert!(
+        (sie.step - want).abs() < 1e-6 * want,
+        "{} vs {want}",
+        sie.step
+    );
     // The check refuses a step just above the limit, naming the state, and takes one below.
     let h = closed(ky + kf);
     let spec = RunSpec::new(20.0, 0.01, 1.01 * h);
@@ -635,7 +641,9 @@ fn the_step_limit_sees_the_flange_root_of_the_table() {
 }
 
 fn limit_of(model: &CompiledModel) -> f64 {
-    stable_step(model, 20.0, Method::Rk4Events).unwrap().unwrap()
+    stable_step(model, 20.0, Method::Rk4Events)
+        .unwrap()
+        .unwrap()
 }
 
 #[test]
@@ -647,8 +655,15 @@ fn the_hopper_step_limit_is_set_by_the_flange_root() {
     let v = 25.0 * 0.44704;
     let limit = step_limit(&model, v, Method::Rk4Events).unwrap().unwrap();
     assert!(limit.step > 0.7e-3 && limit.step < 0.76e-3, "{limit:?}");
-    assert!(limit.state.contains("flange contact of front_truck.leading_contact"), "{limit:?}");
-    let e = check(&model, &RunSpec::new(v, 1.0, 1e-3)).unwrap_err().to_string();
+    assert!(
+        limit
+            .state
+            .contains("flange contact of front_truck.leading_contact"),
+        "{limit:?}"
+    );
+    let e = check(&model, &RunSpec::new(v, 1.0, 1e-3))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("flange contact"), "{e}");
     assert!(check(&model, &RunSpec::new(v, 1.0, 5e-4)).is_ok());
 }
