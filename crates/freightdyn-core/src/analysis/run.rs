@@ -35,11 +35,12 @@
 //! of the linearised model at the profile's lowest and highest speeds, rigid sliders free), a
 //! track record too short for the run, non-finite numbers.
 
-use crate::analysis::linear::Linearization;
+use crate::analysis::linear::{wheel_rail_linear_params, Linearization};
+use crate::analysis::modal::ModalWork;
 use crate::analysis::simulate::ModelSystem;
 use crate::cancel::CancelToken;
 use crate::elements::scalar::ScalarLaw;
-use crate::elements::wheel_rail::WheelsetForces;
+use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams, WheelsetForces};
 use crate::error::{CoreError, Result};
 use crate::integrate::{
     rk4_stable_step, sie_stable_step, AdaptiveSettings, DormandPrince, FixedStep, Integrator,
@@ -623,41 +624,34 @@ pub struct StepLimit {
     pub state: String,
 }
 
-/// The smallest stable step of `method` over the eigenvalues of one linearisation `lin` at
-/// `speed` \[m/s\] (`None`: no eigenvalue limits it). Eigenvalues only: the real Schur form of the
-/// state matrix (nalgebra), or the modal analysis should that not converge.
+/// The smallest stable step of `method` over the eigenvalues of the row-major m×m state matrix
+/// `a` at `speed` \[m/s\] (`None`: no eigenvalue limits it), from the modal analysis' balanced
+/// real Schur solver without eigenvectors ([`ModalWork::eigenvalues`]), skipping the eigenvalues
+/// that cannot give a step below `bound` \[s\]: for Re λ ≤ 0 the first exit of h·λ from RK4's
+/// region is at |hλ| ≥ 2.6155 (the smallest boundary radius over the left half plane, off the
+/// real axis; 2.785 on it, 2√2 on the imaginary axis) and semi-implicit Euler's limit is
+/// h·|λ| ≥ 2(√2 − 1) = 0.828 (at real λ), so an eigenvalue with bound·|λ| below 2.6 (0.82) is
+/// passed over.
 fn eigen_step_limit(
-    model: &CompiledModel,
-    speed: f64,
+    work: &mut ModalWork,
+    a: &[f64],
+    m: usize,
     method: Method,
-    lin: &Linearization,
+    bound: f64,
+    speed: f64,
 ) -> Result<Option<f64>> {
-    let a = model.linearise(lin)?.state_matrix(speed)?;
-    let m = 2 * model.n();
-    let values: Vec<(f64, f64)> = match nalgebra::linalg::Schur::try_new(
-        nalgebra::DMatrix::from_row_slice(m, m, &a),
-        f64::EPSILON,
-        100 * m,
-    ) {
-        Some(schur) => schur
-            .complex_eigenvalues()
-            .iter()
-            .map(|z| (z.re, z.im))
-            .collect(),
-        None => model
-            .modes(&[speed], lin, None)?
-            .eigenvalues
-            .iter()
-            .map(|z| (z.re, z.im))
-            .collect(),
+    let reach = match method {
+        Method::Rk4 | Method::Rk4Events => 2.6,
+        Method::SemiImplicitEuler => 0.82,
     };
     let mut limit = f64::INFINITY;
-    for (re, im) in values {
+    for z in work.eigenvalues(a, m, speed)? {
+        if reach / z.norm() >= limit.min(bound) {
+            continue;
+        }
         let h = match method {
-            Method::Rk4 | Method::Rk4Events => rk4_stable_step(re, im),
-            Method::SemiImplicitEuler => {
-                sie_stable_step(1.0, (-2.0 * re).max(0.0), re * re + im * im)
-            }
+            Method::Rk4 | Method::Rk4Events => rk4_stable_step(z.re, z.im),
+            Method::SemiImplicitEuler => sie_stable_step(1.0, (-2.0 * z.re).max(0.0), z.norm_sqr()),
         };
         limit = limit.min(h);
     }
@@ -682,13 +676,37 @@ fn flange_row(g: &crate::model::ConstraintFunctions, j: usize) -> bool {
     }
 }
 
-/// The linearisations whose eigenvalues bound the step (see [`stable_step`]), each with its
-/// description: the centred one and, for each group of wheel/rail elements sharing a table grid,
-/// every segment of the table (each element of the group at its own table's slopes there, the
-/// dead-band flange spring added where the segment lies beyond its clearance), and the elements
-/// with a flange spring and no table in flange contact; each with the friction joints at their
-/// describing functions and stuck.
-fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
+/// A wheel/rail element's geometry numbers in one contact state of the step check: `None` keeps
+/// the centred linearisation's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ContactGains {
+    /// Index of the element in the model.
+    element: usize,
+    /// Conicity ½·dΔr/dy \[-\].
+    conicity: Option<f64>,
+    /// Gravitational stiffness −dQ_y/dy (plus the flange spring's stiffness) \[N/m\].
+    gravitational_stiffness: f64,
+    /// Slope of the contact-angle difference \[rad/m\].
+    contact_angle_slope: Option<f64>,
+    /// Slope of the roll constraint \[rad/m\].
+    roll_slope: Option<f64>,
+}
+
+/// What the step check linearises (see [`step_limit`]): the centred linearisation with the rigid
+/// sliders free, the Jenkins joints' stuck gains (overrides), and the wheel/rail contact states,
+/// each with its description.
+struct StepPlan {
+    free: Linearization,
+    stuck: BTreeMap<String, f64>,
+    contact: Vec<(String, Vec<ContactGains>)>,
+}
+
+/// The plan of the step check for `model`: for each group of wheel/rail elements sharing a table
+/// grid, every segment of the table (each element of the group at its own table's slopes there,
+/// a dead-band flange spring's stiffness added where the segment lies beyond its clearance;
+/// segments with the slopes of an earlier one left out), and the elements with a flange spring and
+/// no table in flange contact.
+fn step_plan(model: &CompiledModel) -> StepPlan {
     let mut free = Linearization::default();
     let mut stuck = BTreeMap::new();
     for (name, e) in model.element_names.iter().zip(&model.elements) {
@@ -710,8 +728,7 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
             }
         }
     }
-    // Wheel/rail states: (description, overrides).
-    let mut contact: Vec<(String, BTreeMap<String, f64>)> = Vec::new();
+    let mut contact: Vec<(String, Vec<ContactGains>)> = Vec::new();
     let mut grids: Vec<(&[f64], Vec<usize>)> = Vec::new();
     let mut springs_only: Vec<usize> = Vec::new();
     for (i, e) in model.elements.iter().enumerate() {
@@ -738,7 +755,7 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
             .map(|&i| model.element_names[i].as_str())
             .collect();
         for j in 0..y.len() - 1 {
-            let mut ov = BTreeMap::new();
+            let mut gains = Vec::with_capacity(members.len());
             let mut flange = false;
             for &i in members {
                 let Resolved::WheelRail { element, .. } = &model.elements[i] else {
@@ -747,7 +764,6 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
                 let Some(g) = element.geometry.as_deref() else {
                     continue;
                 };
-                let name = &model.element_names[i];
                 let mut kg = -segment_slope(y, &g.lateral_force, j);
                 if let Some(f) = &element.flange {
                     if y[j].abs().max(y[j + 1].abs()) > f.clearance {
@@ -756,20 +772,17 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
                     }
                 }
                 flange |= flange_row(g, j) || flange_row(g, j + 1);
-                ov.insert(
-                    format!("{name}.conicity"),
-                    0.5 * segment_slope(y, &g.delta_r, j),
-                );
-                ov.insert(format!("{name}.gravitational_stiffness"), kg);
-                ov.insert(
-                    format!("{name}.contact_angle_slope"),
-                    segment_slope(y, &g.contact_angle_difference, j),
-                );
-                ov.insert(format!("{name}.roll_slope"), segment_slope(y, &g.roll, j));
+                gains.push(ContactGains {
+                    element: i,
+                    conicity: Some(0.5 * segment_slope(y, &g.delta_r, j)),
+                    gravitational_stiffness: kg,
+                    contact_angle_slope: Some(segment_slope(y, &g.contact_angle_difference, j)),
+                    roll_slope: Some(segment_slope(y, &g.roll, j)),
+                });
             }
-            // A segment with the same slopes as an earlier one (a linear stretch of the table)
-            // gives the same eigenvalues.
-            if contact.iter().any(|(_, o)| *o == ov) {
+            // A segment with the slopes of an earlier one (a linear stretch of the table) gives
+            // the same eigenvalues.
+            if contact.iter().any(|(_, o)| *o == gains) {
                 continue;
             }
             let what = if flange { "flange contact" } else { "contact" };
@@ -780,61 +793,105 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
                     1e3 * y[j],
                     1e3 * y[j + 1]
                 ),
-                ov,
+                gains,
             ));
         }
     }
     if !springs_only.is_empty() {
-        let mut ov = BTreeMap::new();
+        let mut gains = Vec::new();
         let mut names = Vec::new();
         for &i in &springs_only {
             if let Resolved::WheelRail { element, .. } = &model.elements[i] {
-                let name = &model.element_names[i];
                 let k = element.flange.map_or(0.0, |f| f.stiffness);
-                ov.insert(
-                    format!("{name}.gravitational_stiffness"),
-                    element.params.gravitational_stiffness + k,
-                );
-                names.push(name.as_str());
+                gains.push(ContactGains {
+                    element: i,
+                    conicity: None,
+                    gravitational_stiffness: element.params.gravitational_stiffness + k,
+                    contact_angle_slope: None,
+                    roll_slope: None,
+                });
+                names.push(model.element_names[i].as_str());
             }
         }
-        contact.push((format!("flange-spring contact of {}", names.join(", ")), ov));
-    }
-    let mut out = Vec::with_capacity(2 * (contact.len() + 1));
-    let joints = |free: &Linearization, ov: &BTreeMap<String, f64>, stuck_joints: bool| {
-        let mut lin = free.clone();
-        lin.overrides
-            .extend(ov.iter().map(|(k, v)| (k.clone(), *v)));
-        if stuck_joints {
-            lin.overrides
-                .extend(stuck.iter().map(|(k, v)| (k.clone(), *v)));
-        }
-        lin
-    };
-    let none = BTreeMap::new();
-    out.push((
-        "the centred linearisation, friction joints at their describing functions".to_string(),
-        free.clone(),
-    ));
-    if !stuck.is_empty() {
-        out.push((
-            "the centred linearisation, friction joints stuck".to_string(),
-            joints(&free, &none, true),
+        contact.push((
+            format!("flange-spring contact of {}", names.join(", ")),
+            gains,
         ));
     }
-    for (what, ov) in &contact {
-        out.push((
-            format!("{what}, friction joints at their describing functions"),
-            joints(&free, ov, false),
-        ));
-        if !stuck.is_empty() {
-            out.push((
-                format!("{what}, friction joints stuck"),
-                joints(&free, ov, true),
-            ));
+    StepPlan {
+        free,
+        stuck,
+        contact,
+    }
+}
+
+/// The state matrix of `lin`'s linearisation at `speed` \[m/s\] with the wheel/rail elements of
+/// `gains` at those geometry numbers instead of their centred ones (`centred`: each element's
+/// parameters under `lin`, by element index): A₀ with −M⁻¹·ΔK and −M⁻¹·ΔC(V) added to its lower
+/// blocks, ΔK and ΔC the differences of [`wheel_rail_gains`] on the element's rows — the same
+/// matrix as the linearisation with these numbers as overrides (tested).
+fn contact_state_matrix(
+    model: &CompiledModel,
+    a0: &[f64],
+    minv: &[f64],
+    centred: &[Option<WheelRailParams>],
+    gains: &[ContactGains],
+    speed: f64,
+) -> Vec<f64> {
+    let n = model.n();
+    let mut dk = vec![0.0; n * n];
+    let mut dc = vec![0.0; n * n];
+    for g in gains {
+        let (
+            Resolved::WheelRail {
+                lateral,
+                yaw,
+                torsion,
+                ..
+            },
+            Some(p0),
+        ) = (&model.elements[g.element], centred[g.element])
+        else {
+            continue;
+        };
+        let p = WheelRailParams {
+            conicity: g.conicity.unwrap_or(p0.conicity),
+            gravitational_stiffness: g.gravitational_stiffness,
+            contact_angle_slope: g.contact_angle_slope.unwrap_or(p0.contact_angle_slope),
+            roll_slope: g.roll_slope.unwrap_or(p0.roll_slope),
+            ..p0
+        };
+        let (k1, c1) = wheel_rail_gains(&p, speed);
+        let (k0, c0) = wheel_rail_gains(&p0, speed);
+        let rows: [Option<&Sparse>; 3] = [Some(lateral), Some(yaw), torsion.as_ref()];
+        for (a, ra) in rows.iter().enumerate() {
+            let Some(ra) = ra else { continue };
+            for (b, rb) in rows.iter().enumerate() {
+                let Some(rb) = rb else { continue };
+                let (gk, gc) = (k1[a][b] - k0[a][b], c1[a][b] - c0[a][b]);
+                for &(i, ci) in ra.iter() {
+                    for &(j, cj) in rb.iter() {
+                        dk[i * n + j] += gk * ci * cj;
+                        dc[i * n + j] += gc * ci * cj;
+                    }
+                }
+            }
         }
     }
-    out
+    let s = 2 * n;
+    let mut a = a0.to_vec();
+    for r in 0..n {
+        for c in 0..n {
+            let (mut sk, mut sc) = (0.0, 0.0);
+            for k in 0..n {
+                sk += minv[r * n + k] * dk[k * n + c];
+                sc += minv[r * n + k] * dc[k * n + c];
+            }
+            a[(n + r) * s + c] -= sk;
+            a[(n + r) * s + n + c] -= sc;
+        }
+    }
+    a
 }
 
 /// The estimated largest stable step of `method` \[s\] for `model` at speed `speed` \[m/s\] and
@@ -857,12 +914,53 @@ fn step_linearisations(model: &CompiledModel) -> Vec<(String, Linearization)> {
 /// Eigenvalues with Re λ > 0 (a growing mode of a destabilising segment) limit nothing.
 /// `None` when no eigenvalue limits the step.
 pub fn step_limit(model: &CompiledModel, speed: f64, method: Method) -> Result<Option<StepLimit>> {
+    let plan = step_plan(model);
+    let n = model.n();
+    let minv = nalgebra::DMatrix::from_row_slice(n, n, &model.mass)
+        .try_inverse()
+        .ok_or_else(|| CoreError::InvalidModel("the mass matrix is singular".into()))?;
+    let minv: Vec<f64> = (0..n * n).map(|k| minv[(k / n, k % n)]).collect();
+    let mut variants = vec![(
+        "friction joints at their describing functions",
+        plan.free.clone(),
+    )];
+    if !plan.stuck.is_empty() {
+        let mut lin = plan.free.clone();
+        lin.overrides
+            .extend(plan.stuck.iter().map(|(k, v)| (k.clone(), *v)));
+        variants.push(("friction joints stuck", lin));
+    }
     let mut best: Option<StepLimit> = None;
-    for (state, lin) in step_linearisations(model) {
-        if let Some(h) = eigen_step_limit(model, speed, method, &lin)? {
-            if best.as_ref().map_or(true, |b| h < b.step) {
-                best = Some(StepLimit { step: h, state });
+    let mut work = ModalWork::new(2 * n);
+    for (joints, lin) in &variants {
+        let a0 = model.linearise(lin)?.state_matrix(speed)?;
+        let centred: Vec<Option<WheelRailParams>> = model
+            .element_names
+            .iter()
+            .zip(&model.elements)
+            .map(|(name, e)| match e {
+                Resolved::WheelRail { element, .. } => {
+                    wheel_rail_linear_params(name, element, lin).map(Some)
+                }
+                Resolved::Scalar { .. } => Ok(None),
+            })
+            .collect::<Result<_>>()?;
+        let mut consider = |what: &str, a: &[f64]| -> Result<()> {
+            let bound = best.as_ref().map_or(f64::INFINITY, |b| b.step);
+            if let Some(h) = eigen_step_limit(&mut work, a, 2 * n, method, bound, speed)? {
+                if h < bound {
+                    best = Some(StepLimit {
+                        step: h,
+                        state: format!("{what}, {joints}"),
+                    });
+                }
             }
+            Ok(())
+        };
+        consider("the centred linearisation", &a0)?;
+        for (what, gains) in &plan.contact {
+            let a = contact_state_matrix(model, &a0, &minv, &centred, gains, speed);
+            consider(what, &a)?;
         }
     }
     Ok(best)

@@ -614,9 +614,17 @@ fn the_step_limit_sees_the_flange_root_of_the_table() {
     }
     // The centred linearisation alone (the tread's describing function at 3.175 mm: k_t) gives
     // the much larger step the check used to allow.
-    let centred = eigen_step_limit(&model, 20.0, Method::Rk4, &Linearization::default())
-        .unwrap()
-        .unwrap();
+    let a = model.state_matrix(20.0, &Linearization::default()).unwrap();
+    let centred = eigen_step_limit(
+        &mut ModalWork::new(4),
+        &a,
+        4,
+        Method::Rk4,
+        f64::INFINITY,
+        20.0,
+    )
+    .unwrap()
+    .unwrap();
     assert!((centred - closed(ky + kt)).abs() < 1e-6 * centred);
     // Semi-implicit Euler: h²ω² = 4, h = 2/ω.
     let sie = step_limit(&model, 20.0, Method::SemiImplicitEuler)
@@ -666,4 +674,57 @@ fn the_hopper_step_limit_is_set_by_the_flange_root() {
         .to_string();
     assert!(e.contains("flange contact"), "{e}");
     assert!(check(&model, &RunSpec::new(v, 1.0, 5e-4)).is_ok());
+}
+
+#[test]
+fn contact_states_equal_the_linearisation_with_overrides() {
+    // The step check's state matrices (the centred one with the wheel/rail gains' differences
+    // added) against the linearisation with the same numbers as overrides, for every contact
+    // state of the hopper's table, joints stuck.
+    let model = hopper();
+    let plan = step_plan(&model);
+    assert!(plan.contact.len() > 50, "{}", plan.contact.len());
+    let lin = plan.free.clone();
+    let n = model.n();
+    let minv = nalgebra::DMatrix::from_row_slice(n, n, &model.mass)
+        .try_inverse()
+        .unwrap();
+    let minv: Vec<f64> = (0..n * n).map(|k| minv[(k / n, k % n)]).collect();
+    let centred: Vec<Option<WheelRailParams>> = model
+        .element_names
+        .iter()
+        .zip(&model.elements)
+        .map(|(name, e)| match e {
+            Resolved::WheelRail { element, .. } => {
+                Some(wheel_rail_linear_params(name, element, &lin).unwrap())
+            }
+            Resolved::Scalar { .. } => None,
+        })
+        .collect();
+    let v = 11.176;
+    let a0 = model.state_matrix(v, &lin).unwrap();
+    for (what, gains) in plan.contact.iter() {
+        let mut with = lin.clone();
+        for g in gains {
+            let name = &model.element_names[g.element];
+            with.overrides
+                .insert(format!("{name}.conicity"), g.conicity.unwrap());
+            with.overrides.insert(
+                format!("{name}.gravitational_stiffness"),
+                g.gravitational_stiffness,
+            );
+            with.overrides.insert(
+                format!("{name}.contact_angle_slope"),
+                g.contact_angle_slope.unwrap(),
+            );
+            with.overrides
+                .insert(format!("{name}.roll_slope"), g.roll_slope.unwrap());
+        }
+        let want = model.state_matrix(v, &with).unwrap();
+        let got = contact_state_matrix(&model, &a0, &minv, &centred, gains, v);
+        let scale = want.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        for (x, z) in got.iter().zip(&want) {
+            assert!((x - z).abs() < 1e-11 * scale, "{what}: {x} vs {z}");
+        }
+    }
 }
