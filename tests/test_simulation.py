@@ -66,7 +66,8 @@ def test_files_round_trip(hopper: Model, tmp_path: Path) -> None:
 def test_batches_equal_serial_runs_bit_for_bit(hopper: Model) -> None:
     x = np.arange(4000, dtype=np.float64) * 0.25
     track = TrackIrregularities(x, {"alignment": 3e-3 * np.sin(2 * np.pi * x / 37.0)}, 0.25)
-    specs = [RunSpec(speed=v, duration=0.5, step=1e-3, track=track, decimation=5) for v in (12.0, 16.0, 20.0)]
+    # 0.5 ms: at 12 m/s the flange root of the hopper's table limits RK4 to 0.80 ms (issue 15)
+    specs = [RunSpec(speed=v, duration=0.5, step=5e-4, track=track, decimation=5) for v in (12.0, 16.0, 20.0)]
     batch = simulate_batch([(hopper, s) for s in specs], threads=2)
     for s, b in zip(specs, batch, strict=True):
         a = simulate_batch([(hopper, s)], threads=1)[0]
@@ -77,7 +78,8 @@ def test_batches_equal_serial_runs_bit_for_bit(hopper: Model) -> None:
 
 
 def test_a_speed_ramp_is_followed(hopper: Model) -> None:
-    r = simulate(hopper, SpeedRamp(20.0, 10.0, 0.0, 1.0), duration=1.0, step=1e-3, decimation=100)
+    # 0.5 ms: at 10 m/s the flange root of the hopper's table limits RK4 below 1 ms (issue 15)
+    r = simulate(hopper, SpeedRamp(20.0, 10.0, 0.0, 1.0), duration=1.0, step=5e-4, decimation=200)
     np.testing.assert_allclose(r.speed, 20.0 - 10.0 * r.time, rtol=1e-12)
     np.testing.assert_allclose(r.distance, 20.0 * r.time - 5.0 * r.time**2, rtol=1e-12, atol=1e-12)
 

@@ -44,7 +44,8 @@ def main() -> None:
         )
     t_lin = best(lambda: resp.frequency_response(model, V, f))
     print(f"linear frequency_response, same grid: {t_lin * 1e3:.2f} ms")
-    # One settled sinusoid in the simulator (RK4, 2 ms, 20 s + 5 periods at 1 Hz).
+    # One settled sinusoid in the simulator (RK4, 1 ms, 20 s + 5 periods at 1 Hz; 2 ms until issue 15's
+    # step check refused it: the flange root of the hopper's table limits RK4 to 1.25 ms at 40 mph).
     p = presets.ln_hopper(6)
     spread = 2 * p.body.truck_half_spacing + 2 * p.truck.half_wheelbase
     dur = 25.0
@@ -53,10 +54,10 @@ def main() -> None:
         distance=x, channels={"alignment": 5e-3 * np.cos(2 * math.pi * (x - spread) / V)}, step=0.02
     )
     spec = sim.RunSpec(
-        speed=V, duration=dur, step=2e-3, method="rk4-events", decimation=5, track=track, track_start=spread
+        speed=V, duration=dur, step=1e-3, method="rk4-events", decimation=5, track=track, track_start=spread
     )
     t_sim = best(lambda: sim.simulate_batch([(model, spec)], threads=1), repeat=1)
-    print(f"one simulated settled sinusoid (25 s, RK4-events 2 ms): {t_sim:.2f} s")
+    print(f"one simulated settled sinusoid (25 s, RK4-events 1 ms): {t_sim:.2f} s")
 
 
 if __name__ == "__main__":
