@@ -27,7 +27,9 @@ A run is a :class:`RunSpec`:
 
 The explicit methods need a step inside their stability region: the step is checked before the
 run against an estimate from the eigenvalues of the linearised model
-(:func:`stable_step`); a larger one is an :class:`~freightdyn.errors.InvalidInputError`.
+(:func:`stable_step`: the centred linearisation, the friction joints stuck and every geometry-table
+segment, flange root included); a larger one is an :class:`~freightdyn.errors.InvalidInputError`
+naming the state that sets the limit.
 """
 
 from __future__ import annotations
@@ -642,8 +644,10 @@ def simulate(
 def stable_step(model: Model | _core.CompiledModel, speed: float, method: str = "rk4-events") -> float | None:
     """The estimated largest stable step [s] of ``method`` at ``speed`` [m/s] (None: no limit).
 
-    From the eigenvalues λ of the linearised model (default linearisation, rigid sliders free):
-    RK4 needs ``|R(hλ)| ≤ 1`` for every λ, semi-implicit Euler ``h²|λ|² − 4h·Re λ ≤ 4``.
+    The smallest over the eigenvalues λ of several linearisations: the centred one (rigid sliders
+    free), the friction joints stuck, and every segment of the geometry tables (the flange root
+    included, docs/validation/simulation.md): RK4 needs ``|R(hλ)| ≤ 1`` for every λ, semi-implicit
+    Euler ``h²|λ|² − 4h·Re λ ≤ 4``. A run's error names the state that sets the limit.
     """
     if method not in FIXED_STEP_METHODS:
         raise InvalidInputError(

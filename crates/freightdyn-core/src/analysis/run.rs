@@ -32,7 +32,8 @@
 //!
 //! Before anything is integrated, [`check`] refuses bad input: a non-positive speed anywhere in
 //! the profile, a step above the explicit method's stability limit (estimated from the eigenvalues
-//! of the linearised model at the profile's lowest and highest speeds, rigid sliders free), a
+//! of linearisations of the model at the profile's lowest and highest speeds: centred, friction
+//! joints stuck, and every geometry-table segment including the flange root; [`step_limit`]), a
 //! track record too short for the run, non-finite numbers.
 
 use crate::analysis::linear::{wheel_rail_linear_params, Linearization};
