@@ -728,3 +728,21 @@ fn contact_states_equal_the_linearisation_with_overrides() {
         }
     }
 }
+
+#[test]
+fn the_shortened_rk4_scan_equals_the_full_one() {
+    // Over the left half plane (angles 90°..270° in 0.1° steps, two moduli), the scan started at
+    // h·|λ| = 2.6 gives rk4_stable_step bit for bit.
+    for k in 0..=1800 {
+        let th = std::f64::consts::FRAC_PI_2 + k as f64 * PI / 1800.0;
+        for r in [1.0, 3732.14] {
+            let (re, im) = (r * th.cos(), r * th.sin());
+            let re = re.min(0.0);
+            assert_eq!(
+                rk4_stable_step_from(re, im, 2600).to_bits(),
+                rk4_stable_step(re, im).to_bits(),
+                "{th} {r}"
+            );
+        }
+    }
+}
