@@ -44,8 +44,8 @@ use crate::elements::scalar::ScalarLaw;
 use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams, WheelsetForces};
 use crate::error::{CoreError, Result};
 use crate::integrate::{
-    rk4_stable_step, sie_stable_step, AdaptiveSettings, DormandPrince, FixedStep, Integrator,
-    Method, Observer, RunStats, Sample,
+    sie_stable_step, AdaptiveSettings, DormandPrince, FixedStep, Integrator, Method, Observer,
+    RunStats, Sample,
 };
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
 use std::collections::BTreeMap;
@@ -659,10 +659,10 @@ fn eigen_step_limit(
     Ok(limit.is_finite().then_some(limit))
 }
 
-/// [`rk4_stable_step`] with its scan of h·|λ| in steps of 1e-3 started at `skip`·1e-3 instead of
+/// [`crate::integrate::rk4_stable_step`] with its scan of h·|λ| in steps of 1e-3 started at `skip`·1e-3 instead of
 /// 0: bit for bit the same result whenever the first exit from the region lies beyond that
 /// (for Re λ ≤ 0 it lies at h·|λ| ≥ 2.6155, so `skip` = 2600 is safe), in a seventh of the
-/// polynomial evaluations (tested against [`rk4_stable_step`]).
+/// polynomial evaluations (tested against [`crate::integrate::rk4_stable_step`]).
 fn rk4_stable_step_from(re: f64, im: f64, skip: usize) -> f64 {
     let modulus = re.hypot(im);
     if modulus == 0.0 || re > 0.0 || !modulus.is_finite() {
@@ -937,7 +937,7 @@ fn contact_state_matrix(
 
 /// The estimated largest stable step of `method` \[s\] for `model` at speed `speed` \[m/s\] and
 /// the state that sets it: the smallest over the eigenvalues λ of several linearisations of
-/// RK4's limit |R(hλ)| ≤ 1 ([`rk4_stable_step`]) or the semi-implicit Euler limit of the
+/// RK4's limit |R(hλ)| ≤ 1 ([`crate::integrate::rk4_stable_step`]) or the semi-implicit Euler limit of the
 /// equivalent oscillator ω² = |λ|², c/m = −2 Re λ ([`sie_stable_step`]). The linearisations:
 ///
 /// * the centred one (the default [`Linearization`]: nonlinear elements at their describing

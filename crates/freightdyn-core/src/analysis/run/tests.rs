@@ -1,5 +1,6 @@
 use super::*;
 use crate::analysis::linear::Linearization;
+use crate::integrate::rk4_stable_step;
 use crate::model::vehicles::{build_car, car_params, vehicle};
 
 /// The L&N hopper (configuration 6) as `dofs`, with conical wheels (the table removed, its
