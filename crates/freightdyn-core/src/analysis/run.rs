@@ -32,20 +32,23 @@
 //!
 //! Before anything is integrated, [`check`] refuses bad input: a non-positive speed anywhere in
 //! the profile, a step above the explicit method's stability limit (estimated from the eigenvalues
-//! of the linearised model at the profile's lowest and highest speeds, rigid sliders free), a
+//! of linearisations of the model at the profile's lowest and highest speeds: centred, friction
+//! joints stuck, and every geometry-table segment including the flange root; [`step_limit`]), a
 //! track record too short for the run, non-finite numbers.
 
-use crate::analysis::linear::Linearization;
+use crate::analysis::linear::{wheel_rail_linear_params, Linearization};
+use crate::analysis::modal::ModalWork;
 use crate::analysis::simulate::ModelSystem;
 use crate::cancel::CancelToken;
 use crate::elements::scalar::ScalarLaw;
-use crate::elements::wheel_rail::WheelsetForces;
+use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams, WheelsetForces};
 use crate::error::{CoreError, Result};
 use crate::integrate::{
-    rk4_stable_step, sie_stable_step, AdaptiveSettings, DormandPrince, FixedStep, Integrator,
-    Method, Observer, RunStats, Sample,
+    sie_stable_step, AdaptiveSettings, DormandPrince, FixedStep, Integrator, Method, Observer,
+    RunStats, Sample,
 };
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -611,32 +614,405 @@ impl RunResult {
     }
 }
 
-/// The estimated largest stable step of `method` \[s\] for `model` at speed `speed` \[m/s\]:
-/// the smallest over the eigenvalues λ of the linearised model (default linearisation, rigid
-/// sliders free, i.e. their equivalent damping zero) of RK4's limit |R(hλ)| ≤ 1
-/// ([`rk4_stable_step`]) or the semi-implicit Euler limit of the equivalent oscillator
-/// ω² = |λ|², c/m = −2 Re λ ([`sie_stable_step`]). `None` when no eigenvalue limits it.
-pub fn stable_step(model: &CompiledModel, speed: f64, method: Method) -> Result<Option<f64>> {
-    let mut lin = Linearization::default();
-    for (name, e) in model.element_names.iter().zip(&model.elements) {
-        if let Resolved::Scalar {
-            law: ScalarLaw::Coulomb(_),
-            ..
-        } = e
-        {
-            lin.overrides.insert(format!("{name}.damping"), 0.0);
-        }
-    }
-    let modes = model.modes(&[speed], &lin, None)?;
+/// The stability limit of a fixed-step method and the linearised state that sets it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepLimit {
+    /// The estimated largest stable step \[s\].
+    pub step: f64,
+    /// The linearisation whose eigenvalue sets it, in words (e.g. "flange contact of
+    /// front_truck.leading_contact, ... (table segment y = 12.25 to 12.50 mm), friction joints
+    /// stuck").
+    pub state: String,
+}
+
+/// The smallest stable step of `method` over the eigenvalues of the row-major m×m state matrix
+/// `a` at `speed` \[m/s\] (`None`: no eigenvalue limits it), from the modal analysis' balanced
+/// real Schur solver without eigenvectors ([`ModalWork::eigenvalues`]), skipping the eigenvalues
+/// that cannot give a step below `bound` \[s\]: for Re λ ≤ 0 the first exit of h·λ from RK4's
+/// region is at |hλ| ≥ 2.6155 (the smallest boundary radius over the left half plane, off the
+/// real axis; 2.785 on it, 2√2 on the imaginary axis) and semi-implicit Euler's limit is
+/// h·|λ| ≥ 2(√2 − 1) = 0.828 (at real λ), so an eigenvalue with bound·|λ| below 2.6 (0.82) is
+/// passed over.
+fn eigen_step_limit(
+    work: &mut ModalWork,
+    a: &[f64],
+    m: usize,
+    method: Method,
+    bound: f64,
+    speed: f64,
+) -> Result<Option<f64>> {
+    let reach = match method {
+        Method::Rk4 | Method::Rk4Events => 2.6,
+        Method::SemiImplicitEuler => 0.82,
+    };
     let mut limit = f64::INFINITY;
-    for z in &modes.eigenvalues {
+    for z in work.eigenvalues(a, m, speed)? {
+        if reach / z.norm() >= limit.min(bound) {
+            continue;
+        }
         let h = match method {
-            Method::Rk4 | Method::Rk4Events => rk4_stable_step(z.re, z.im),
+            Method::Rk4 | Method::Rk4Events => rk4_stable_step_from(z.re, z.im, 2600),
             Method::SemiImplicitEuler => sie_stable_step(1.0, (-2.0 * z.re).max(0.0), z.norm_sqr()),
         };
         limit = limit.min(h);
     }
     Ok(limit.is_finite().then_some(limit))
+}
+
+/// [`crate::integrate::rk4_stable_step`] with its scan of h·|λ| in steps of 1e-3 started at `skip`·1e-3 instead of
+/// 0: bit for bit the same result whenever the first exit from the region lies beyond that
+/// (for Re λ ≤ 0 it lies at h·|λ| ≥ 2.6155, so `skip` = 2600 is safe), in a seventh of the
+/// polynomial evaluations (tested against [`crate::integrate::rk4_stable_step`]).
+fn rk4_stable_step_from(re: f64, im: f64, skip: usize) -> f64 {
+    let modulus = re.hypot(im);
+    if modulus == 0.0 || re > 0.0 || !modulus.is_finite() {
+        return f64::INFINITY;
+    }
+    let growth = |h: f64| {
+        let (zr, zi) = (h * re, h * im);
+        let (mut pr, mut pi) = (1.0 / 24.0, 0.0);
+        for c in [1.0 / 6.0, 0.5, 1.0, 1.0] {
+            let (nr, ni) = (pr * zr - pi * zi + c, pr * zi + pi * zr);
+            pr = nr;
+            pi = ni;
+        }
+        pr.hypot(pi)
+    };
+    let dz = 1e-3 / modulus;
+    let mut lo = skip as f64 * dz;
+    for i in skip + 1..=3000 {
+        let h = i as f64 * dz;
+        if growth(h) > 1.0 + 1e-12 {
+            let mut hi = h;
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if growth(mid) > 1.0 + 1e-12 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            return lo;
+        }
+        lo = h;
+    }
+    lo
+}
+
+/// Slope of column `f` over segment `j` (rows j, j + 1) of the grid `y` \[unit of f per m\].
+fn segment_slope(y: &[f64], f: &[f64], j: usize) -> f64 {
+    (f[j + 1] - f[j]) / (y[j + 1] - y[j])
+}
+
+/// Whether a table row `j` is a flange contact: a contact angle above
+/// [`crate::elements::wheel_rail::law::FLANGE_ANGLE`] on either wheel (per-wheel columns, or ±½
+/// of the contact-angle difference).
+fn flange_row(g: &crate::model::ConstraintFunctions, j: usize) -> bool {
+    use crate::elements::wheel_rail::law::FLANGE_ANGLE;
+    match (&g.right, &g.left) {
+        (Some(r), Some(l)) => {
+            r.contact_angle[j] > FLANGE_ANGLE || l.contact_angle[j] > FLANGE_ANGLE
+        }
+        _ => 0.5 * g.contact_angle_difference[j].abs() > FLANGE_ANGLE,
+    }
+}
+
+/// A wheel/rail element's geometry numbers in one contact state of the step check: `None` keeps
+/// the centred linearisation's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ContactGains {
+    /// Index of the element in the model.
+    element: usize,
+    /// Conicity ½·dΔr/dy \[-\].
+    conicity: Option<f64>,
+    /// Gravitational stiffness −dQ_y/dy (plus the flange spring's stiffness) \[N/m\].
+    gravitational_stiffness: f64,
+    /// Slope of the contact-angle difference \[rad/m\].
+    contact_angle_slope: Option<f64>,
+    /// Slope of the roll constraint \[rad/m\].
+    roll_slope: Option<f64>,
+}
+
+/// What the step check linearises (see [`step_limit`]): the centred linearisation with the rigid
+/// sliders free, the Jenkins joints' stuck gains (overrides), and the wheel/rail contact states,
+/// each with its description.
+struct StepPlan {
+    free: Linearization,
+    stuck: BTreeMap<String, f64>,
+    contact: Vec<(String, Vec<ContactGains>)>,
+}
+
+/// The plan of the step check for `model`: for each group of wheel/rail elements sharing a table
+/// grid, every segment of the table (each element of the group at its own table's slopes there,
+/// a dead-band flange spring's stiffness added where the segment lies beyond its clearance;
+/// segments with the slopes of an earlier one left out), and the elements with a flange spring and
+/// no table in flange contact.
+fn step_plan(model: &CompiledModel) -> StepPlan {
+    let mut free = Linearization::default();
+    let mut stuck = BTreeMap::new();
+    for (name, e) in model.element_names.iter().zip(&model.elements) {
+        if let Resolved::Scalar { law, .. } = e {
+            match law {
+                // Rigid sliders free: their equivalent damping zero (stuck, they are a constraint
+                // the simulator solves exactly).
+                ScalarLaw::Coulomb(_) => {
+                    free.overrides.insert(format!("{name}.damping"), 0.0);
+                }
+                // Jenkins joints stuck: their stick stiffness k_s (0 without a break-out), no
+                // damping — the gains at rest.
+                ScalarLaw::Jenkins(..) => {
+                    let (k, c) = law.linear_gains().unwrap_or((0.0, 0.0));
+                    stuck.insert(format!("{name}.stiffness"), k);
+                    stuck.insert(format!("{name}.damping"), c);
+                }
+                _ => {}
+            }
+        }
+    }
+    let mut contact: Vec<(String, Vec<ContactGains>)> = Vec::new();
+    let mut grids: Vec<(&[f64], Vec<usize>)> = Vec::new();
+    let mut springs_only: Vec<usize> = Vec::new();
+    for (i, e) in model.elements.iter().enumerate() {
+        if let Resolved::WheelRail { element, .. } = e {
+            match &element.geometry {
+                Some(g) => {
+                    let y = g.y.as_slice();
+                    match grids.iter_mut().find(|(gy, _)| {
+                        gy.len() == y.len()
+                            && gy.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits())
+                    }) {
+                        Some((_, members)) => members.push(i),
+                        None => grids.push((y, vec![i])),
+                    }
+                }
+                None if element.flange.is_some() => springs_only.push(i),
+                None => {}
+            }
+        }
+    }
+    for (y, members) in &grids {
+        let names: Vec<&str> = members
+            .iter()
+            .map(|&i| model.element_names[i].as_str())
+            .collect();
+        for j in 0..y.len() - 1 {
+            let mut gains = Vec::with_capacity(members.len());
+            let mut flange = false;
+            for &i in members {
+                let Resolved::WheelRail { element, .. } = &model.elements[i] else {
+                    continue;
+                };
+                let Some(g) = element.geometry.as_deref() else {
+                    continue;
+                };
+                let mut kg = -segment_slope(y, &g.lateral_force, j);
+                if let Some(f) = &element.flange {
+                    if y[j].abs().max(y[j + 1].abs()) > f.clearance {
+                        kg += f.stiffness;
+                        flange = true;
+                    }
+                }
+                flange |= flange_row(g, j) || flange_row(g, j + 1);
+                gains.push(ContactGains {
+                    element: i,
+                    conicity: Some(0.5 * segment_slope(y, &g.delta_r, j)),
+                    gravitational_stiffness: kg,
+                    contact_angle_slope: Some(segment_slope(y, &g.contact_angle_difference, j)),
+                    roll_slope: Some(segment_slope(y, &g.roll, j)),
+                });
+            }
+            // A segment with the slopes of an earlier one (a linear stretch of the table) gives
+            // the same eigenvalues.
+            if contact.iter().any(|(_, o)| *o == gains) {
+                continue;
+            }
+            let what = if flange { "flange contact" } else { "contact" };
+            contact.push((
+                format!(
+                    "{what} of {} (geometry table segment y = {:.2} to {:.2} mm)",
+                    names.join(", "),
+                    1e3 * y[j],
+                    1e3 * y[j + 1]
+                ),
+                gains,
+            ));
+        }
+    }
+    if !springs_only.is_empty() {
+        let mut gains = Vec::new();
+        let mut names = Vec::new();
+        for &i in &springs_only {
+            if let Resolved::WheelRail { element, .. } = &model.elements[i] {
+                let k = element.flange.map_or(0.0, |f| f.stiffness);
+                gains.push(ContactGains {
+                    element: i,
+                    conicity: None,
+                    gravitational_stiffness: element.params.gravitational_stiffness + k,
+                    contact_angle_slope: None,
+                    roll_slope: None,
+                });
+                names.push(model.element_names[i].as_str());
+            }
+        }
+        contact.push((
+            format!("flange-spring contact of {}", names.join(", ")),
+            gains,
+        ));
+    }
+    StepPlan {
+        free,
+        stuck,
+        contact,
+    }
+}
+
+/// The state matrix of `lin`'s linearisation at `speed` \[m/s\] with the wheel/rail elements of
+/// `gains` at those geometry numbers instead of their centred ones (`centred`: each element's
+/// parameters under `lin`, by element index): A₀ with −M⁻¹·ΔK and −M⁻¹·ΔC(V) added to its lower
+/// blocks, ΔK and ΔC the differences of [`wheel_rail_gains`] on the element's rows — the same
+/// matrix as the linearisation with these numbers as overrides (tested).
+fn contact_state_matrix(
+    model: &CompiledModel,
+    a0: &[f64],
+    minv: &[f64],
+    centred: &[Option<WheelRailParams>],
+    gains: &[ContactGains],
+    speed: f64,
+) -> Vec<f64> {
+    let n = model.n();
+    let mut dk = vec![0.0; n * n];
+    let mut dc = vec![0.0; n * n];
+    for g in gains {
+        let (
+            Resolved::WheelRail {
+                lateral,
+                yaw,
+                torsion,
+                ..
+            },
+            Some(p0),
+        ) = (&model.elements[g.element], centred[g.element])
+        else {
+            continue;
+        };
+        let p = WheelRailParams {
+            conicity: g.conicity.unwrap_or(p0.conicity),
+            gravitational_stiffness: g.gravitational_stiffness,
+            contact_angle_slope: g.contact_angle_slope.unwrap_or(p0.contact_angle_slope),
+            roll_slope: g.roll_slope.unwrap_or(p0.roll_slope),
+            ..p0
+        };
+        let (k1, c1) = wheel_rail_gains(&p, speed);
+        let (k0, c0) = wheel_rail_gains(&p0, speed);
+        let rows: [Option<&Sparse>; 3] = [Some(lateral), Some(yaw), torsion.as_ref()];
+        for (a, ra) in rows.iter().enumerate() {
+            let Some(ra) = ra else { continue };
+            for (b, rb) in rows.iter().enumerate() {
+                let Some(rb) = rb else { continue };
+                let (gk, gc) = (k1[a][b] - k0[a][b], c1[a][b] - c0[a][b]);
+                for &(i, ci) in ra.iter() {
+                    for &(j, cj) in rb.iter() {
+                        dk[i * n + j] += gk * ci * cj;
+                        dc[i * n + j] += gc * ci * cj;
+                    }
+                }
+            }
+        }
+    }
+    let s = 2 * n;
+    let mut a = a0.to_vec();
+    for r in 0..n {
+        for c in 0..n {
+            let (mut sk, mut sc) = (0.0, 0.0);
+            for k in 0..n {
+                sk += minv[r * n + k] * dk[k * n + c];
+                sc += minv[r * n + k] * dc[k * n + c];
+            }
+            a[(n + r) * s + c] -= sk;
+            a[(n + r) * s + n + c] -= sc;
+        }
+    }
+    a
+}
+
+/// The estimated largest stable step of `method` \[s\] for `model` at speed `speed` \[m/s\] and
+/// the state that sets it: the smallest over the eigenvalues λ of several linearisations of
+/// RK4's limit |R(hλ)| ≤ 1 ([`crate::integrate::rk4_stable_step`]) or the semi-implicit Euler limit of the
+/// equivalent oscillator ω² = |λ|², c/m = −2 Re λ ([`sie_stable_step`]). The linearisations:
+///
+/// * the centred one (the default [`Linearization`]: nonlinear elements at their describing
+///   functions), rigid sliders free (their equivalent damping zero);
+/// * the same with every Jenkins joint stuck (its stick stiffness k_s, no damping);
+/// * for every segment of each wheel/rail element's geometry table, the element's gains at that
+///   segment's local slopes (conicity ½·dΔr/dy, gravitational stiffness −dQ_y/dy plus a dead-band
+///   flange spring beyond its clearance, contact-angle slope, roll slope), every element sharing
+///   the table grid at the same segment, joints at their describing functions and stuck. The
+///   flange root of a table is where these slopes jump (a contact-angle and lateral-force jump
+///   over one row): a very stiff lateral spring and, through the roll slope, a large lateral creep
+///   damping while a wheelset is in flange contact, which the centred linearisation never sees;
+/// * wheel/rail elements without tables but with a flange spring: its stiffness added.
+///
+/// Eigenvalues with Re λ > 0 (a growing mode of a destabilising segment) limit nothing.
+/// `None` when no eigenvalue limits the step.
+pub fn step_limit(model: &CompiledModel, speed: f64, method: Method) -> Result<Option<StepLimit>> {
+    let plan = step_plan(model);
+    let n = model.n();
+    let minv = nalgebra::DMatrix::from_row_slice(n, n, &model.mass)
+        .try_inverse()
+        .ok_or_else(|| CoreError::InvalidModel("the mass matrix is singular".into()))?;
+    let minv: Vec<f64> = (0..n * n).map(|k| minv[(k / n, k % n)]).collect();
+    let mut variants = vec![(
+        "friction joints at their describing functions",
+        plan.free.clone(),
+    )];
+    if !plan.stuck.is_empty() {
+        let mut lin = plan.free.clone();
+        lin.overrides
+            .extend(plan.stuck.iter().map(|(k, v)| (k.clone(), *v)));
+        variants.push(("friction joints stuck", lin));
+    }
+    let mut best: Option<StepLimit> = None;
+    let mut work = ModalWork::new(2 * n);
+    for (joints, lin) in &variants {
+        let a0 = model.linearise(lin)?.state_matrix(speed)?;
+        let centred: Vec<Option<WheelRailParams>> = model
+            .element_names
+            .iter()
+            .zip(&model.elements)
+            .map(|(name, e)| match e {
+                Resolved::WheelRail { element, .. } => {
+                    wheel_rail_linear_params(name, element, lin).map(Some)
+                }
+                Resolved::Scalar { .. } => Ok(None),
+            })
+            .collect::<Result<_>>()?;
+        let mut consider = |what: &str, a: &[f64]| -> Result<()> {
+            let bound = best.as_ref().map_or(f64::INFINITY, |b| b.step);
+            if let Some(h) = eigen_step_limit(&mut work, a, 2 * n, method, bound, speed)? {
+                if h < bound {
+                    best = Some(StepLimit {
+                        step: h,
+                        state: format!("{what}, {joints}"),
+                    });
+                }
+            }
+            Ok(())
+        };
+        consider("the centred linearisation", &a0)?;
+        for (what, gains) in &plan.contact {
+            let a = contact_state_matrix(model, &a0, &minv, &centred, gains, speed);
+            consider(what, &a)?;
+        }
+    }
+    Ok(best)
+}
+
+/// The estimated largest stable step of `method` \[s\] for `model` at speed `speed` \[m/s\]: the
+/// step of [`step_limit`] (the smallest over the centred linearisation, the friction joints
+/// stuck and every geometry-table segment, flange contact included). `None` when no eigenvalue
+/// limits it.
+pub fn stable_step(model: &CompiledModel, speed: f64, method: Method) -> Result<Option<f64>> {
+    Ok(step_limit(model, speed, method)?.map(|l| l.step))
 }
 
 /// What [`check`] found: the resolved settings of a valid run.
@@ -820,28 +1196,31 @@ pub fn check(model: &CompiledModel, spec: &RunSpec) -> Result<Checked> {
     }
     let stable = if let (true, Some(method)) = (spec.check_stability, spec.method.fixed()) {
         let (lo, hi) = spec.speed.range(spec.duration);
-        let a = stable_step(model, lo, method)?;
+        let a = step_limit(model, lo, method)?.map(|l| (l, lo));
         // The same speed gives the same limit: skip the second eigen analysis.
         let b = if hi.to_bits() != lo.to_bits() {
-            stable_step(model, hi, method)?
+            step_limit(model, hi, method)?.map(|l| (l, hi))
         } else {
-            a
+            None
         };
         let limit = match (a, b) {
-            (Some(x), Some(y)) => Some(x.min(y)),
+            (Some(x), Some(y)) => Some(if y.0.step < x.0.step { y } else { x }),
             (x, None) => x,
             (None, y) => y,
         };
-        if let Some(limit) = limit {
-            if spec.step > limit {
-                return Err(CoreError::StepTooLarge {
-                    step: spec.step,
-                    limit,
-                    method: spec.method.name(),
-                });
+        if let Some((limit, speed)) = &limit {
+            if spec.step > limit.step {
+                return Err(arg(format!(
+                    "step = {:e} s is above the stability limit {:e} s of {} for this system, set by {} at {speed} m/s; give a step of at most {:.3e} s",
+                    spec.step,
+                    limit.step,
+                    spec.method.name(),
+                    limit.state,
+                    limit.step
+                )));
             }
         }
-        limit
+        limit.map(|(l, _)| l.step)
     } else {
         None
     };

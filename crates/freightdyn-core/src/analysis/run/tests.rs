@@ -1,5 +1,6 @@
 use super::*;
 use crate::analysis::linear::Linearization;
+use crate::integrate::rk4_stable_step;
 use crate::model::vehicles::{build_car, car_params, vehicle};
 
 /// The L&N hopper (configuration 6) as `dofs`, with conical wheels (the table removed, its
@@ -253,7 +254,8 @@ fn batches_equal_serial_runs_bit_for_bit() {
     let specs: Vec<RunSpec> = [12.0, 15.0, 18.0, 21.0]
         .iter()
         .map(|&v| {
-            let mut s = RunSpec::new(v, 1.0, 1e-3);
+            // 0.5 ms: at 12 m/s the flange root of the hopper's table limits RK4 below 1 ms.
+            let mut s = RunSpec::new(v, 1.0, 5e-4);
             s.track = Some(track.clone());
             s.dither = Some(Dither {
                 amplitude: 0.2,
@@ -282,7 +284,7 @@ fn batches_equal_serial_runs_bit_for_bit() {
         assert_eq!(a, b);
         assert!(a.state.iter().any(|&v| v != 0.0));
     }
-    assert_eq!(progress.load(Ordering::Relaxed), 4 * 1000);
+    assert_eq!(progress.load(Ordering::Relaxed), 4 * 2000);
 }
 
 #[test]
@@ -323,7 +325,7 @@ fn bad_input_is_refused_before_running() {
     let compiled = hopper();
     let mut spec = RunSpec::new(15.0, 1.0, 0.05);
     let e = check(&compiled, &spec).unwrap_err();
-    assert!(matches!(e, CoreError::StepTooLarge { .. }), "{e}");
+    assert!(e.to_string().contains("stability limit"), "{e}");
     spec.step = 1e-3;
     spec.speed = SpeedProfile::Constant(-3.0);
     assert!(check(&compiled, &spec).is_err());
@@ -518,4 +520,230 @@ fn crossings_are_interpolated_linearly() {
     assert!((crossing(None, 2.0, -2.0) - 2.0).abs() < 1e-15);
     // Already beyond at the previous sample: the present time.
     assert!((crossing(Some((1.0, -1.0)), 2.0, -2.0) - 2.0).abs() < 1e-15);
+}
+
+/// A restrained wheelset (lateral spring k_y, mass m) whose wheel/rail element has no creep (so
+/// it is a pure lateral force of its table) and a table that is a soft spring k_t over the tread
+/// and, over the one flange-root segment [g, g + Δy] on each side, a stiff spring k_f (the
+/// lateral force's jump while the contact angle jumps to the flange): in flange contact the
+/// wheelset is a mass on the spring k_y + k_f, λ = ±i·ω, and RK4's limit is exactly
+/// h = 2√2/ω (the imaginary-axis end of its stability region, R(iy) of modulus 1 at y = 2√2).
+fn flange_wheelset(k_tread: f64, k_flange: f64) -> CompiledModel {
+    use crate::model::{ConstraintFunctions, CreepCoefficients, Element, Model};
+    let (dy, g) = (0.25e-3, 10.0e-3);
+    let y: Vec<f64> = (-60..=60).map(|i| i as f64 * dy).collect();
+    // Q_y(y) odd: −k_t·y over the tread, −k_f over the flange-root segment, −k_t beyond.
+    let force = |x: f64| {
+        let a = x.abs();
+        let q = if a <= g {
+            k_tread * a
+        } else if a <= g + dy {
+            k_tread * g + k_flange * (a - g)
+        } else {
+            k_tread * (a - dy) + k_flange * dy
+        };
+        -q * x.signum()
+    };
+    let angle = |x: f64| {
+        // δ_R − δ_L: a tread slope, then each wheel at 1.2 rad on its flange.
+        if x.abs() <= g {
+            5.0 * x
+        } else {
+            2.4 * x.signum()
+        }
+    };
+    let geometry = ConstraintFunctions {
+        delta_r: vec![0.0; y.len()],
+        contact_angle_difference: y.iter().map(|&x| angle(x)).collect(),
+        roll: vec![0.0; y.len()],
+        lateral_force: y.iter().map(|&x| force(x)).collect(),
+        right: None,
+        left: None,
+        y,
+    };
+    let mut m = Model::from_toml(crate::model::tests::WHEELSET).unwrap();
+    m.elements.pop();
+    m.elements.push(Element::WheelRail {
+        name: "contact".into(),
+        lateral: [("ws.lateral".to_string(), 1.0)].into_iter().collect(),
+        yaw: [("ws.yaw".to_string(), 1.0)].into_iter().collect(),
+        torsion: None,
+        creep: CreepCoefficients {
+            f11: 0.0,
+            f22: 0.0,
+            f23: 0.0,
+            f33: 0.0,
+        },
+        creep_scale: 1.0,
+        conicity: 0.0,
+        rolling_radius: 0.457,
+        contact_half_spacing: 0.75,
+        gravitational_stiffness: 0.0,
+        gravitational_yaw_stiffness: 0.0,
+        contact_angle_slope: 0.0,
+        roll_slope: 0.0,
+        geometry: Some(Box::new(geometry)),
+        contact: None,
+        position: 0.0,
+    });
+    m.compile().unwrap()
+}
+
+#[test]
+fn the_step_limit_sees_the_flange_root_of_the_table() {
+    let (m, ky) = (1250.0, 1.0e6); // the restrained wheelset's mass [kg] and spring [N/m]
+    let (kt, kf) = (2.0e6, 4.0e9);
+    let model = flange_wheelset(kt, kf);
+    let closed = |k: f64| 2.0 * 2f64.sqrt() / (k / m).sqrt();
+    for method in [Method::Rk4, Method::Rk4Events] {
+        let limit = step_limit(&model, 20.0, method).unwrap().unwrap();
+        let want = closed(ky + kf);
+        assert!(
+            (limit.step - want).abs() < 1e-6 * want,
+            "{} vs {want}",
+            limit.step
+        );
+        // The root segment of either flange (the table is odd: both give the same gains).
+        assert!(
+            limit.state.contains("flange contact of contact")
+                && (limit.state.contains("y = 10.00 to 10.25 mm")
+                    || limit.state.contains("y = -10.25 to -10.00 mm")),
+            "{}",
+            limit.state
+        );
+        assert_eq!(stable_step(&model, 20.0, method).unwrap(), Some(limit.step));
+    }
+    // The centred linearisation alone (the tread's describing function at 3.175 mm: k_t) gives
+    // the much larger step the check used to allow.
+    let a = model.state_matrix(20.0, &Linearization::default()).unwrap();
+    let centred = eigen_step_limit(
+        &mut ModalWork::new(4),
+        &a,
+        4,
+        Method::Rk4,
+        f64::INFINITY,
+        20.0,
+    )
+    .unwrap()
+    .unwrap();
+    assert!((centred - closed(ky + kt)).abs() < 1e-6 * centred);
+    // Semi-implicit Euler: h²ω² = 4, h = 2/ω.
+    let sie = step_limit(&model, 20.0, Method::SemiImplicitEuler)
+        .unwrap()
+        .unwrap();
+    let want = 2.0 / ((ky + kf) / m).sqrt();
+    assert!(
+        (sie.step - want).abs() < 1e-6 * want,
+        "{} vs {want}",
+        sie.step
+    );
+    // The check refuses a step just above the limit, naming the state, and takes one below.
+    let h = closed(ky + kf);
+    let spec = RunSpec::new(20.0, 0.01, 1.01 * h);
+    let e = check(&model, &spec).unwrap_err().to_string();
+    assert!(
+        e.contains("stability limit") && e.contains("flange contact of contact"),
+        "{e}"
+    );
+    let ok = check(&model, &RunSpec::new(20.0, 0.01, 0.99 * h)).unwrap();
+    assert_eq!(ok.stable_step, Some(limit_of(&model)));
+}
+
+fn limit_of(model: &CompiledModel) -> f64 {
+    stable_step(model, 20.0, Method::Rk4Events)
+        .unwrap()
+        .unwrap()
+}
+
+#[test]
+fn the_hopper_step_limit_is_set_by_the_flange_root() {
+    // The 9 DOF L&N hopper with its tabulated AAR-1B geometry at 25 mph: the flange-root segment
+    // of its table (12.25–12.50 mm) sets the limit, well below the centred 2.6 ms; 1 ms is
+    // refused (docs/validation/simulation.md: the runs at 0.8 ms and above are unstable there).
+    let model = hopper();
+    let v = 25.0 * 0.44704;
+    let limit = step_limit(&model, v, Method::Rk4Events).unwrap().unwrap();
+    assert!(limit.step > 0.7e-3 && limit.step < 0.76e-3, "{limit:?}");
+    assert!(
+        limit
+            .state
+            .contains("flange contact of front_truck.leading_contact"),
+        "{limit:?}"
+    );
+    let e = check(&model, &RunSpec::new(v, 1.0, 1e-3))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("flange contact"), "{e}");
+    assert!(check(&model, &RunSpec::new(v, 1.0, 5e-4)).is_ok());
+}
+
+#[test]
+fn contact_states_equal_the_linearisation_with_overrides() {
+    // The step check's state matrices (the centred one with the wheel/rail gains' differences
+    // added) against the linearisation with the same numbers as overrides, for every contact
+    // state of the hopper's table, joints stuck.
+    let model = hopper();
+    let plan = step_plan(&model);
+    assert!(plan.contact.len() > 50, "{}", plan.contact.len());
+    let lin = plan.free.clone();
+    let n = model.n();
+    let minv = nalgebra::DMatrix::from_row_slice(n, n, &model.mass)
+        .try_inverse()
+        .unwrap();
+    let minv: Vec<f64> = (0..n * n).map(|k| minv[(k / n, k % n)]).collect();
+    let centred: Vec<Option<WheelRailParams>> = model
+        .element_names
+        .iter()
+        .zip(&model.elements)
+        .map(|(name, e)| match e {
+            Resolved::WheelRail { element, .. } => {
+                Some(wheel_rail_linear_params(name, element, &lin).unwrap())
+            }
+            Resolved::Scalar { .. } => None,
+        })
+        .collect();
+    let v = 11.176;
+    let a0 = model.state_matrix(v, &lin).unwrap();
+    for (what, gains) in plan.contact.iter() {
+        let mut with = lin.clone();
+        for g in gains {
+            let name = &model.element_names[g.element];
+            with.overrides
+                .insert(format!("{name}.conicity"), g.conicity.unwrap());
+            with.overrides.insert(
+                format!("{name}.gravitational_stiffness"),
+                g.gravitational_stiffness,
+            );
+            with.overrides.insert(
+                format!("{name}.contact_angle_slope"),
+                g.contact_angle_slope.unwrap(),
+            );
+            with.overrides
+                .insert(format!("{name}.roll_slope"), g.roll_slope.unwrap());
+        }
+        let want = model.state_matrix(v, &with).unwrap();
+        let got = contact_state_matrix(&model, &a0, &minv, &centred, gains, v);
+        let scale = want.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        for (x, z) in got.iter().zip(&want) {
+            assert!((x - z).abs() < 1e-11 * scale, "{what}: {x} vs {z}");
+        }
+    }
+}
+
+#[test]
+fn the_shortened_rk4_scan_equals_the_full_one() {
+    // Over the left half plane (angles 90°..270° in 0.1° steps, two moduli), the scan started at
+    // h·|λ| = 2.6 gives rk4_stable_step bit for bit.
+    for k in 0..=1800 {
+        let th = std::f64::consts::FRAC_PI_2 + k as f64 * PI / 1800.0;
+        for r in [1.0, 3732.14] {
+            let (re, im) = (r * th.cos(), r * th.sin());
+            let re = re.min(0.0);
+            assert_eq!(
+                rk4_stable_step_from(re, im, 2600).to_bits(),
+                rk4_stable_step(re, im).to_bits(),
+                "{th} {r}"
+            );
+        }
+    }
 }
