@@ -20,6 +20,7 @@ from freightdyn.study.nonlinear import (
     _top_of_branch,
     equivalent_viscous,
     random_alignment,
+    run_step,
     sweep_speeds,
 )
 
@@ -97,3 +98,27 @@ def test_random_alignment_has_the_rms_and_is_reproducible() -> None:
     assert np.array_equal(y, np.asarray(b["alignment"]))
     assert a.distance[-1] >= 800.0 and np.allclose(np.diff(a.distance), a.step)
     assert not np.array_equal(y, np.asarray(random_alignment(800.0, rms, seed=4)["alignment"]))
+
+
+@pytest.mark.parametrize(("configuration", "speed"), [(6, 8.0), (6, 20.0), (7, 8.0), (7, 14.0), (7, 30.0)])
+def test_run_step_is_the_configured_step_or_its_largest_fraction_under_the_stability_limit(
+    configuration: int, speed: float
+) -> None:
+    from freightdyn.simulation import simulate, stable_step
+    from freightdyn.study.config import StudyConfig
+    from freightdyn.study.nonlinear import STEP_MARGIN
+
+    cfg = StudyConfig()
+    model = freight.build(presets.ln_hopper(configuration), "9dof")
+    limit = stable_step(model, speed, "rk4-events")
+    assert limit is not None
+    h = run_step(cfg, model, speed)
+    k = round(cfg.simulation_time_step / h)
+    assert math.isclose(k * h, cfg.simulation_time_step, rel_tol=1e-12)  # an integer fraction
+    assert h <= STEP_MARGIN * limit * (1 + 1e-12)
+    if k > 1:  # and the largest such fraction
+        assert cfg.simulation_time_step / (k - 1) > STEP_MARGIN * limit
+    else:
+        assert h == cfg.simulation_time_step
+    # the simulator accepts it (its own check refuses a step above the limit before any step)
+    simulate(model, speed, duration=10 * h, step=h)

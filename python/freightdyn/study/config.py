@@ -127,7 +127,12 @@ FIELDS: dict[tuple[str, str], Field] = {
         ),
         _f("simulation", "configuration", "int", "", "ln-hopper configuration of Figure 2-5 (5 DOF)", 0),
         _f(
-            "simulation", "time_step", "float", "s", "integration step of the simulated studies (RK4, events)"
+            "simulation",
+            "time_step",
+            "float",
+            "s",
+            "integration step of the simulated studies (RK4, events); a run whose stability limit is lower "
+            "takes the integer fraction of it within 0.9 of the limit",
         ),
         _f("simulation", "dwell", "float", "s", "time at each speed of the speed-stepping sweeps"),
         _f("simulation", "window", "float", "s", "final window of each dwell for the amplitude"),

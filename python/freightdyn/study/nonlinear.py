@@ -55,6 +55,30 @@ R = TypeVar("R")
 #: their hunting grows without bound and only this limit stops it (a divergence event).
 FLANGE_LIMIT = 0.015
 
+
+STEP_MARGIN = 0.9  # a run's step is at most this fraction of the simulator's stability limit
+
+
+def run_step(cfg: StudyConfig, model: Model, lowest_speed: float) -> float:
+    """The integration step [s] of the study's runs of ``model`` down to ``lowest_speed`` [m/s].
+
+    ``[simulation] time_step`` divided by the smallest whole number that brings it to at most
+    ``STEP_MARGIN`` times the simulator's stability limit at the lowest speed of the run
+    (:func:`freightdyn.simulation.stable_step`: RK4's bound over the centred linearisation, the
+    friction joints stuck and every geometry-table segment's flange contact; the limit falls with
+    speed, the creep damping growing as 1/V). Configuration 6 keeps the configured 0.5 ms from about
+    7.6 m/s up; the loaded configuration 7, whose flange-contact limit is 0.39 ms at 14 m/s and 0.22 ms
+    at 8 m/s, gets an integer fraction of it, so that the recorded samples stay on the configured grid.
+    """
+    from freightdyn.simulation import stable_step
+
+    h = cfg.simulation_time_step
+    limit = stable_step(model, lowest_speed, "rk4-events")
+    if limit is None or h <= STEP_MARGIN * limit:
+        return h
+    return h / math.ceil(h / (STEP_MARGIN * limit))
+
+
 #: Element types replaced by :func:`equivalent_viscous`.
 FRICTION_TYPES = ("coulomb_friction", "centerplate_friction", "jenkins_friction")
 
@@ -425,7 +449,10 @@ def _sweep(model: Model, speeds: FloatArray, cfg: StudyConfig, dither: tuple[flo
     from freightdyn.hunting import limit_cycle_branch
     from freightdyn.simulation import Dither
 
-    opts: dict[str, Any] = {"step": cfg.simulation_time_step, "divergence_limit": FLANGE_LIMIT}
+    opts: dict[str, Any] = {
+        "step": run_step(cfg, model, float(np.min(speeds))),
+        "divergence_limit": FLANGE_LIMIT,
+    }
     if dither is not None:
         opts["dither"] = Dither(dither[0], dither[1])
     b = limit_cycle_branch(
@@ -535,7 +562,8 @@ def _criterion(cfg: StudyConfig) -> str:
         f"{u[2]:g} before it diverges (wheelset beyond the ±15 mm geometry table: the flange climbed; the "
         f"presets carry no axle load, so Nadal's check is not available) — the report: \"This analysis "
         f'predicts derailment at higher speeds". RK4 with located stick/slip events, h = '
-        f"{cfg.simulation_time_step:g} s."
+        f"{cfg.simulation_time_step:g} s, or the integer fraction of it that keeps a run within "
+        f"{STEP_MARGIN:g} of the simulator's stability limit at its lowest speed."
     )
 
 
@@ -581,12 +609,13 @@ def simulated_limit_cycles_study(ctx: Context) -> StudyResult:
     # Step check: the flange-bounded cycle at the top of the descending sweep at h and h/5.
     v0 = float(sweep_speeds(cfg.simulation_down_speeds)[0])
     amps = []
-    for h in (cfg.simulation_time_step, cfg.simulation_time_step / 5.0):
+    h0 = run_step(cfg, _car(c, "5dof"), v0)
+    for h in (h0, h0 / 5.0):
         r = simulate(_car(c, "5dof"), v0, duration=5.0, step=h, initial={"truck.lateral": 5e-3})
         amps.append(float(np.abs(r.wheelset_lateral[r.time >= 3.0, 0]).max()))
     res.notes.append(
         f"Step check at {v0:g} m/s (5 s from a 5 mm disturbance): amplitude {1e3 * amps[0]:.4f} mm at "
-        f"h = {cfg.simulation_time_step:g} s, {1e3 * amps[1]:.4f} mm at h/5 "
+        f"h = {h0:g} s, {1e3 * amps[1]:.4f} mm at h/5 "
         f"(relative difference {abs(amps[0] / amps[1] - 1):.1e})."
     )
     res.notes.append(_criterion(cfg))
@@ -855,7 +884,7 @@ def random_track_study(ctx: Context) -> StudyResult:
             RunSpec(
                 speed=v,
                 duration=cfg.random_track_duration,
-                step=cfg.simulation_time_step,
+                step=run_step(cfg, m, v),
                 track=tr,
                 divergence_limit=FLANGE_LIMIT,
             ),
@@ -963,7 +992,6 @@ def field_runs_study(ctx: Context) -> StudyResult:
     speeds = sweep_speeds(cfg.field_runs_speeds)
     dur = cfg.field_runs_duration
     thr = cfg.field_runs_threshold
-    h = cfg.simulation_time_step
     track = random_alignment(
         _track_length(float(speeds.max()), max(dur, cfg.field_runs_record_duration), _car(6, "9dof")),
         cfg.random_track_rms,
@@ -972,7 +1000,7 @@ def field_runs_study(ctx: Context) -> StudyResult:
     # Figure 4-9 (and the records of Figure 4-6): one run per configuration and speed.
     stats: dict[int, Any] = {}
     records: dict[int, list[tuple[float, FloatArray]]] = {}
-    fs = math.nan
+    fs_of: dict[int, float] = {}  # the records' sampling rate per configuration [Hz]
     for c in cfg.field_runs_configurations:
         ctx.progress(f"field-runs: configuration {c}, {speeds.size} speeds × {dur:g} s")
         st, runs = percent_hunting(
@@ -981,7 +1009,7 @@ def field_runs_study(ctx: Context) -> StudyResult:
             [track],
             duration=dur,
             threshold=thr,
-            step=h,
+            step=run_step(cfg, _car(c, "9dof"), float(speeds.min())),
             threads=0,
             divergence_limit=FLANGE_LIMIT,
         )
@@ -997,7 +1025,7 @@ def field_runs_study(ctx: Context) -> StudyResult:
             for v, r in zip(speeds, runs, strict=True)
             if r.time.size > 64
         ]
-        fs = 1.0 / float(runs[0].time[1] - runs[0].time[0])
+        fs_of[c] = 1.0 / float(runs[0].time[1] - runs[0].time[0])
     # Figure 4-3/4-4/4-5: the long record.
     rc, rv = cfg.field_runs_record_configuration, cfg.field_runs_record_speed
     ctx.progress(
@@ -1010,7 +1038,7 @@ def field_runs_study(ctx: Context) -> StudyResult:
                 RunSpec(
                     speed=rv,
                     duration=cfg.field_runs_record_duration,
-                    step=h,
+                    step=run_step(cfg, _car(rc, "9dof"), rv),
                     track=track,
                     divergence_limit=FLANGE_LIMIT,
                 ),
@@ -1077,7 +1105,9 @@ def field_runs_study(ctx: Context) -> StudyResult:
         by_speed = dict(records[c])
         for v, f_lin in zip(speeds, fl, strict=True):
             for method in ("randdec", "halfpower"):
-                e = _modal(damping_vs_speed, (float(v), by_speed[float(v)]), fs, float(f_lin), method, thr)
+                e = _modal(
+                    damping_vs_speed, (float(v), by_speed[float(v)]), fs_of[c], float(f_lin), method, thr
+                )
                 if e is None:
                     refusals[method] += 1
                 est[method].append(math.nan if e is None else float(e.damping_ratio))
@@ -1149,7 +1179,7 @@ def field_runs_study(ctx: Context) -> StudyResult:
         if pick is not None:
             rx = dict(records[rc])[float(pick[1])]
             rd_x, rd_label = rx, f"the {dur:g} s field run at {pick[1]:g} m/s"
-            rd_mask = detect_hunting(rx, fs, threshold=thr).mask
+            rd_mask = detect_hunting(rx, fs_of[rc], threshold=thr).mask
             lin_p = eigen(_car(rc, "9dof").compile(), [float(pick[1])])
             rd_f = float(lin_p.frequency[0, lin_p.least_damped()[0]])
         else:
@@ -1159,7 +1189,7 @@ def field_runs_study(ctx: Context) -> StudyResult:
     try:
         rd = random_decrement(
             rd_x,
-            fs if rd_x is not x else fsr,
+            fs_of.get(rc, fsr) if rd_x is not x else fsr,
             **_rd_options(rd_f),
             exclude=rd_mask if rd_mask.any() else None,
         )
@@ -1196,7 +1226,7 @@ def field_runs_study(ctx: Context) -> StudyResult:
             RunSpec(
                 speed=float(v),
                 duration=cfg.field_runs_forcer_duration,
-                step=h,
+                step=run_step(cfg, fmodel, float(min(cfg.field_runs_forcer_speeds))),
                 divergence_limit=FLANGE_LIMIT,
                 forcers=[_forcer(fmodel, cfg.field_runs_forcer_torque, cfg.field_runs_forcer_release)],
             ),
@@ -1214,7 +1244,7 @@ def field_runs_study(ctx: Context) -> StudyResult:
                 RunSpec(
                     speed=cfg.field_runs_hybrid_speed,
                     duration=cfg.field_runs_forcer_duration,
-                    step=h,
+                    step=run_step(cfg, hmodel, cfg.field_runs_hybrid_speed),
                     track=track,
                     divergence_limit=FLANGE_LIMIT,
                     forcers=[
