@@ -6,12 +6,16 @@
 //! (rtol 1e-6, atol 1e-9, recorded every 1 ms); the 5 DOF half car with rigid sliders (its Coulomb
 //! elements' stick stiffnesses removed: stick/slip by located events), RK4 with events and
 //! semi-implicit Euler; and a batch of four such 9-DOF runs on one thread against two threads.
-//! The real-time factor is 1 s over the time per iteration.
+//! The real-time factor is 1 s over the time per iteration. The runs' stability-limit check (the
+//! centred linearisation, the joints stuck and every flange-contact segment of the tables: a fixed
+//! cost per run, not per simulated second) is left out of the timed runs and timed on its own
+//! (`9dof_step_check`, `17dof_step_check`, `23dof_step_check`).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use freightdyn_core::analysis::run::{
-    simulate, simulate_batch, BatchJob, Disturbance, RunMethod, RunSpec,
+    simulate, simulate_batch, stable_step, BatchJob, Disturbance, RunMethod, RunSpec,
 };
+use freightdyn_core::integrate::Method;
 use freightdyn_core::model::compile::CompiledModel;
 use freightdyn_core::model::vehicles::vehicle;
 use freightdyn_core::model::Element;
@@ -21,6 +25,7 @@ use std::hint::black_box;
 fn spec(model: &CompiledModel, speed: f64) -> RunSpec {
     let mut s = RunSpec::new(speed, 1.0, 1e-4);
     s.decimation = 10;
+    s.check_stability = false;
     let dof = model
         .dof_names
         .iter()
@@ -47,6 +52,9 @@ fn bench_simulate(c: &mut Criterion) {
         assert!(r.stopped_by.is_none(), "{:?}", r.stopped_by);
         g.bench_function(format!("{dofs}_1s_dt1e-4"), |b| {
             b.iter(|| simulate(&model, black_box(&s), &cancel, None))
+        });
+        g.bench_function(format!("{dofs}_step_check"), |b| {
+            b.iter(|| stable_step(&model, black_box(20.0), Method::Rk4Events))
         });
     }
     let model = vehicle("ln-hopper", 6, "9dof")
