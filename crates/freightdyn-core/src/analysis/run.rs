@@ -44,8 +44,8 @@ use crate::elements::scalar::ScalarLaw;
 use crate::elements::wheel_rail::{wheel_rail_gains, WheelRailParams, WheelsetForces};
 use crate::error::{CoreError, Result};
 use crate::integrate::{
-    sie_stable_step, AdaptiveSettings, DormandPrince, FixedStep, Integrator, Method, Observer,
-    RunStats, Sample,
+    rk4_stable_step_from, sie_stable_step, AdaptiveSettings, DormandPrince, FixedStep, Integrator,
+    Method, Observer, RunStats, Sample,
 };
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
 use std::collections::BTreeMap;
@@ -657,46 +657,6 @@ fn eigen_step_limit(
         limit = limit.min(h);
     }
     Ok(limit.is_finite().then_some(limit))
-}
-
-/// [`crate::integrate::rk4_stable_step`] with its scan of h·|λ| in steps of 1e-3 started at `skip`·1e-3 instead of
-/// 0: bit for bit the same result whenever the first exit from the region lies beyond that
-/// (for Re λ ≤ 0 it lies at h·|λ| ≥ 2.6155, so `skip` = 2600 is safe), in a seventh of the
-/// polynomial evaluations (tested against [`crate::integrate::rk4_stable_step`]).
-fn rk4_stable_step_from(re: f64, im: f64, skip: usize) -> f64 {
-    let modulus = re.hypot(im);
-    if modulus == 0.0 || re > 0.0 || !modulus.is_finite() {
-        return f64::INFINITY;
-    }
-    let growth = |h: f64| {
-        let (zr, zi) = (h * re, h * im);
-        let (mut pr, mut pi) = (1.0 / 24.0, 0.0);
-        for c in [1.0 / 6.0, 0.5, 1.0, 1.0] {
-            let (nr, ni) = (pr * zr - pi * zi + c, pr * zi + pi * zr);
-            pr = nr;
-            pi = ni;
-        }
-        pr.hypot(pi)
-    };
-    let dz = 1e-3 / modulus;
-    let mut lo = skip as f64 * dz;
-    for i in skip + 1..=3000 {
-        let h = i as f64 * dz;
-        if growth(h) > 1.0 + 1e-12 {
-            let mut hi = h;
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if growth(mid) > 1.0 + 1e-12 {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return lo;
-        }
-        lo = h;
-    }
-    lo
 }
 
 /// Slope of column `f` over segment `j` (rows j, j + 1) of the grid `y` \[unit of f per m\].

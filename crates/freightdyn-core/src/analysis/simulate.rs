@@ -1032,6 +1032,16 @@ impl<'a> ModelSystem<'a> {
         // which is M⁻¹ without rigid sliders).
         let qf = &mut s.q_force[..n];
         qf.fill(0.0);
+        self.add_prescribed(t, qf);
+        let qf = &s.q_force[..n];
+        for (i, a) in s.acc.iter_mut().enumerate() {
+            *a += s.constrained_minv_rows.row_dot(i, qf);
+        }
+    }
+
+    /// Add the prescribed forces at time `t` \[s\] (the drives and the forcers) to the generalised
+    /// forces `qf`.
+    fn add_prescribed(&self, t: f64, qf: &mut [f64]) {
         for d in &self.drives {
             let p = d.at(t);
             for &(i, c) in &d.coordinate {
@@ -1045,10 +1055,6 @@ impl<'a> ModelSystem<'a> {
                     qf[i] += c * p;
                 }
             }
-        }
-        let qf = &s.q_force[..n];
-        for (i, a) in s.acc.iter_mut().enumerate() {
-            *a += s.constrained_minv_rows.row_dot(i, qf);
         }
     }
 
@@ -1138,20 +1144,7 @@ impl<'a> ModelSystem<'a> {
             }
         }
         s.details = details;
-        for d in &self.drives {
-            let p = d.at(t);
-            for &(i, c) in &d.coordinate {
-                qf[i] += c * p;
-            }
-        }
-        for f in &self.forcers {
-            let p = f.at(t);
-            if p != 0.0 {
-                for &(i, c) in &f.coordinate {
-                    qf[i] += c * p;
-                }
-            }
-        }
+        self.add_prescribed(t, qf);
         // The accelerations with the stuck sliders' holding forces: the constrained inverse mass
         // times the generalised forces; the holding forces likewise.
         let qf = &s.q_force[..n];

@@ -829,6 +829,14 @@ fn scalar_barrier<B: Buffer>() {
 /// eigenvalue λ = `re` + i·`im` \[1/s\]. Infinite for λ = 0 or Re λ > 0 (a growing mode, which no
 /// step makes decay).
 pub fn rk4_stable_step(re: f64, im: f64) -> f64 {
+    rk4_stable_step_from(re, im, 0)
+}
+
+/// [`rk4_stable_step`] with its scan of h·|λ| in steps of 1e-3 started at `skip`·1e-3 instead of
+/// 0: bit for bit the same result whenever the first exit from the region lies beyond that (for
+/// Re λ ≤ 0 it lies at h·|λ| ≥ 2.6155, so `skip` = 2600 is safe), in a seventh of the polynomial
+/// evaluations (the step check's many eigenvalues).
+pub fn rk4_stable_step_from(re: f64, im: f64, skip: usize) -> f64 {
     let modulus = re.hypot(im);
     if modulus == 0.0 || re > 0.0 || !modulus.is_finite() {
         return f64::INFINITY;
@@ -846,8 +854,8 @@ pub fn rk4_stable_step(re: f64, im: f64) -> f64 {
     };
     // Scan in small increments of h·|λ| up to 3 (beyond every point of the region), then bisect.
     let dz = 1e-3 / modulus;
-    let mut lo = 0.0;
-    for i in 1..=3000 {
+    let mut lo = skip as f64 * dz;
+    for i in skip + 1..=3000 {
         let h = i as f64 * dz;
         if growth(h) > 1.0 + 1e-12 {
             let mut hi = h;
