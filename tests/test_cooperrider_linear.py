@@ -19,6 +19,7 @@ from freightdyn.analysis import critical_speed
 from freightdyn.hunting import limit_cycle_branch
 from freightdyn.models import Model
 from freightdyn.models.builders import cooperrider_bogie
+from freightdyn.models.vehicles import vehicle
 from freightdyn.simulation import simulate
 
 # freightdyn's DOF order → the reference's (y1, ψ1, y2, ψ2, yf, ψf, φf).
@@ -40,15 +41,7 @@ def _permutation(model: Model) -> list[int]:
 
 def _saturating(flange: bool = True) -> Model:
     """The builder with the refdata's Vermeulen–Johnson law (μ = 0.15, N = 66.82 kN per wheel)."""
-    d = cooperrider_bogie(flange=flange).to_dict()
-    for e in d["elements"]:
-        if e["type"] == "wheel_rail":
-            e["contact"] = {
-                "creep_law": {"law": "vermeulen_johnson"},
-                "friction_coefficient": 0.15,
-                "axle_load": 2 * 6.682e4,
-            }
-    return Model.from_dict(d)
+    return cooperrider_bogie(flange=flange, creep_saturation=True)
 
 
 def test_parameters_match_params_toml() -> None:
@@ -74,6 +67,18 @@ def test_parameters_match_params_toml() -> None:
     assert inertia[("leading_wheelset", "lateral")] == p.mw and inertia[("leading_wheelset", "yaw")] == p.iw
     assert inertia[("frame", "lateral")] == p.mf and inertia[("frame", "yaw")] == p.i_f
     assert inertia[("frame", "roll")] == p.ifx
+    # The saturating variant: the refdata's μ and normal load in every wheel/rail element's contact,
+    # and built-in vehicle "cooperrider" configuration 3 is that bogie with its flange.
+    sat = cooperrider_bogie(creep_saturation=True).to_dict()
+    for e in sat["elements"]:
+        if e["type"] == "wheel_rail":
+            assert e["contact"] == {
+                "creep_law": {"law": "vermeulen_johnson"},
+                "friction_coefficient": p.mu,
+                "axle_load": 2.0 * p.n,
+            }
+    assert "contact" not in c
+    assert vehicle("cooperrider", 3).to_dict() == sat
 
 
 @pytest.mark.parametrize("v", [20.0, 55.0, 90.0])

@@ -39,15 +39,7 @@ STEP_RAMP = 2e-4  # ramps [s]
 
 def vj_bogie() -> Model:
     """The builder's bogie with the refdata's Vermeulen–Johnson law (N = 66.82 kN per wheel)."""
-    d = cooperrider_bogie().to_dict()
-    for e in d["elements"]:
-        if e["type"] == "wheel_rail":
-            e["contact"] = {
-                "creep_law": {"law": "vermeulen_johnson"},
-                "friction_coefficient": 0.15,
-                "axle_load": 2 * 6.682e4,
-            }
-    return Model.from_dict(d)
+    return cooperrider_bogie(creep_saturation=True)
 
 
 @pytest.fixture(scope="module")

@@ -49,14 +49,9 @@ def bogie(
     ``lam`` are factors on the primary longitudinal stiffness, the half wheelbase, the frame's yaw
     inertia and the conicity.
     """
-    d = cooperrider_bogie().to_dict()
+    d = cooperrider_bogie(creep_saturation=True).to_dict()
     for e in d["elements"]:
         if e["type"] == "wheel_rail":
-            e["contact"] = {
-                "creep_law": {"law": "vermeulen_johnson"},
-                "friction_coefficient": 0.15,
-                "axle_load": 2 * 6.682e4,
-            }
             e["conicity"] *= lam
             e["position"] *= b
         if e["name"].endswith("primary_lateral"):

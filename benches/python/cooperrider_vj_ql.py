@@ -33,15 +33,7 @@ IMG = Path(__file__).resolve().parents[2] / "docs" / "validation" / "img"
 
 def vj_bogie() -> Model:
     """The builder's Cooperrider bogie with the refdata's Vermeulen–Johnson creep law."""
-    d = cooperrider_bogie().to_dict()
-    for e in d["elements"]:
-        if e["type"] == "wheel_rail":
-            e["contact"] = {
-                "creep_law": {"law": "vermeulen_johnson"},
-                "friction_coefficient": 0.15,
-                "axle_load": 2 * 6.682e4,
-            }
-    return Model.from_dict(d)
+    return cooperrider_bogie(creep_saturation=True)
 
 
 def run_continuation(m: Model) -> dict[str, Any]:

@@ -63,15 +63,7 @@ AIRY_ZERO = 2.338107410459767  # |a₁|, the first zero of Ai
 
 def vj_bogie() -> Model:
     """The refdata's Cooperrider bogie: the builder with the Vermeulen–Johnson creep law."""
-    d = cooperrider_bogie().to_dict()
-    for e in d["elements"]:
-        if e["type"] == "wheel_rail":
-            e["contact"] = {
-                "creep_law": {"law": "vermeulen_johnson"},
-                "friction_coefficient": 0.15,
-                "axle_load": 2 * 6.682e4,
-            }
-    return Model.from_dict(d)
+    return cooperrider_bogie(creep_saturation=True)
 
 
 def ramp_end(rate: float) -> float:

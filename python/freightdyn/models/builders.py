@@ -125,7 +125,7 @@ def interconnected_truck(
     return _classic("interconnected-truck", dict(locals()))
 
 
-def cooperrider_bogie(*, flange: bool = True) -> Model:
+def cooperrider_bogie(*, flange: bool = True, creep_saturation: bool = False) -> Model:
     """The Cooperrider bogie (7 DOF), a literature validation case.
 
     N. K. Cooperrider, "The hunting behavior of conventional railway trucks", ASME J. Eng. Ind. 94
@@ -138,5 +138,9 @@ def cooperrider_bogie(*, flange: bool = True) -> Model:
     Args:
         flange: include the flange contact as a dead-band spring (δ = 9.1 mm, k₀ = 14.6 MN/m); it
             contributes nothing to linear analysis at amplitudes inside the dead band.
+        creep_saturation: saturate the creep forces by Vermeulen and Johnson's law, as the
+            literature's bogie does (μ = 0.15, N = 66.82 kN per wheel, so the elements' axle load
+            133.64 kN); linear Kalker creep without it. Built-in vehicle ``cooperrider``
+            configuration 3 is this bogie with its flange.
     """
-    return _classic("cooperrider", {"flange": bool(flange)})
+    return _classic("cooperrider", {"flange": bool(flange), "creep_saturation": bool(creep_saturation)})

@@ -34,6 +34,9 @@ pub(crate) struct Contact<'a> {
     pub geometry: Option<&'a crate::model::ConstraintFunctions>,
     /// Static axle load W \[N\] (the element's `contact.axle_load`), if known.
     pub axle_load: Option<f64>,
+    /// Vermeulen–Johnson saturation of the creep forces with this coefficient of friction μ \[-\]
+    /// (the element's `contact.creep_law` and `contact.friction_coefficient`; needs `axle_load`).
+    pub saturation: Option<f64>,
 }
 
 impl Contact<'_> {
@@ -62,6 +65,7 @@ impl Contact<'_> {
             roll_slope: 0.0,
             geometry: None,
             axle_load: None,
+            saturation: None,
         }
     }
 }
@@ -227,6 +231,10 @@ impl Builder {
         }
         if let Some(w) = c.axle_load {
             e["contact"] = serde_json::json!({ "axle_load": w });
+        }
+        if let Some(mu) = c.saturation {
+            e["contact"]["creep_law"] = serde_json::json!({ "law": "vermeulen_johnson" });
+            e["contact"]["friction_coefficient"] = serde_json::json!(mu);
         }
         let element: Element = serde_json::from_value(e)
             .map_err(|e| CoreError::InvalidModel(format!("wheel/rail element {name}: {e}")))?;

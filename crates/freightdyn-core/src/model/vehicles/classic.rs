@@ -308,11 +308,18 @@ pub struct CooperriderParams {
     /// Include the flange contact as a dead-band spring (δ = 9.1 mm, k₀ = 14.6 MN/m); it adds
     /// nothing to a linear analysis at amplitudes inside the dead band.
     pub flange: bool,
+    /// Saturate the creep forces by Vermeulen and Johnson's law, as the literature's bogie does
+    /// (μ = 0.15, N = 66.82 kN per wheel: `refdata/cooperrider/params.toml`, μ recalled, N inferred
+    /// from Hertz with the tabulated semi-axes); linear Kalker creep without it.
+    pub creep_saturation: bool,
 }
 
 impl Default for CooperriderParams {
     fn default() -> Self {
-        CooperriderParams { flange: true }
+        CooperriderParams {
+            flange: true,
+            creep_saturation: false,
+        }
     }
 }
 
@@ -352,7 +359,12 @@ pub fn cooperrider_bogie(p: &CooperriderParams) -> Result<Model> {
             (DofKind::Roll, ifx),
         ],
     );
-    let c = Contact::conical(f11, f22, lam, r0, a);
+    let mut c = Contact::conical(f11, f22, lam, r0, a);
+    if p.creep_saturation {
+        // [-], [N]: μ and the axle load 2·N (N = 66.82 kN per wheel)
+        c.saturation = Some(0.15);
+        c.axle_load = Some(2.0 * 6.682e4);
+    }
     for (name, x) in [("leading", b), ("trailing", -b)] {
         let w = format!("{name}_wheelset");
         let (wl, wy) = (format!("{w}.lateral"), format!("{w}.yaw"));

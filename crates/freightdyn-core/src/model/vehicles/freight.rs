@@ -79,6 +79,7 @@ fn contact(ws: &WheelsetParams, axle_load: Option<f64>) -> Contact<'_> {
         roll_slope: ws.roll_slope,
         geometry: ws.geometry.as_ref(),
         axle_load,
+        saturation: None,
     }
 }
 

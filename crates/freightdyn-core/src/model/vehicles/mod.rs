@@ -82,8 +82,9 @@ pub const BUILT_IN: [BuiltIn; 6] = [
     BuiltIn {
         name: "cooperrider",
         description:
-            "Cooperrider (1972) bogie, Kaas-Petersen (1986) form: 1 with flange, 2 without (7 DOF)",
-        configurations: 2,
+            "Cooperrider (1972) bogie, Kaas-Petersen (1986) form: 1 with flange, 2 without, 3 with flange \
+             and Vermeulen-Johnson creep saturation (7 DOF)",
+        configurations: 3,
         freight_car: false,
     },
 ];
@@ -165,7 +166,8 @@ pub fn vehicle(name: &str, config: u32, model: &str) -> Result<Model> {
         "rigid-truck" => rigid_truck(&RigidTruckParams::default()),
         "interconnected-truck" => interconnected_truck(&InterconnectedTruckParams::default()),
         _ => cooperrider_bogie(&CooperriderParams {
-            flange: config == 1,
+            flange: config != 2,
+            creep_saturation: config == 3,
         }),
     }
 }
