@@ -35,7 +35,7 @@
 //! [`ForcedResponse::error`]. A cancellation ends the sweep with the frequencies done so far.
 
 use super::checks;
-use super::linear::{wheel_rail_linear_params, Excitation, Linearization, Operating};
+use super::linear::{equivalent_quantities, Excitation, Linearization, Operating};
 use super::modal::C64;
 use super::quasilinear::should_stop;
 use super::response::{ForcedSystem, Output, ProfileContact, TrackInput};
@@ -333,28 +333,14 @@ impl<'a> Solver<'a> {
         let lin = self.linearization(x, w);
         let mut out = Vec::with_capacity(self.tracked.len());
         for (t, &xe) in self.tracked.iter().zip(x) {
-            out.push(match &self.model.elements[t.index] {
-                Resolved::Scalar { law, .. } => {
-                    let (k, c) =
-                        law.equivalent_gains(Excitation::Sinusoidal, xe.max(AMPLITUDE_FLOOR), w)?;
-                    vec![
-                        (
-                            "stiffness",
-                            lin.override_of(&t.name, "stiffness").unwrap_or(k),
-                        ),
-                        ("damping", lin.override_of(&t.name, "damping").unwrap_or(c)),
-                    ]
-                }
-                Resolved::WheelRail { element, .. } => {
-                    let p = wheel_rail_linear_params(&t.name, element, &lin)?;
-                    vec![
-                        ("conicity", p.conicity),
-                        ("gravitational_stiffness", p.gravitational_stiffness),
-                        ("contact_angle_slope", p.contact_angle_slope),
-                        ("roll_slope", p.roll_slope),
-                    ]
-                }
-            });
+            out.push(equivalent_quantities(
+                &t.name,
+                &self.model.elements[t.index],
+                Excitation::Sinusoidal,
+                xe.max(AMPLITUDE_FLOOR),
+                w,
+                &lin,
+            )?);
         }
         Ok(out)
     }

@@ -222,6 +222,41 @@ pub fn wheel_rail_linear_params(
     })
 }
 
+/// The equivalent linear quantities of nonlinear element `name` (`element`) that an iterative
+/// analysis reports: a one-coordinate element's (stiffness, damping) for `excitation` at amplitude
+/// (or RMS) `amplitude` \[m\] or \[rad\] and angular frequency `frequency` \[rad/s\], a wheel/rail
+/// element's linear parameters as `lin` linearises it; overrides of `lin` win either way.
+///
+/// # Errors
+/// As [`wheel_rail_linear_params`] and the element's describing function.
+pub(crate) fn equivalent_quantities(
+    name: &str,
+    element: &Resolved,
+    excitation: Excitation,
+    amplitude: f64,
+    frequency: f64,
+    lin: &Linearization,
+) -> Result<Vec<(&'static str, f64)>> {
+    Ok(match element {
+        Resolved::Scalar { law, .. } => {
+            let (k, c) = law.equivalent_gains(excitation, amplitude, frequency)?;
+            vec![
+                ("stiffness", lin.override_of(name, "stiffness").unwrap_or(k)),
+                ("damping", lin.override_of(name, "damping").unwrap_or(c)),
+            ]
+        }
+        Resolved::WheelRail { element, .. } => {
+            let p = wheel_rail_linear_params(name, element, lin)?;
+            vec![
+                ("conicity", p.conicity),
+                ("gravitational_stiffness", p.gravitational_stiffness),
+                ("contact_angle_slope", p.contact_angle_slope),
+                ("roll_slope", p.roll_slope),
+            ]
+        }
+    })
+}
+
 /// Add `g · a ⊗ b` to the dense n×n matrix `m`.
 fn add_outer(m: &mut [f64], n: usize, a: &Sparse, b: &Sparse, g: f64) {
     if g == 0.0 {

@@ -49,7 +49,7 @@
 //! tangent track the law is close to linear.
 
 use super::checks;
-use super::linear::{Excitation, Linearization, Operating};
+use super::linear::{equivalent_quantities, Excitation, Linearization, Operating};
 use super::modal::{ModalWork, C64};
 use super::quasilinear::should_stop;
 use super::response::{
@@ -617,27 +617,14 @@ impl<'a> Solver<'a> {
             let op = lin.elements.get(&t.name).copied().unwrap_or_default();
             let amp = op.amplitude.unwrap_or(lin.amplitude);
             let freq = op.frequency.unwrap_or(lin.frequency);
-            out.push(match &self.model.elements[i] {
-                Resolved::Scalar { law, .. } => {
-                    let (k, c) = law.equivalent_gains(Excitation::Gaussian, amp, freq)?;
-                    vec![
-                        (
-                            "stiffness",
-                            lin.override_of(&t.name, "stiffness").unwrap_or(k),
-                        ),
-                        ("damping", lin.override_of(&t.name, "damping").unwrap_or(c)),
-                    ]
-                }
-                Resolved::WheelRail { element, .. } => {
-                    let p = super::linear::wheel_rail_linear_params(&t.name, element, lin)?;
-                    vec![
-                        ("conicity", p.conicity),
-                        ("gravitational_stiffness", p.gravitational_stiffness),
-                        ("contact_angle_slope", p.contact_angle_slope),
-                        ("roll_slope", p.roll_slope),
-                    ]
-                }
-            });
+            out.push(equivalent_quantities(
+                &t.name,
+                &self.model.elements[i],
+                Excitation::Gaussian,
+                amp,
+                freq,
+                lin,
+            )?);
         }
         Ok(out)
     }
