@@ -208,7 +208,12 @@ def test_simulated_cycle_and_start_speed_errors() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=ConvergenceError, reason="shooting diverges on flange-bounded cycles")
+@pytest.mark.xfail(
+    strict=True,
+    raises=ConvergenceError,
+    reason="open in issue 17: shooting diverges on the flange-bounded cycles (limit_cycles.md, "
+    "'5 DOF half car: the stable flange-bounded branch')",
+)
 def test_continuation_converges_on_the_flange_bounded_cycle(car: Model) -> None:
     # Open (docs/validation/limit_cycles.md): the finite-difference monodromy at the settled state
     # has a complex pair of modulus 3.7 and no multiplier near 1, and Newton's first step increases

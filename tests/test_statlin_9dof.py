@@ -91,7 +91,9 @@ def test_body_and_truck_lateral_within_15_percent(case: dict[str, Any], dof: str
 
 
 @pytest.mark.xfail(
-    strict=True, reason="open: the Gaussian wheel/rail closure gives -24 to -40 % (limit_cycles.md)"
+    strict=True,
+    reason="open in issue 17: the Gaussian wheel/rail closure gives -24 to -40 % here "
+    "(limit_cycles.md, '9 DOF car'); a strict xfail so that a closure meeting 15 % shows up",
 )
 @pytest.mark.parametrize("element", ["front_truck.leading_contact", "front_truck.trailing_contact"])
 def test_wheelsets_relative_to_the_track_within_15_percent(case: dict[str, Any], element: str) -> None:
