@@ -936,6 +936,30 @@ impl<'a> ModelSystem<'a> {
         }
     }
 
+    /// Wheel/rail element `k`'s generalised forces at time `t` \[s\], state (`q`, `v`) and
+    /// forward speed `speed` \[m/s\], with its contact details into `out` when `details` is set.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn wheelset_forces(
+        &self,
+        k: usize,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        speed: f64,
+        details: bool,
+        out: &mut WheelsetForces,
+    ) -> Result<[f64; 3]> {
+        let state = self.wheelset_state(k, q, v);
+        let inputs = self.track_inputs(k, t);
+        let law = self.wheel_rail[k].law;
+        if details {
+            wheel_rail_forces(law, &state, speed, &inputs, out).map(|()| out.generalised)
+        } else {
+            wheel_rail_generalised(law, &state, speed, &inputs)
+        }
+    }
+
     /// Wheel/rail element `k`'s state at configuration `q` and velocities `v`.
     #[inline(always)]
     fn wheelset_state(&self, k: usize, q: &[f64], v: &[f64]) -> WheelsetState {
@@ -998,15 +1022,8 @@ impl<'a> ModelSystem<'a> {
             };
         }
         let mut failed = false;
-        for (k, w) in self.wheel_rail.iter().enumerate() {
-            let state = self.wheelset_state(k, q, v);
-            let inputs = self.track_inputs(k, t);
-            let result = if details {
-                wheel_rail_forces(w.law, &state, speed, &inputs, &mut s.forces[k])
-                    .map(|()| s.forces[k].generalised)
-            } else {
-                wheel_rail_generalised(w.law, &state, speed, &inputs)
-            };
+        for k in 0..self.wheel_rail.len() {
+            let result = self.wheelset_forces(k, t, q, v, speed, details, &mut s.forces[k]);
             match result {
                 Ok(g) => {
                     s.forces[k].generalised = g;
@@ -1118,14 +1135,7 @@ impl<'a> ModelSystem<'a> {
             }
         }
         for (k, w) in self.wheel_rail.iter().enumerate() {
-            let state = self.wheelset_state(k, q, v);
-            let inputs = self.track_inputs(k, t);
-            let result = if details {
-                wheel_rail_forces(w.law, &state, speed, &inputs, &mut s.forces[k])
-                    .map(|()| s.forces[k].generalised)
-            } else {
-                wheel_rail_generalised(w.law, &state, speed, &inputs)
-            };
+            let result = self.wheelset_forces(k, t, q, v, speed, details, &mut s.forces[k]);
             let g = match result {
                 Ok(g) => g,
                 Err(e) => {
