@@ -204,14 +204,7 @@ pub fn wheel_rail_linear_params(
     let op = lin.elements.get(name).copied().unwrap_or_default();
     let amp = op.amplitude.unwrap_or(lin.amplitude);
     let freq = op.frequency.unwrap_or(lin.frequency);
-    if !element.is_linear() {
-        check_operating(name, amp, freq)?;
-    }
-    let p = element.gains(lin.excitation, amp).map_err(|e| {
-        CoreError::InvalidModel(format!(
-            "linearisation of {name}: geometry at amplitude {amp} m: {e}"
-        ))
-    })?;
+    let p = wheel_rail_gains_at(name, element, lin.excitation, amp, freq)?;
     let set = |own: f64, quantity: &str| lin.override_of(name, quantity).unwrap_or(own);
     Ok(WheelRailParams {
         conicity: set(p.conicity, "conicity"),
@@ -219,6 +212,25 @@ pub fn wheel_rail_linear_params(
         contact_angle_slope: set(p.contact_angle_slope, "contact_angle_slope"),
         roll_slope: set(p.roll_slope, "roll_slope"),
         ..p
+    })
+}
+
+/// Wheel/rail element `name`'s describing-function parameters for `excitation` at amplitude (or
+/// RMS) `amp` \[m\] and angular frequency `freq` \[rad/s\], before overrides.
+fn wheel_rail_gains_at(
+    name: &str,
+    element: &WheelRailLaw,
+    excitation: Excitation,
+    amp: f64,
+    freq: f64,
+) -> Result<WheelRailParams> {
+    if !element.is_linear() {
+        check_operating(name, amp, freq)?;
+    }
+    element.gains(excitation, amp).map_err(|e| {
+        CoreError::InvalidModel(format!(
+            "linearisation of {name}: geometry at amplitude {amp} m: {e}"
+        ))
     })
 }
 
@@ -603,14 +615,7 @@ impl<'a> Linearizer<'a> {
                     let (kw, cw) = match cached {
                         Some(CachedGains::WheelRail(kw, cw)) if motion.is_none() => (kw, cw),
                         _ => {
-                            if !element.is_linear() {
-                                check_operating(name, amp, freq)?;
-                            }
-                            let p = element.gains(lin.excitation, amp).map_err(|e| {
-                                CoreError::InvalidModel(format!(
-                                    "linearisation of {name}: geometry at amplitude {amp} m: {e}"
-                                ))
-                            })?;
+                            let p = wheel_rail_gains_at(name, element, lin.excitation, amp, freq)?;
                             let p = WheelRailParams {
                                 conicity: ov[0].unwrap_or(p.conicity),
                                 gravitational_stiffness: ov[1].unwrap_or(p.gravitational_stiffness),
