@@ -1218,15 +1218,20 @@ struct Recorder<'a> {
     /// Start time of a running Nadal exceedance per wheel (located within its step).
     nadal_since: Vec<Option<f64>>,
     lifted: Vec<bool>,
+    /// No wheel lifted and no Nadal exceedance running (as of the last check).
+    calm: bool,
+    /// Whether wheel k (wheelset k / 2) has a static load, i.e. is checked.
+    checked: Vec<bool>,
     /// The previous checked sample: its time, each wheel's vertical force and L/V, each
     /// wheelset's lateral displacement (for locating crossings within the step).
     prev_t: Option<f64>,
-    prev_vertical: Vec<f64>,
-    prev_lv: Vec<f64>,
+    prev_loads: Vec<[f64; 2]>,
     prev_lateral: Vec<f64>,
     started: bool,
     /// The last finite state and its time.
     last_good: Option<(f64, Vec<f64>)>,
+    /// A buffer of the state's size that the next sample is copied into.
+    spare: Vec<f64>,
     last_recorded: f64,
     steps: usize,
     stop: CancelToken,
@@ -1317,11 +1322,33 @@ impl<'a> Recorder<'a> {
         if nw == 0 || (!self.needs_wheels && self.settings.divergence_limit.is_none()) {
             return;
         }
+        let limit = self.nadal_limit;
         if self.needs_wheels {
             sys.wheel_loads(t, y, &mut self.loads);
+            // Every checked wheel far from both thresholds and nothing running (the common
+            // case): each one's values are only kept — by swapping the buffers, since the next
+            // check overwrites every entry of `loads`.
+            if self.calm && self.settings.divergence_limit.is_none() {
+                let quiet = self
+                    .loads
+                    .iter()
+                    .zip(&self.checked)
+                    .fold(true, |all, (l, &c)| {
+                        let [vertical, lv] = *l;
+                        all & (!c
+                            | ((vertical > 0.0)
+                                & (vertical < f64::INFINITY)
+                                & (lv <= limit)
+                                & (lv > f64::NEG_INFINITY)))
+                    });
+                if quiet {
+                    std::mem::swap(&mut self.loads, &mut self.prev_loads);
+                    self.prev_t = Some(t);
+                    return;
+                }
+            }
         }
         let prev_t = self.prev_t;
-        let limit = self.nadal_limit;
         for w in 0..nw {
             if let Some(limit) = self.settings.divergence_limit {
                 let yw: f64 = self.lateral_rows[w].iter().map(|&(i, a)| a * y[i]).sum();
@@ -1358,14 +1385,14 @@ impl<'a> Recorder<'a> {
                     && !self.lifted[k]
                     && self.nadal_since[k].is_none();
                 if quiet {
-                    self.prev_vertical[k] = vertical;
-                    self.prev_lv[k] = lv;
+                    self.prev_loads[k] = [vertical, lv];
                 } else if self.check_wheel(k, t, prev_t, vertical, lv) {
                     return;
                 }
             }
         }
         self.prev_t = Some(t);
+        self.calm = !self.lifted.contains(&true) && self.nadal_since.iter().all(Option::is_none);
     }
 
     /// [`Recorder::check_events`] for wheel `k` (wheelset k / 2; right wheel at even k) near or
@@ -1383,9 +1410,8 @@ impl<'a> Recorder<'a> {
             return false;
         }
         let (w, side) = (k / 2, k % 2);
-        let (pv, plv) = (self.prev_vertical[k], self.prev_lv[k]);
-        self.prev_vertical[k] = vertical;
-        self.prev_lv[k] = lv;
+        let [pv, plv] = self.prev_loads[k];
+        self.prev_loads[k] = [vertical, lv];
         let wheel_name = if side == 0 { "right" } else { "left" };
         if vertical <= 0.0 {
             if !self.lifted[k] {
@@ -1466,7 +1492,31 @@ impl Observer<ModelSystem<'_>> for Recorder<'_> {
                 }
             }
         }
-        if !y.iter().all(|v| v.is_finite()) {
+        // The state is copied into the spare buffer while it is checked, and becomes the last
+        // finite state only if every entry is finite (one pass instead of a check and a copy).
+        let finite = match &mut self.last_good {
+            Some((lt, ly)) => {
+                let mut finite = true;
+                for (d, &v) in self.spare.iter_mut().zip(y) {
+                    finite &= v.is_finite();
+                    *d = v;
+                }
+                if finite {
+                    std::mem::swap(ly, &mut self.spare);
+                    *lt = t;
+                }
+                finite
+            }
+            None => {
+                let finite = y.iter().all(|v| v.is_finite());
+                if finite {
+                    self.last_good = Some((t, y.to_vec()));
+                    self.spare = vec![0.0; y.len()];
+                }
+                finite
+            }
+        };
+        if !finite {
             let why = sys.take_error().map_or_else(
                 || "the state became non-finite".to_string(),
                 |e| e.to_string(),
@@ -1480,13 +1530,6 @@ impl Observer<ModelSystem<'_>> for Recorder<'_> {
                 message: format!("divergence at t = {t:.6} s: {why}"),
             });
             return;
-        }
-        match &mut self.last_good {
-            Some((lt, ly)) => {
-                *lt = t;
-                ly.copy_from_slice(y);
-            }
-            None => self.last_good = Some((t, y.to_vec())),
         }
         if kind == Sample::Start || (self.auto_record && self.steps.is_multiple_of(self.decimation))
         {
@@ -1573,6 +1616,10 @@ fn simulate_checked(
         wheels: vec![WheelsetForces::default(); nw],
         needs_wheels: static_wheel_load.iter().any(|&w| w > 0.0),
         loads: vec![[f64::NAN; 2]; 2 * nw],
+        checked: (0..2 * nw)
+            .map(|k| static_wheel_load[k / 2] > 0.0)
+            .collect(),
+        calm: true,
         row: Vec::with_capacity(nw * 2 * WHEEL_CHANNELS.len()),
         lateral_rows,
         static_wheel_load,
@@ -1581,11 +1628,11 @@ fn simulate_checked(
         nadal_since: vec![None; 2 * nw],
         lifted: vec![false; 2 * nw],
         prev_t: None,
-        prev_vertical: vec![f64::NAN; 2 * nw],
-        prev_lv: vec![f64::NAN; 2 * nw],
+        prev_loads: vec![[f64::NAN; 2]; 2 * nw],
         prev_lateral: vec![0.0; nw],
         started: false,
         last_good: None,
+        spare: Vec::new(),
         last_recorded: f64::NEG_INFINITY,
         steps: 0,
         stop: CancelToken::new(),

@@ -98,6 +98,8 @@ struct TrackState {
 #[derive(Default)]
 struct Scratch {
     q_force: Vec<f64>,
+    /// The accelerations (the first n; padded to whole blocks of four rows for the fused
+    /// product, which writes them directly).
     acc: Vec<f64>,
     /// Holding forces of the stuck sliders, by slider index (0 for slipping ones).
     hold: Vec<f64>,
@@ -125,17 +127,18 @@ struct Scratch {
     details: bool,
     /// The nonzero pattern of `constrained_minv`.
     constrained_minv_rows: SparseRows,
-    /// Each Jenkins element's deflection d \[m\] or \[rad\] and break-out F \[N\] or \[N·m\] (dither
-    /// included) at the last step end's commit, in `jenkins` order; `jenkins_ready` while they
-    /// belong to the configuration and time the next evaluation is made at (the step end's).
-    jenkins_dc: Vec<(f64, f64)>,
+    /// The Jenkins elements' product J·q ([`ModelSystem::jenkins_op`]: each one's deflection d
+    /// \[m\] or \[rad\] in `jenkins` order, then each one's normal-load coordinate) and their
+    /// break-outs F \[N\] or \[N·m\] (dither included), at the time and configuration whose bits
+    /// are `jenkins_t`, `jenkins_q` while `jenkins_ready`: made once at a step end for the commit,
+    /// and reused by the evaluation there (the events' and the next step's first stage).
+    jenkins_prod: Vec<f64>,
+    jenkins_cap: Vec<f64>,
     jenkins_ready: bool,
-    /// The time and configuration bits of that commit.
     jenkins_t: u64,
     jenkins_q: Vec<u64>,
-    /// The fused product's input u and output (padded to whole blocks of four rows).
+    /// The fused product's input after the state, u = \[f, g\].
     u: Vec<f64>,
-    acc_blocks: Vec<f64>,
     /// The first failure of a force law in this run.
     error: Option<CoreError>,
     /// The inputs of the last evaluation (time bits, state bits, discrete-state version) and
@@ -177,16 +180,26 @@ pub struct ModelSystem<'a> {
     jenkins: Vec<usize>,
     /// For each element of `scalar`, its index among the Jenkins elements (unused for others).
     jenkins_of: Vec<usize>,
-    /// The Jenkins elements' laws and coordinates (`jenkins` order), the coordinates' terms.
-    jenkins_terms: Vec<JenkinsTerm>,
-    jenkins_rows: Vec<(usize, f64)>,
+    /// The Jenkins elements' laws (`jenkins` order).
+    jenkins_terms: JenkinsTerms,
+    /// J = \[J_d; J_N\]: the Jenkins elements' deflection coordinates, then their normal-load
+    /// coordinates (zero rows for a constant break-out), as one product with q.
+    jenkins_op: Panels,
+    /// The Jenkins elements' slider positions z \[m\] or \[rad\] (`jenkins` order): their memory.
+    jenkins_z: Vec<f64>,
+    /// Indices into `scalar` of the nonlinear laws other than Jenkins elements, with their slot in
+    /// the fused product's input u.
+    other_nonlinear: Vec<(usize, usize)>,
+    /// How the products are compiled (chosen once: AVX2 when the CPU has it).
+    simd: Simd,
     /// M⁻¹·J_kᵀ of every rigid slider k, slider-major (n each): constant.
     minv_jt: Vec<f64>,
     /// Without rigid sliders (M⁻¹ fixed), the accelerations in one product: q̈ = A·u with
     /// u = \[q, q̇, f (each nonlinear one-coordinate element's force, `nonlinear` order), g (each
     /// wheel/rail element's three generalised forces)\] and A = M⁻¹·\[−K, −C, −J_fᵀ, J_gᵀ\] (the
-    /// same forces, M⁻¹ applied once to their coordinates instead of to their sum).
-    fused: Option<BlockRows>,
+    /// same forces, M⁻¹ applied once to their coordinates instead of to their sum); q and q̇ are
+    /// read from the state itself, f and g from `Scratch::u`.
+    fused: Option<Panels>,
     /// Bumped by every change of the discrete state or the inputs (it keys the evaluation cache).
     version: u64,
     /// Whether the event functions' evaluation also makes the wheels' contact details (a run
@@ -196,23 +209,44 @@ pub struct ModelSystem<'a> {
     scratch: RefCell<Scratch>,
 }
 
-/// A Jenkins element's law and coordinates as flat data for the step loop: the same arithmetic
-/// as [`ScalarLaw::Jenkins`] with [`crate::elements::scalar::FrictionSurface::at`].
-#[derive(Debug, Clone, Copy)]
-struct JenkinsTerm {
+/// The Jenkins elements' laws as flat arrays for the step loop (`jenkins` order): the same
+/// arithmetic as [`ScalarLaw::Jenkins`] with [`crate::elements::scalar::FrictionSurface::at`].
+/// Their deflections d and normal-load coordinates s come from one product with
+/// [`ModelSystem::jenkins_op`]; the break-out is F = F₀ + μ·max(N₀ + k_N·s, 0) (μ = k_N = 0 for a
+/// constant break-out, which leaves F₀ exactly).
+#[derive(Debug, Clone, Default)]
+struct JenkinsTerms {
     /// Series stiffness k_s \[N/m\] or \[N·m/rad\].
-    ks: f64,
+    ks: Vec<f64>,
     /// Constant part of the break-out F₀ \[N\] or \[N·m\].
-    break_out: f64,
-    /// A load-dependent break-out: friction coefficient μ \[-\], static load N₀ \[N\], load per
-    /// unit deflection k_N \[N/m\].
-    loaded: bool,
-    mu: f64,
-    n0: f64,
-    kn: f64,
-    /// Its deflection coordinate's and its normal load's terms in `ModelSystem::jenkins_rows`.
-    coord: (usize, usize),
-    load: (usize, usize),
+    break_out: Vec<f64>,
+    /// Friction coefficient μ \[-\], static load N₀ \[N\] and load per unit deflection k_N
+    /// \[N/m\] of a load-dependent break-out (zero otherwise).
+    mu: Vec<f64>,
+    n0: Vec<f64>,
+    kn: Vec<f64>,
+    /// Each element's slot in the fused product's input u = \[f, g\] (its index among `nonlinear`).
+    slot: Vec<usize>,
+}
+
+/// How the step loop's products are compiled: for the baseline x86-64 (SSE2) or, chosen once when
+/// the system is built if the CPU has it, for AVX2 — the same operations in the same order on
+/// wider registers (no fused multiply-add), so the numbers are bit for bit the same.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Simd {
+    Baseline,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+}
+
+impl Simd {
+    fn detect() -> Simd {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            return Simd::Avx2;
+        }
+        Simd::Baseline
+    }
 }
 
 #[inline(always)]
@@ -307,60 +341,191 @@ impl SparseRows {
     }
 }
 
-/// A matrix by blocks of four rows, each block its nonzero columns in column order with the four
-/// rows' coefficients together: out = A·u sums every row's terms in column order, four rows at a
-/// time (the rows past the matrix's end are zero).
+/// Most blocks of four rows in one panel of [`Panels`] (their sums are kept in registers).
+const PANEL_BLOCKS: usize = 6;
+
+/// A matrix by panels of up to [`PANEL_BLOCKS`] blocks of four rows (the rows past the matrix's
+/// end are zero), applied to a vector given in two parts x = \[x₀, x₁\]: each panel holds the runs
+/// of consecutive columns that have a nonzero entry in any of its rows, in column order, each
+/// column's coefficients of all the panel's rows together. out = A·x sums every row's terms in
+/// column order (a zero coefficient of a column another row of the panel needs adds an exact
+/// zero: the same sums as over the row's own nonzeros, for finite x), all the panel's rows at
+/// once — one broadcast of x_j and a multiply and an add per four rows, which the compiler lays
+/// out on SSE2 or AVX2 registers alike.
 #[derive(Debug, Clone, Default)]
-struct BlockRows {
-    /// Block b's columns are `start[b]..start[b + 1]`.
-    start: Vec<usize>,
-    cols: Vec<usize>,
+struct Panels {
+    panels: Vec<Panel>,
+    /// Rows of `out` in [`Panels::apply`] (four times the number of blocks).
+    padded_rows: usize,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Panel {
+    /// Number of blocks of four rows (1 to [`PANEL_BLOCKS`]).
+    blocks: usize,
+    /// Runs of columns: (part of x: 0 or 1, first, end) in that part's indices.
+    runs: Vec<(u8, usize, usize)>,
+    /// For each column of the runs, in order, its `blocks` groups of four coefficients.
     vals: Vec<[f64; 4]>,
 }
 
-impl BlockRows {
-    /// The blocks of the row-major r × c matrix `a`.
-    fn from_dense(a: &[f64], r: usize, c: usize) -> Self {
+impl Panels {
+    /// The panels of the row-major r × c matrix `a`, its first `split` columns applied to the
+    /// first part of x.
+    fn from_dense(a: &[f64], r: usize, c: usize, split: usize) -> Self {
         let blocks = r.div_ceil(4);
-        let mut m = BlockRows {
-            start: vec![0],
-            cols: Vec::new(),
-            vals: Vec::new(),
-        };
-        for b in 0..blocks {
-            for j in 0..c {
-                let mut v = [0.0; 4];
-                for (k, vk) in v.iter_mut().enumerate() {
-                    let i = 4 * b + k;
-                    if i < r {
-                        *vk = a[i * c + j];
+        let mut panels = Vec::new();
+        let mut first = 0;
+        while first < blocks {
+            let nb = PANEL_BLOCKS.min(blocks - first);
+            let (lo, hi) = (4 * first, 4 * (first + nb));
+            let mut p = Panel {
+                blocks: nb,
+                runs: Vec::new(),
+                vals: Vec::new(),
+            };
+            let nonzero = |j: usize| (lo..hi.min(r)).any(|i| a[i * c + j] != 0.0);
+            // A column is kept if it has a nonzero or lies in a gap of at most MERGE columns
+            // between two that have (its zeros cost less than starting another run).
+            const MERGE: usize = 2;
+            let keep: Vec<bool> = (0..c)
+                .map(|j| {
+                    nonzero(j)
+                        || ((j.saturating_sub(MERGE)..j).any(nonzero)
+                            && (j + 1..(j + 1 + MERGE).min(c)).any(nonzero)
+                            && (j < split) == (j.saturating_sub(1) < split))
+                })
+                .collect();
+            let mut open: Option<usize> = None;
+            for j in 0..=c {
+                let at = |i: usize| if i < r { a[i * c + j] } else { 0.0 };
+                let used = j < c && keep[j];
+                if let Some(start) = open {
+                    if !used || j == split {
+                        let (part, off) = if start < split { (0, 0) } else { (1, split) };
+                        p.runs.push((part, start - off, j - off));
+                        open = None;
                     }
                 }
-                if v.iter().any(|&x| x != 0.0) {
-                    m.cols.push(j);
-                    m.vals.push(v);
+                if used {
+                    open.get_or_insert(j);
+                    for b in 0..nb {
+                        let i = lo + 4 * b;
+                        p.vals.push([at(i), at(i + 1), at(i + 2), at(i + 3)]);
+                    }
                 }
             }
-            m.start.push(m.cols.len());
+            panels.push(p);
+            first += nb;
         }
-        m
+        Panels {
+            panels,
+            padded_rows: 4 * blocks,
+        }
     }
 
-    /// out = A·u, `out` of length 4 × the number of blocks.
+    /// out = A·\[x0, x1\], `out` of length [`Panels::padded_rows`], compiled as `simd` says.
     #[inline]
-    fn apply(&self, u: &[f64], out: &mut [f64]) {
-        for (b, o) in out.chunks_exact_mut(4).enumerate() {
-            let (lo, hi) = (self.start[b], self.start[b + 1]);
-            let mut acc = [0.0; 4];
-            for (&j, v) in self.cols[lo..hi].iter().zip(&self.vals[lo..hi]) {
-                let x = u[j];
-                acc[0] += v[0] * x;
-                acc[1] += v[1] * x;
-                acc[2] += v[2] * x;
-                acc[3] += v[3] * x;
-            }
-            o.copy_from_slice(&acc);
+    fn apply(&self, simd: Simd, x0: &[f64], x1: &[f64], out: &mut [f64]) {
+        match simd {
+            // SAFETY: `Simd::Avx2` is made only when the CPU has AVX2 (`Simd::detect`).
+            #[cfg(target_arch = "x86_64")]
+            Simd::Avx2 => unsafe { self.apply_avx2(x0, x1, out) },
+            Simd::Baseline => self.apply_body(x0, x1, out),
         }
+    }
+
+    /// [`Panels::apply_body`] on AVX2 registers: four rows per multiply and add, the same
+    /// operations in the same order as the baseline's (no fused multiply-add).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn apply_avx2(&self, x0: &[f64], x1: &[f64], out: &mut [f64]) {
+        let mut at = 0;
+        for p in &self.panels {
+            let rows = 4 * p.blocks;
+            let o = &mut out[at..at + rows];
+            match p.blocks {
+                1 => panel_apply_avx2::<1>(p, x0, x1, o),
+                2 => panel_apply_avx2::<2>(p, x0, x1, o),
+                3 => panel_apply_avx2::<3>(p, x0, x1, o),
+                4 => panel_apply_avx2::<4>(p, x0, x1, o),
+                5 => panel_apply_avx2::<5>(p, x0, x1, o),
+                _ => panel_apply_avx2::<6>(p, x0, x1, o),
+            }
+            at += rows;
+        }
+    }
+
+    #[inline(always)]
+    fn apply_body(&self, x0: &[f64], x1: &[f64], out: &mut [f64]) {
+        let mut at = 0;
+        for p in &self.panels {
+            let rows = 4 * p.blocks;
+            let o = &mut out[at..at + rows];
+            match p.blocks {
+                1 => panel_apply::<1>(p, x0, x1, o),
+                2 => panel_apply::<2>(p, x0, x1, o),
+                3 => panel_apply::<3>(p, x0, x1, o),
+                4 => panel_apply::<4>(p, x0, x1, o),
+                5 => panel_apply::<5>(p, x0, x1, o),
+                _ => panel_apply::<6>(p, x0, x1, o),
+            }
+            at += rows;
+        }
+    }
+}
+
+/// [`panel_apply`] with AVX2 intrinsics: each block's four sums in one register, each column's
+/// x_j broadcast, multiplied and added (two roundings per term, as in the baseline).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn panel_apply_avx2<const B: usize>(p: &Panel, x0: &[f64], x1: &[f64], out: &mut [f64]) {
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd,
+        _mm256_storeu_pd,
+    };
+    let mut acc: [__m256d; B] = [_mm256_setzero_pd(); B];
+    let mut vals = p.vals.as_slice();
+    for &(part, a, b) in &p.runs {
+        let x = if part == 0 { &x0[a..b] } else { &x1[a..b] };
+        let (run, rest) = vals.split_at(B * x.len());
+        for (&xj, v) in x.iter().zip(run.chunks_exact(B)) {
+            let xb = _mm256_set1_pd(xj);
+            for (acc_b, v_b) in acc.iter_mut().zip(v) {
+                // SAFETY: `v_b` is four contiguous f64 (an unaligned load reads exactly them).
+                let c = unsafe { _mm256_loadu_pd(v_b.as_ptr()) };
+                *acc_b = _mm256_add_pd(*acc_b, _mm256_mul_pd(c, xb));
+            }
+        }
+        vals = rest;
+    }
+    for (o, a) in out.chunks_exact_mut(4).zip(&acc) {
+        // SAFETY: `o` is four contiguous f64 (an unaligned store writes exactly them).
+        unsafe { _mm256_storeu_pd(o.as_mut_ptr(), *a) };
+    }
+}
+
+/// One panel of B blocks: out = Σ_j vals_j·x_j over its runs of columns, column by column.
+#[inline(always)]
+fn panel_apply<const B: usize>(p: &Panel, x0: &[f64], x1: &[f64], out: &mut [f64]) {
+    let mut acc = [[0.0f64; 4]; B];
+    let mut vals = p.vals.as_slice();
+    for &(part, a, b) in &p.runs {
+        let x = if part == 0 { &x0[a..b] } else { &x1[a..b] };
+        let (run, rest) = vals.split_at(B * x.len());
+        for (&xj, v) in x.iter().zip(run.chunks_exact(B)) {
+            for (acc_b, v_b) in acc.iter_mut().zip(v) {
+                acc_b[0] += v_b[0] * xj;
+                acc_b[1] += v_b[1] * xj;
+                acc_b[2] += v_b[2] * xj;
+                acc_b[3] += v_b[3] * xj;
+            }
+        }
+        vals = rest;
+    }
+    for (o, a) in out.chunks_exact_mut(4).zip(&acc) {
+        o.copy_from_slice(a);
     }
 }
 
@@ -488,34 +653,37 @@ impl<'a> ModelSystem<'a> {
             .map(|(i, _)| i)
             .collect();
         let mut jenkins_of = vec![usize::MAX; scalar.len()];
-        let mut jenkins_terms = Vec::with_capacity(jenkins.len());
-        let mut jenkins_rows: Vec<(usize, f64)> = Vec::new();
+        let nj = jenkins.len();
+        let mut jenkins_terms = JenkinsTerms::default();
+        let mut jenkins_dense = vec![0.0; 2 * nj * n];
+        let mut jenkins_z = vec![0.0; nj];
         for (j, &e) in jenkins.iter().enumerate() {
             jenkins_of[e] = j;
             let (coord, law) = scalar[e];
             if let ScalarLaw::Jenkins(ks, surface) = law {
-                let a = jenkins_rows.len();
-                jenkins_rows.extend_from_slice(coord);
-                let b = jenkins_rows.len();
-                let (loaded, mu, n0, kn) = match &surface.load {
+                for &(i, c) in coord.iter() {
+                    jenkins_dense[j * n + i] += c;
+                }
+                let (mu, n0, kn) = match &surface.load {
                     Some(l) => {
-                        jenkins_rows.extend_from_slice(&l.coordinate);
-                        (true, l.friction_coefficient, l.static_load, l.stiffness)
+                        for &(i, c) in &l.coordinate {
+                            jenkins_dense[(nj + j) * n + i] += c;
+                        }
+                        (l.friction_coefficient, l.static_load, l.stiffness)
                     }
-                    None => (false, 0.0, 0.0, 0.0),
+                    None => (0.0, 0.0, 0.0),
                 };
-                jenkins_terms.push(JenkinsTerm {
-                    ks: *ks,
-                    break_out: surface.break_out,
-                    loaded,
-                    mu,
-                    n0,
-                    kn,
-                    coord: (a, b),
-                    load: (b, jenkins_rows.len()),
-                });
+                jenkins_terms.ks.push(*ks);
+                jenkins_terms.break_out.push(surface.break_out);
+                jenkins_terms.mu.push(mu);
+                jenkins_terms.n0.push(n0);
+                jenkins_terms.kn.push(kn);
+            }
+            if let ElementState::Jenkins { slider_position } = law.initial_state() {
+                jenkins_z[j] = slider_position;
             }
         }
+        let jenkins_op = Panels::from_dense(&jenkins_dense, 2 * nj, n, n);
         let mut minv_jt = vec![0.0; k * n];
         for (r, &e) in sliders.iter().enumerate() {
             let coord: &Sparse = scalar[e].0;
@@ -539,6 +707,14 @@ impl<'a> ModelSystem<'a> {
                 for &(j, cj) in coord.iter() {
                     linear_kc[block + i * n + j] += gain * ci * cj;
                 }
+            }
+        }
+        let mut other_nonlinear = Vec::new();
+        jenkins_terms.slot = vec![0; nj];
+        for (r, &e) in nonlinear.iter().enumerate() {
+            match jenkins_of[e] {
+                usize::MAX => other_nonlinear.push((e, r)),
+                j => jenkins_terms.slot[j] = r,
             }
         }
         // Without rigid sliders: A = M⁻¹·[−K, −C, −J_fᵀ, J_gᵀ] over u = [q, q̇, f, g].
@@ -575,11 +751,11 @@ impl<'a> ModelSystem<'a> {
                     }
                 }
             }
-            BlockRows::from_dense(&a, n, width)
+            Panels::from_dense(&a, n, width, 2 * n)
         });
         let scratch = Scratch {
             q_force: vec![0.0; n],
-            acc: vec![0.0; n],
+            acc: vec![0.0; 4 * n.div_ceil(4)],
             hold: vec![0.0; k],
             stuck_key: vec![true; k],
             built: false,
@@ -593,9 +769,9 @@ impl<'a> ModelSystem<'a> {
             jv: Vec::with_capacity(k),
             forces: vec![WheelsetForces::default(); wheel_rail.len()],
             details: false,
-            u: vec![0.0; width],
-            acc_blocks: vec![0.0; 4 * n.div_ceil(4)],
-            jenkins_dc: vec![(0.0, 0.0); jenkins.len()],
+            u: vec![0.0; width - 2 * n],
+            jenkins_prod: vec![0.0; jenkins_op.padded_rows],
+            jenkins_cap: vec![0.0; nj],
             jenkins_ready: false,
             jenkins_t: 0,
             jenkins_q: vec![0; n],
@@ -627,7 +803,10 @@ impl<'a> ModelSystem<'a> {
             jenkins,
             jenkins_of,
             jenkins_terms,
-            jenkins_rows,
+            jenkins_op,
+            jenkins_z,
+            other_nonlinear,
+            simd: Simd::detect(),
             minv_jt,
             fused,
             version: 0,
@@ -724,26 +903,52 @@ impl<'a> ModelSystem<'a> {
         }
     }
 
-    /// Jenkins element `j`'s deflection d \[m\] or \[rad\] and break-out F \[N\] or \[N·m\] at
-    /// configuration `q` with the dither factor `dither` \[-\].
+    /// The Jenkins elements' deflections and break-outs at time `t` \[s\] and configuration `q`
+    /// into `s.jenkins_prod` and `s.jenkins_cap` (kept while they are at this time and
+    /// configuration: the step end's commit and the evaluation there make them once).
+    #[inline]
+    fn jenkins_at(&self, t: f64, q: &[f64], s: &mut Scratch) {
+        if s.jenkins_ready
+            && s.jenkins_t == t.to_bits()
+            && s.jenkins_q.iter().zip(q).all(|(k, x)| *k == x.to_bits())
+        {
+            return;
+        }
+        let dither = self.dither_factor(t);
+        self.jenkins_op
+            .apply(self.simd, q, &[], &mut s.jenkins_prod);
+        let jt = &self.jenkins_terms;
+        let load = &s.jenkins_prod[jt.ks.len()..];
+        for ((((cap, &f0), &mu), (&n0, &kn)), &l) in s
+            .jenkins_cap
+            .iter_mut()
+            .zip(&jt.break_out)
+            .zip(&jt.mu)
+            .zip(jt.n0.iter().zip(&jt.kn))
+            .zip(load)
+        {
+            *cap = (f0 + mu * (n0 + kn * l).max(0.0)) * dither;
+        }
+        s.jenkins_ready = true;
+        s.jenkins_t = t.to_bits();
+        for (k, x) in s.jenkins_q.iter_mut().zip(q) {
+            *k = x.to_bits();
+        }
+    }
+
+    /// Every Jenkins element's force f = k_s·(d − z), capped at ±F, from `s.jenkins_prod` and
+    /// `s.jenkins_cap` (made by [`ModelSystem::jenkins_at`]), into its slot of `u`.
     #[inline(always)]
-    fn jenkins_deflection(&self, j: usize, q: &[f64], dither: f64) -> (f64, f64) {
-        let term = &self.jenkins_terms[j];
-        let rows = &self.jenkins_rows;
-        let d: f64 = rows[term.coord.0..term.coord.1]
+    fn jenkins_forces(&self, prod: &[f64], caps: &[f64], u: &mut [f64]) {
+        let jt = &self.jenkins_terms;
+        for ((&slot, &ks), ((&d, &z), &cap)) in jt
+            .slot
             .iter()
-            .map(|&(i, a)| a * q[i])
-            .sum();
-        let base = if term.loaded {
-            let sum: f64 = rows[term.load.0..term.load.1]
-                .iter()
-                .map(|&(i, c)| c * q[i])
-                .sum();
-            term.break_out + term.mu * (term.n0 + term.kn * sum).max(0.0)
-        } else {
-            term.break_out
-        };
-        (d, base * dither)
+            .zip(&jt.ks)
+            .zip(prod.iter().zip(&self.jenkins_z).zip(caps))
+        {
+            u[slot] = (ks * (d - z)).clamp(-cap, cap);
+        }
     }
 
     /// The break-out factor of the dither at time `t` \[-\].
@@ -769,6 +974,9 @@ impl<'a> ModelSystem<'a> {
         self.evaluate(t, y, &mut s, true);
         let (q, v) = (&y[..n], &y[n..2 * n]);
         let dither = self.dither_factor(t);
+        if !self.jenkins.is_empty() {
+            self.jenkins_at(t, q, &mut s);
+        }
         let (mut slider, mut scalar, mut wr) = (0, 0, 0);
         for (out, e) in element_forces.iter_mut().zip(&self.model.elements) {
             match e {
@@ -784,6 +992,11 @@ impl<'a> ModelSystem<'a> {
                             };
                             slider += 1;
                             f
+                        }
+                        ScalarLaw::Jenkins(ks, _) => {
+                            let j = self.jenkins_of[scalar];
+                            let cap = s.jenkins_cap[j];
+                            (ks * (s.jenkins_prod[j] - self.jenkins_z[j])).clamp(-cap, cap)
                         }
                         _ => {
                             let cap = law.friction().map_or(0.0, |sf| sf.at(q)) * dither;
@@ -860,17 +1073,13 @@ impl<'a> ModelSystem<'a> {
     /// The Jenkins elements' slider positions z \[m\] or \[rad\], in element order, into `out`
     /// (length [`ModelSystem::jenkins_count`]).
     pub fn jenkins_positions(&self, out: &mut [f64]) {
-        for (o, &e) in out.iter_mut().zip(&self.jenkins) {
-            if let ElementState::Jenkins { slider_position } = self.state[e] {
-                *o = slider_position;
-            }
-        }
+        out.copy_from_slice(&self.jenkins_z);
     }
 
     /// Set the Jenkins elements' slider positions z \[m\] or \[rad\] (element order) before a run.
     pub fn set_jenkins_positions(&mut self, z: &[f64]) {
-        for (&v, &e) in z.iter().zip(&self.jenkins) {
-            self.state[e] = ElementState::Jenkins { slider_position: v };
+        for (o, &v) in self.jenkins_z.iter_mut().zip(z) {
+            *o = v;
         }
         self.version += 1;
     }
@@ -990,36 +1199,24 @@ impl<'a> ModelSystem<'a> {
 
     /// [`ModelSystem::evaluate_uncached`] without rigid sliders: every force into `s.u`, then the
     /// accelerations as one product ([`ModelSystem::fused`]).
-    fn evaluate_fused(&self, op: &BlockRows, t: f64, y: &[f64], s: &mut Scratch, details: bool) {
+    fn evaluate_fused(&self, op: &Panels, t: f64, y: &[f64], s: &mut Scratch, details: bool) {
         let n = self.n;
         let (q, v) = (&y[..n], &y[n..2 * n]);
-        let dither = self.dither_factor(t);
         let speed = self.speed_at(t);
-        let jenkins_ready = s.jenkins_ready
-            && s.jenkins_t == t.to_bits()
-            && s.jenkins_q.iter().zip(q).all(|(k, x)| *k == x.to_bits());
+        if !self.jenkins.is_empty() {
+            self.jenkins_at(t, q, s);
+            self.jenkins_forces(&s.jenkins_prod, &s.jenkins_cap, &mut s.u);
+        }
         let u = &mut s.u;
-        u[..2 * n].copy_from_slice(&y[..2 * n]);
         let nnl = self.nonlinear.len();
-        for (r, &e) in self.nonlinear.iter().enumerate() {
-            let j = self.jenkins_of[e];
-            u[2 * n + r] = if j != usize::MAX {
-                let (d, cap) = if jenkins_ready {
-                    s.jenkins_dc[j]
-                } else {
-                    self.jenkins_deflection(j, q, dither)
-                };
-                let z = match self.state[e] {
-                    ElementState::Jenkins { slider_position } => slider_position,
-                    _ => 0.0,
-                };
-                (self.jenkins_terms[j].ks * (d - z)).clamp(-cap, cap)
-            } else {
+        if !self.other_nonlinear.is_empty() {
+            let dither = self.dither_factor(t);
+            for &(e, slot) in &self.other_nonlinear {
                 let (coord, law) = self.scalar[e];
                 let cap = law.friction().map_or(0.0, |sf| sf.at(q)) * dither;
                 let rate = if law.uses_rate() { dot(coord, v) } else { 0.0 };
-                law.force(dot(coord, q), rate, &self.state[e], cap)
-            };
+                u[slot] = law.force(dot(coord, q), rate, &self.state[e], cap);
+            }
         }
         let mut failed = false;
         for k in 0..self.wheel_rail.len() {
@@ -1027,7 +1224,7 @@ impl<'a> ModelSystem<'a> {
             match result {
                 Ok(g) => {
                     s.forces[k].generalised = g;
-                    u[2 * n + nnl + 3 * k..2 * n + nnl + 3 * k + 3].copy_from_slice(&g);
+                    u[nnl + 3 * k..nnl + 3 * k + 3].copy_from_slice(&g);
                 }
                 Err(e) => {
                     s.error.get_or_insert(e);
@@ -1036,10 +1233,9 @@ impl<'a> ModelSystem<'a> {
             }
         }
         s.details = details;
-        op.apply(u, &mut s.acc_blocks);
-        s.acc.copy_from_slice(&s.acc_blocks[..n]);
+        op.apply(self.simd, &y[..2 * n], u, &mut s.acc);
         if failed {
-            s.acc.fill(f64::NAN);
+            s.acc[..n].fill(f64::NAN);
             return;
         }
         if self.drives.is_empty() && self.forcers.is_empty() {
@@ -1051,7 +1247,7 @@ impl<'a> ModelSystem<'a> {
         qf.fill(0.0);
         self.add_prescribed(t, qf);
         let qf = &s.q_force[..n];
-        for (i, a) in s.acc.iter_mut().enumerate() {
+        for (i, a) in s.acc[..n].iter_mut().enumerate() {
             *a += s.constrained_minv_rows.row_dot(i, qf);
         }
     }
@@ -1082,14 +1278,12 @@ impl<'a> ModelSystem<'a> {
         if let Some(op) = &self.fused {
             return self.evaluate_fused(op, t, y, s, details);
         }
+        if !self.jenkins.is_empty() {
+            self.jenkins_at(t, q, s);
+        }
         let qf = &mut s.q_force[..n];
         let dither = self.dither_factor(t);
         let speed = self.speed_at(t);
-        // The Jenkins elements' deflections and break-outs of the step end's commit, when this
-        // evaluation is at its time and configuration (the same numbers, made once).
-        let jenkins_ready = s.jenkins_ready
-            && s.jenkins_t == t.to_bits()
-            && s.jenkins_q.iter().zip(q).all(|(k, x)| *k == x.to_bits());
         // Springs and dampers: Q = −K·q − C·q̇.
         for (i, f) in qf.iter_mut().enumerate() {
             *f = -self.stiffness.row_dot(i, q) - self.damping.row_dot(i, v);
@@ -1098,18 +1292,10 @@ impl<'a> ModelSystem<'a> {
             let j = self.jenkins_of[e];
             if j != usize::MAX {
                 // A Jenkins element from its flat terms: f = k_s·(d − z) capped at ±F.
-                let (d, cap) = if jenkins_ready {
-                    s.jenkins_dc[j]
-                } else {
-                    self.jenkins_deflection(j, q, dither)
-                };
-                let term = &self.jenkins_terms[j];
-                let z = match self.state[e] {
-                    ElementState::Jenkins { slider_position } => slider_position,
-                    _ => 0.0,
-                };
-                let f = (term.ks * (d - z)).clamp(-cap, cap);
-                for &(i, c) in &self.jenkins_rows[term.coord.0..term.coord.1] {
+                let cap = s.jenkins_cap[j];
+                let f = (self.jenkins_terms.ks[j] * (s.jenkins_prod[j] - self.jenkins_z[j]))
+                    .clamp(-cap, cap);
+                for &(i, c) in self.scalar[e].0.iter() {
                     qf[i] -= c * f;
                 }
                 continue;
@@ -1158,7 +1344,7 @@ impl<'a> ModelSystem<'a> {
         // The accelerations with the stuck sliders' holding forces: the constrained inverse mass
         // times the generalised forces; the holding forces likewise.
         let qf = &s.q_force[..n];
-        for (i, a) in s.acc.iter_mut().enumerate() {
+        for (i, a) in s.acc[..n].iter_mut().enumerate() {
             *a = s.constrained_minv_rows.row_dot(i, qf);
         }
         if self.sliders.is_empty() {
@@ -1345,7 +1531,7 @@ impl SwitchedSystem for ModelSystem<'_> {
         let mut s = self.scratch.borrow_mut();
         self.evaluate(t, y, &mut s, false);
         dydt[..n].copy_from_slice(&y[n..2 * n]);
-        dydt[n..2 * n].copy_from_slice(&s.acc);
+        dydt[n..2 * n].copy_from_slice(&s.acc[..n]);
     }
 
     fn events(&self, t: f64, y: &[f64], values: &mut [f64]) {
@@ -1375,35 +1561,34 @@ impl SwitchedSystem for ModelSystem<'_> {
     fn end_step(&mut self, t: f64, y: &mut [f64], inspect: bool) {
         let n = self.n;
         if !self.jenkins.is_empty() {
+            self.jenkins_at(t, &y[..n], &mut self.scratch.borrow_mut());
             let mut moved = false;
-            let dither = self.dither_factor(t);
-            let q = &y[..n];
-            let mut dcs = std::mem::take(&mut self.scratch.get_mut().jenkins_dc);
-            for (j, dc) in dcs.iter_mut().enumerate() {
-                let (d, cap) = self.jenkins_deflection(j, q, dither);
-                *dc = (d, cap);
-                // A diverged state (NaN) leaves the slider where it was: the run is stopping.
-                if d.is_finite() && cap.is_finite() {
-                    // ScalarLaw::commit's rule: the slider moves so that |k_s·(d − z)| ≤ F.
-                    let reach = cap / self.jenkins_terms[j].ks;
-                    if let ElementState::Jenkins { slider_position } =
-                        &mut self.state[self.jenkins[j]]
-                    {
-                        let z = slider_position.clamp(d - reach, d + reach);
-                        // Whether the slider moved at all (it keys the evaluation cache): exact.
-                        #[allow(clippy::float_cmp)]
-                        let changed = z != *slider_position;
-                        moved |= changed;
-                        *slider_position = z;
-                    }
-                }
-            }
             let s = self.scratch.get_mut();
-            s.jenkins_dc = dcs;
-            s.jenkins_ready = true;
-            s.jenkins_t = t.to_bits();
-            for (k, x) in s.jenkins_q.iter_mut().zip(q) {
-                *k = x.to_bits();
+            let jt = &self.jenkins_terms;
+            for ((z, &ks), (&d, &cap)) in self
+                .jenkins_z
+                .iter_mut()
+                .zip(&jt.ks)
+                .zip(s.jenkins_prod.iter().zip(&s.jenkins_cap))
+            {
+                // ScalarLaw::commit's rule: the slider moves so that |k_s·(d − z)| ≤ F, i.e. z
+                // clamped to [d − F/k_s, d + F/k_s]; a diverged state (NaN) leaves the slider
+                // where it was (the run is stopping). Written without branches (the same
+                // selections as `f64::clamp`) so that the loop runs on vector registers.
+                let reach = cap / ks;
+                let (lo, hi) = (d - reach, d + reach);
+                let clamped = if *z < lo { lo } else { *z };
+                let clamped = if clamped > hi { hi } else { clamped };
+                let new = if d.is_finite() & cap.is_finite() {
+                    clamped
+                } else {
+                    *z
+                };
+                // Whether the slider moved at all (it keys the evaluation cache): exact.
+                #[allow(clippy::float_cmp)]
+                let changed = new != *z;
+                moved |= changed;
+                *z = new;
             }
             if moved {
                 self.version += 1;
@@ -1474,6 +1659,129 @@ mod tests {
                     assert_eq!(
                         bench.slider().state() == crate::elements::friction::SlipState::Stick,
                         model.is_stuck(0)
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn panels_sum_each_row_in_column_order() {
+        // Against the plain definition: row i of A·[x0, x1] summed over its nonzero entries in
+        // column order from 0.0 — bit for bit (a panel's extra zeros add exact zeros), for 1 to 7
+        // blocks of rows (one and two panels), zero columns, gaps and both parts of x; on the
+        // baseline and, when the CPU has it, the AVX2 path.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rand = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for r in [1, 3, 4, 9, 17, 23, 26] {
+            let c = 29;
+            let split = 11;
+            let a: Vec<f64> = (0..r * c)
+                .map(|k| {
+                    let (i, j) = (k / c, k % c);
+                    let v = rand();
+                    // Whole zero columns, a row's own zeros, and a gap of two columns.
+                    if j == 5 || j == 20 || j == 21 || (i + j) % 3 == 0 {
+                        0.0
+                    } else {
+                        v * 10f64.powi((j % 7) as i32 - 3)
+                    }
+                })
+                .collect();
+            let x: Vec<f64> = (0..c).map(|_| rand()).collect();
+            let op = Panels::from_dense(&a, r, c, split);
+            let mut want = vec![0.0; op.padded_rows];
+            for (i, w) in want.iter_mut().enumerate().take(r) {
+                let mut sum = 0.0;
+                for j in 0..c {
+                    if a[i * c + j] != 0.0 {
+                        sum += a[i * c + j] * x[j];
+                    }
+                }
+                *w = sum;
+            }
+            let mut paths = vec![Simd::Baseline];
+            if Simd::detect() != Simd::Baseline {
+                paths.push(Simd::detect());
+            }
+            for simd in paths {
+                let mut out = vec![f64::NAN; op.padded_rows];
+                op.apply(simd, &x[..split], &x[split..], &mut out);
+                for (i, (o, w)) in out.iter().zip(&want).enumerate() {
+                    assert_eq!(o.to_bits(), w.to_bits(), "{simd:?}, {r} rows, row {i}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn avx2_and_baseline_runs_are_bit_identical() {
+        // The step loop's products compiled for AVX2 and for the baseline give the same bits:
+        // the hopper's 9, 17 and 23 DOF models (Jenkins friction, fused product) and the 9 DOF
+        // model with rigid sliders (constrained path), semi-implicit Euler and RK4 with events,
+        // 2000 steps of 1e-4 s from a 3 mm lateral displacement of the front truck.
+        if Simd::detect() == Simd::Baseline {
+            eprintln!("no AVX2 on this CPU: only the baseline path exists");
+            return;
+        }
+        for (dofs, rigid) in [
+            ("9dof", false),
+            ("17dof", false),
+            ("23dof", false),
+            ("9dof", true),
+        ] {
+            let mut description = crate::model::vehicles::vehicle("ln-hopper", 6, dofs).unwrap();
+            if rigid {
+                for e in &mut description.elements {
+                    if let crate::model::Element::CoulombFriction {
+                        stick_stiffness, ..
+                    } = e
+                    {
+                        *stick_stiffness = None;
+                    }
+                }
+            }
+            let model = description.compile().unwrap();
+            let n = model.n();
+            let dof = model
+                .dof_names
+                .iter()
+                .position(|d| d == "front_truck.lateral")
+                .unwrap();
+            for method in [Method::SemiImplicitEuler, Method::Rk4Events] {
+                let run = |simd: Simd| {
+                    let mut sys = ModelSystem::new(&model, 20.0, Vec::new()).unwrap();
+                    sys.simd = simd;
+                    let mut y = vec![0.0; 2 * n];
+                    y[dof] = 3e-3;
+                    let mut it =
+                        Integrator::new(FixedStep::new(method, 1e-4).unwrap(), &sys).unwrap();
+                    it.run(
+                        &mut sys,
+                        0.0,
+                        &mut y,
+                        2000,
+                        &CancelToken::new(),
+                        &mut Discard,
+                    )
+                    .unwrap();
+                    let mut z = vec![0.0; sys.jenkins_count()];
+                    sys.jenkins_positions(&mut z);
+                    y.extend(z);
+                    y
+                };
+                let (a, b) = (run(Simd::Baseline), run(Simd::detect()));
+                assert!(a.iter().any(|v| *v != 0.0));
+                for (i, (x, z)) in a.iter().zip(&b).enumerate() {
+                    assert_eq!(
+                        x.to_bits(),
+                        z.to_bits(),
+                        "{dofs} rigid {rigid} {method:?} entry {i}"
                     );
                 }
             }
