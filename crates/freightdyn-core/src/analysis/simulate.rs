@@ -227,7 +227,18 @@ struct JenkinsTerms {
     kn: Vec<f64>,
     /// Each element's slot in the fused product's input u = \[f, g\] (its index among `nonlinear`).
     slot: Vec<usize>,
+    /// With few elements (fewer than [`JENKINS_DENSE`]) the same product by each row's nonzero
+    /// terms in column order: row r of J (deflections, then loads) is
+    /// `terms[start[r]..start[r + 1]]`, the same sums as the panels' bit for bit.
+    terms: Vec<(usize, f64)>,
+    start: Vec<usize>,
+    /// Whether the panel product is used (at least [`JENKINS_DENSE`] elements).
+    dense: bool,
 }
+
+/// From this many Jenkins elements on, their deflections and loads are one panel product (below,
+/// each row's few terms cost less than the product's set-up).
+const JENKINS_DENSE: usize = 4;
 
 /// How the step loop's products are compiled: for the baseline x86-64 (SSE2) or, chosen once when
 /// the system is built if the CPU has it, for AVX2 — the same operations in the same order on
@@ -425,7 +436,7 @@ impl Panels {
     }
 
     /// out = A·\[x0, x1\], `out` of length [`Panels::padded_rows`], compiled as `simd` says.
-    #[inline]
+    #[inline(always)]
     fn apply(&self, simd: Simd, x0: &[f64], x1: &[f64], out: &mut [f64]) {
         match simd {
             // SAFETY: `Simd::Avx2` is made only when the CPU has AVX2 (`Simd::detect`).
@@ -684,6 +695,17 @@ impl<'a> ModelSystem<'a> {
             }
         }
         let jenkins_op = Panels::from_dense(&jenkins_dense, 2 * nj, n, n);
+        jenkins_terms.dense = nj >= JENKINS_DENSE;
+        jenkins_terms.start.push(0);
+        for row in jenkins_dense.chunks_exact(n.max(1)).take(2 * nj) {
+            jenkins_terms.terms.extend(
+                row.iter()
+                    .enumerate()
+                    .filter(|(_, c)| **c != 0.0)
+                    .map(|(i, c)| (i, *c)),
+            );
+            jenkins_terms.start.push(jenkins_terms.terms.len());
+        }
         let mut minv_jt = vec![0.0; k * n];
         for (r, &e) in sliders.iter().enumerate() {
             let coord: &Sparse = scalar[e].0;
@@ -886,7 +908,7 @@ impl<'a> ModelSystem<'a> {
     }
 
     /// The track inputs at wheelset `w` at time `t` (zero without a track).
-    #[inline]
+    #[inline(always)]
     fn track_inputs(&self, w: usize, t: f64) -> TrackInputs {
         match &self.track {
             None => TrackInputs::default(),
@@ -904,10 +926,11 @@ impl<'a> ModelSystem<'a> {
     }
 
     /// The Jenkins elements' deflections and break-outs at time `t` \[s\] and configuration `q`
-    /// into `s.jenkins_prod` and `s.jenkins_cap` (kept while they are at this time and
-    /// configuration: the step end's commit and the evaluation there make them once).
-    #[inline]
-    fn jenkins_at(&self, t: f64, q: &[f64], s: &mut Scratch) {
+    /// into `s.jenkins_prod` and `s.jenkins_cap`, unless they are already there; `keep` marks
+    /// them as at this time and configuration (the step end's commit: the evaluation there, the
+    /// events' and the next step's first stage, then reuses them).
+    #[inline(always)]
+    fn jenkins_at(&self, t: f64, q: &[f64], s: &mut Scratch, keep: bool) {
         if s.jenkins_ready
             && s.jenkins_t == t.to_bits()
             && s.jenkins_q.iter().zip(q).all(|(k, x)| *k == x.to_bits())
@@ -915,9 +938,17 @@ impl<'a> ModelSystem<'a> {
             return;
         }
         let dither = self.dither_factor(t);
-        self.jenkins_op
-            .apply(self.simd, q, &[], &mut s.jenkins_prod);
         let jt = &self.jenkins_terms;
+        if jt.dense {
+            self.jenkins_op
+                .apply(self.simd, q, &[], &mut s.jenkins_prod);
+        } else {
+            for (p, r) in s.jenkins_prod.iter_mut().zip(jt.start.windows(2)) {
+                *p = jt.terms[r[0]..r[1]]
+                    .iter()
+                    .fold(0.0, |sum, &(i, c)| sum + c * q[i]);
+            }
+        }
         let load = &s.jenkins_prod[jt.ks.len()..];
         for ((((cap, &f0), &mu), (&n0, &kn)), &l) in s
             .jenkins_cap
@@ -929,10 +960,12 @@ impl<'a> ModelSystem<'a> {
         {
             *cap = (f0 + mu * (n0 + kn * l).max(0.0)) * dither;
         }
-        s.jenkins_ready = true;
-        s.jenkins_t = t.to_bits();
-        for (k, x) in s.jenkins_q.iter_mut().zip(q) {
-            *k = x.to_bits();
+        s.jenkins_ready = keep;
+        if keep {
+            s.jenkins_t = t.to_bits();
+            for (k, x) in s.jenkins_q.iter_mut().zip(q) {
+                *k = x.to_bits();
+            }
         }
     }
 
@@ -975,7 +1008,7 @@ impl<'a> ModelSystem<'a> {
         let (q, v) = (&y[..n], &y[n..2 * n]);
         let dither = self.dither_factor(t);
         if !self.jenkins.is_empty() {
-            self.jenkins_at(t, q, &mut s);
+            self.jenkins_at(t, q, &mut s, false);
         }
         let (mut slider, mut scalar, mut wr) = (0, 0, 0);
         for (out, e) in element_forces.iter_mut().zip(&self.model.elements) {
@@ -1204,7 +1237,7 @@ impl<'a> ModelSystem<'a> {
         let (q, v) = (&y[..n], &y[n..2 * n]);
         let speed = self.speed_at(t);
         if !self.jenkins.is_empty() {
-            self.jenkins_at(t, q, s);
+            self.jenkins_at(t, q, s, false);
             self.jenkins_forces(&s.jenkins_prod, &s.jenkins_cap, &mut s.u);
         }
         let u = &mut s.u;
@@ -1279,7 +1312,7 @@ impl<'a> ModelSystem<'a> {
             return self.evaluate_fused(op, t, y, s, details);
         }
         if !self.jenkins.is_empty() {
-            self.jenkins_at(t, q, s);
+            self.jenkins_at(t, q, s, false);
         }
         let qf = &mut s.q_force[..n];
         let dither = self.dither_factor(t);
@@ -1561,7 +1594,7 @@ impl SwitchedSystem for ModelSystem<'_> {
     fn end_step(&mut self, t: f64, y: &mut [f64], inspect: bool) {
         let n = self.n;
         if !self.jenkins.is_empty() {
-            self.jenkins_at(t, &y[..n], &mut self.scratch.borrow_mut());
+            self.jenkins_at(t, &y[..n], &mut self.scratch.borrow_mut(), true);
             let mut moved = false;
             let s = self.scratch.get_mut();
             let jt = &self.jenkins_terms;
@@ -1714,6 +1747,41 @@ mod tests {
                 op.apply(simd, &x[..split], &x[split..], &mut out);
                 for (i, (o, w)) in out.iter().zip(&want).enumerate() {
                     assert_eq!(o.to_bits(), w.to_bits(), "{simd:?}, {r} rows, row {i}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn jenkins_products_by_terms_and_by_panels_are_bit_identical() {
+        // The Jenkins deflections and loads by each row's terms (few elements) and by the panel
+        // product (many) give the same bits: the 9 DOF hopper's ten elements both ways, at
+        // configurations with every DOF displaced.
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "9dof")
+            .unwrap()
+            .compile()
+            .unwrap();
+        let n = model.n();
+        let mut sys = ModelSystem::new(&model, 20.0, Vec::new()).unwrap();
+        assert!(sys.jenkins_count() >= JENKINS_DENSE && sys.jenkins_terms.dense);
+        for k in 0..20 {
+            let q: Vec<f64> = (0..n)
+                .map(|i| 3e-3 * (0.37 * (i * 7 + k) as f64 + 0.1).sin())
+                .collect();
+            let mut both = Vec::new();
+            for dense in [true, false] {
+                sys.jenkins_terms.dense = dense;
+                let s = sys.scratch.get_mut();
+                s.jenkins_ready = false;
+                let mut s = sys.scratch.borrow_mut();
+                sys.jenkins_at(0.0, &q, &mut s, false);
+                let nj = sys.jenkins_count();
+                both.push((s.jenkins_prod[..2 * nj].to_vec(), s.jenkins_cap.clone()));
+            }
+            assert!(both[0].0.iter().any(|d| *d != 0.0));
+            for (a, b) in [(&both[0].0, &both[1].0), (&both[0].1, &both[1].1)] {
+                for (x, y) in a.iter().zip(b) {
+                    assert_eq!(x.to_bits(), y.to_bits(), "configuration {k}");
                 }
             }
         }
