@@ -396,15 +396,15 @@ impl Panels {
                 vals: Vec::new(),
             };
             let nonzero = |j: usize| (lo..hi.min(r)).any(|i| a[i * c + j] != 0.0);
-            // A column is kept if it has a nonzero or lies in a gap of at most MERGE columns
-            // between two that have (its zeros cost less than starting another run).
+            // A column is kept if it has a nonzero or lies in a short gap (at most MERGE columns
+            // from a column with a nonzero on either side): its zeros cost less than starting
+            // another run. Runs end at `split` in any case.
             const MERGE: usize = 2;
             let keep: Vec<bool> = (0..c)
                 .map(|j| {
                     nonzero(j)
                         || ((j.saturating_sub(MERGE)..j).any(nonzero)
-                            && (j + 1..(j + 1 + MERGE).min(c)).any(nonzero)
-                            && (j < split) == (j.saturating_sub(1) < split))
+                            && (j + 1..(j + 1 + MERGE).min(c)).any(nonzero))
                 })
                 .collect();
             let mut open: Option<usize> = None;
