@@ -523,6 +523,8 @@ def model_statistical_linearization(
     relaxation: float,
     geometry_tail: str = "refuse",
     hold: list[str] | None = None,
+    jenkins_closure: str = "rayleigh",
+    bouc_wen_exponent: float = 5.0,
 ) -> dict[str, Any]: ...
 
 # friction study history (issue 10)

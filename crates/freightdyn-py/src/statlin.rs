@@ -8,7 +8,8 @@ use crate::model::{parse_lin, PyCompiledModel};
 use freightdyn_core::analysis::modal::C64;
 use freightdyn_core::analysis::response::{ProfileContact, ShapingFilter, TrackInput};
 use freightdyn_core::analysis::statlin::{
-    statistical_linearization, GeometryTail, InputSpectra, StatLinOptions, StatLinResult,
+    statistical_linearization, GeometryTail, InputSpectra, JenkinsClosure, StatLinOptions,
+    StatLinResult,
 };
 use freightdyn_core::CoreError;
 use numpy::{Complex64, PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray3};
@@ -96,9 +97,11 @@ fn result_dict<'py>(py: Python<'py>, r: StatLinResult) -> PyResult<Bound<'py, Py
 /// `converged`, `linearization_json`, `error`, `element_response_rms`,
 /// `element_response_rate_rms`. `geometry_tail` is `"refuse"` (table-only describing functions)
 /// or `"hold"` (tables continued by their end values); `hold` names elements kept at their
-/// starting RMS. Interruptible.
+/// starting RMS. `jenkins_closure` is `"rayleigh"` (a (stiffness, damping) pair per Jenkins
+/// element) or `"bouc-wen"` (Wen's hysteretic closure of exponent `bouc_wen_exponent`).
+/// Interruptible.
 #[pyfunction]
-#[pyo3(signature = (model, speed, input_names, omega, input_psd, filter_json, linearization_json, profile_json, tolerance, max_iterations, relaxation, geometry_tail = "refuse", hold = None))]
+#[pyo3(signature = (model, speed, input_names, omega, input_psd, filter_json, linearization_json, profile_json, tolerance, max_iterations, relaxation, geometry_tail = "refuse", hold = None, jenkins_closure = "rayleigh", bouc_wen_exponent = 5.0))]
 #[allow(clippy::too_many_arguments)]
 fn model_statistical_linearization<'py>(
     py: Python<'py>,
@@ -115,8 +118,11 @@ fn model_statistical_linearization<'py>(
     relaxation: f64,
     geometry_tail: &str,
     hold: Option<Vec<String>>,
+    jenkins_closure: &str,
+    bouc_wen_exponent: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (tail_name, hold) = (geometry_tail.to_owned(), hold.unwrap_or_default());
+    let closure_name = jenkins_closure.to_owned();
     let grid = match (omega, input_psd) {
         (Some(w), Some(s)) => Some((
             w.as_slice()?.to_vec(),
@@ -140,6 +146,17 @@ fn model_statistical_linearization<'py>(
                 )))
             }
         };
+        let jenkins_closure = match closure_name.as_str() {
+            "rayleigh" => JenkinsClosure::Rayleigh,
+            "bouc-wen" => JenkinsClosure::BoucWen {
+                exponent: bouc_wen_exponent,
+            },
+            other => {
+                return Err(CoreError::InvalidArgument(format!(
+                    "jenkins_closure {other:?}: expected \"rayleigh\" or \"bouc-wen\""
+                )))
+            }
+        };
         let spectra = match (grid, filter_json) {
             (Some((omega, psd)), None) => InputSpectra::Grid { omega, psd },
             (None, Some(f)) => InputSpectra::Filter(json::<ShapingFilter>("shaping filter", &f)?),
@@ -157,6 +174,7 @@ fn model_statistical_linearization<'py>(
             profile: json::<Vec<ProfileContact>>("profile contacts", &prof)?,
             geometry_tail: tail,
             hold,
+            jenkins_closure,
         };
         statistical_linearization(compiled, speed, &inputs, &spectra, &options, None)
     })?;

@@ -36,7 +36,9 @@ from freightdyn.errors import CancelledError, ConvergenceError, InvalidInputErro
 from freightdyn.models import Linearization, Model
 
 __all__ = [
+    "DEFAULT_BOUC_WEN_EXPONENT",
     "DEFAULT_FREQUENCIES",
+    "JENKINS_CLOSURES",
     "RandomResponse",
     "plot_random_response",
     "statistical_linearization",
@@ -46,6 +48,12 @@ FloatArray = npt.NDArray[np.float64]
 
 #: The default frequency grid [Hz]: 3000 log-spaced points over 0.02–30 Hz.
 DEFAULT_FREQUENCIES: tuple[float, float, int] = (0.02, 30.0, 3000)
+#: The closures of the Jenkins elements (see :func:`statistical_linearization`).
+JENKINS_CLOSURES: tuple[str, ...] = ("rayleigh", "bouc-wen")
+#: The default Bouc–Wen exponent n [-] (the Rust core's ``DEFAULT_BOUC_WEN_EXPONENT``): the smallest
+#: integer whose sinusoidal loop reproduces the Jenkins describing function within 0.1·k_s at
+#: every amplitude (worst at the yield amplitude: n = 4: 0.100, n = 5: 0.087).
+DEFAULT_BOUC_WEN_EXPONENT: float = 5.0
 
 
 @dataclass(frozen=True)
@@ -197,6 +205,8 @@ def statistical_linearization(
     start_rms: Mapping[str, float] | None = None,
     hold: Sequence[str] = (),
     geometry_tail: str = "refuse",
+    jenkins_closure: str = "rayleigh",
+    bouc_wen_exponent: float = DEFAULT_BOUC_WEN_EXPONENT,
 ) -> RandomResponse:
     """Random response of a nonlinear vehicle to track spectra by statistical linearisation.
 
@@ -244,6 +254,21 @@ def statistical_linearization(
         the table and a consistent RMS beyond that raises ConvergenceError; ``"hold"``: the tables
         are continued beyond their ends by their end values and the expectation runs over the
         whole line (a stated model: the simulated element stops with a divergence event there).
+    jenkins_closure : str
+        How the Jenkins elements (friction with a stick stiffness k_s, break-out F) are linearised:
+        ``"rayleigh"`` (default): one (stiffness, damping) pair on the element's coordinate, the
+        narrow-band Rayleigh average of its describing function; ``"bouc-wen"``: an internal
+        hysteretic coordinate z with force k_s·z, Wen's equivalent linearisation of the Bouc–Wen
+        element ż = ḋ − β|ḋ||z|^(n−1)z − γḋ|z|^n with β = γ = 1/(2·δ_y^n), δ_y = F/k_s [m] — a
+        frequency-dependent stiffness k_s·C_e·jω/(jω − K_e) on the coordinate, C_e [-] and
+        K_e [1/s] iterated with the RMS of ḋ and z and their correlation (reported in ``gains``:
+        ``rate_coefficient``, ``decay_rate``, ``hysteretic_rms``, ``correlation``). The normal
+        load of a load-dependent break-out is taken at its mean. Needs ``spectrum`` (not
+        ``shaping_filter``).
+    bouc_wen_exponent : float
+        The Bouc–Wen exponent n >= 1 [-] (default :data:`DEFAULT_BOUC_WEN_EXPONENT`, the smallest
+        integer whose sinusoidal loop is within 0.1·k_s of the Jenkins describing function at
+        every amplitude).
 
     Returns
     -------
@@ -279,6 +304,13 @@ def statistical_linearization(
     compiled = model if isinstance(model, _core.CompiledModel) else model.compile()
     if geometry_tail not in ("refuse", "hold"):
         raise InvalidInputError(f"geometry_tail = {geometry_tail!r}: expected 'refuse' or 'hold'")
+    if jenkins_closure not in JENKINS_CLOSURES:
+        raise InvalidInputError(
+            f"jenkins_closure = {jenkins_closure!r}: expected one of {', '.join(JENKINS_CLOSURES)}"
+        )
+    n_bw = float(bouc_wen_exponent)
+    if not (math.isfinite(n_bw) and n_bw >= 1.0):
+        raise InvalidInputError(f"bouc_wen_exponent = {bouc_wen_exponent!r} must be finite and >= 1 [-]")
     base = linearization or Linearization()
     if start_rms:
         from freightdyn.models.description import Operating
@@ -355,6 +387,8 @@ def statistical_linearization(
         r,
         geometry_tail,
         held,
+        jenkins_closure,
+        n_bw,
     )
     result = _result(d)
     if d["error"] is not None:

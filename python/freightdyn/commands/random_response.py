@@ -26,7 +26,9 @@ from freightdyn._io import atomic_path, atomic_write, check_output
 from freightdyn._plotting import require_matplotlib
 from freightdyn.analysis.response import ShapingFilter
 from freightdyn.analysis.statlin import (
+    DEFAULT_BOUC_WEN_EXPONENT,
     DEFAULT_FREQUENCIES,
+    JENKINS_CLOSURES,
     RandomResponse,
     plot_random_response,
     statistical_linearization,
@@ -183,6 +185,20 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="geometry tables beyond their ends: 'refuse' needs +-4 sigma inside the table, 'hold' "
         "continues each table by its end values (a stated model; the simulator stops there)",
     )
+    p.add_argument(
+        "--jenkins-closure",
+        choices=JENKINS_CLOSURES,
+        default="rayleigh",
+        help="friction joints with a stick stiffness: 'rayleigh' gives each one (stiffness, damping) "
+        "pair; 'bouc-wen' an internal hysteretic coordinate (Wen's equivalent linearisation of a "
+        "Bouc-Wen element; needs the spectrum on frequencies, not --shaping-filter)",
+    )
+    p.add_argument(
+        "--bouc-wen-exponent",
+        type=float,
+        default=DEFAULT_BOUC_WEN_EXPONENT,
+        help="Bouc-Wen exponent n >= 1 [-] of --jenkins-closure bouc-wen",
+    )
     p.add_argument("--out", type=Path, help="write a CSV of the PSDs per Hz")
     p.add_argument("--plot", type=Path, help="write the truck lateral displacement PSD panels (PNG, PDF)")
     p.set_defaults(run=_run)
@@ -228,6 +244,8 @@ def _run(args: argparse.Namespace) -> int:
         "start_rms": _start_rms(args.start_rms or []),
         "hold": list(args.hold or []),
         "geometry_tail": args.geometry_tail,
+        "jenkins_closure": args.jenkins_closure,
+        "bouc_wen_exponent": args.bouc_wen_exponent,
     }
     if args.shaping_filter:
         if args.coherence or args.out or args.plot:

@@ -570,6 +570,21 @@ impl ForcedSystem {
     /// `InvalidInput` for a negative or non-finite frequency, `InvalidModel` where the dynamic
     /// stiffness is singular (an undamped resonance hit exactly), `Cancelled`.
     pub fn transfer(&self, omega: &[f64]) -> Result<Transfer> {
+        self.transfer_with(omega, |_, _| {})
+    }
+
+    /// [`ForcedSystem::transfer`] with a frequency-dependent addition to the dynamic stiffness:
+    /// `add(ω, Z)` adds to Z(ω) = K − ω²M + jωC (row-major n×n \[N/m\] and per radian) before
+    /// the solve (the statistical linearisation's hysteretic elements,
+    /// [`crate::analysis::statlin`]).
+    ///
+    /// # Errors
+    /// As [`ForcedSystem::transfer`].
+    pub fn transfer_with(
+        &self,
+        omega: &[f64],
+        mut add: impl FnMut(f64, &mut [C64]),
+    ) -> Result<Transfer> {
         let n = self.n;
         let (no, ni) = (self.rows.len(), self.inputs.len());
         let mut values = vec![C64::new(0.0, 0.0); omega.len() * no * ni];
@@ -596,6 +611,7 @@ impl ForcedSystem {
             for (i, z) in lu.iter_mut().enumerate() {
                 *z = C64::new(self.stiffness[i] - w2 * self.mass[i], w * self.damping[i]);
             }
+            add(w, &mut lu);
             if !lu_factor_in_place(&mut lu, &mut piv, n) {
                 return Err(CoreError::InvalidModel(format!(
                     "the dynamic stiffness is singular at omega = {w} rad/s"

@@ -54,9 +54,10 @@ use super::modal::{ModalWork, C64};
 use super::quasilinear::should_stop;
 use super::response::{
     lyapunov, output_psd, trapezoid, ForcedSystem, Output, ProfileContact, ShapingFilter,
-    TrackInput,
+    TrackInput, Transfer,
 };
 use crate::cancel::CancelToken;
+use crate::elements::friction::hysteretic::{hysteretic_gain, BoucWen, WenCoefficients};
 use crate::elements::scalar::ScalarLaw;
 use crate::elements::wheel_rail::geometry::geometry_gains_gaussian_held;
 use crate::error::{CoreError, Result};
@@ -92,6 +93,30 @@ pub enum GeometryTail {
     Hold,
 }
 
+/// How the statistical linearisation represents a Jenkins element (stick spring k_s in series
+/// with a slider of break-out F).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum JenkinsClosure {
+    /// A single (stiffness, damping) pair on the element's coordinate: the element library's
+    /// narrow-band Rayleigh average of the sinusoidal describing function.
+    #[default]
+    Rayleigh,
+    /// An internal hysteretic coordinate z with force k_s·z: Wen's equivalent linearisation of
+    /// the Bouc–Wen element ż = ḋ − β|ḋ||z|^(n−1)z − γḋ|z|^n, β = γ = 1/(2δ_y^n), δ_y = F/k_s
+    /// ([`crate::elements::friction::hysteretic`]), i.e. the frequency-dependent stiffness
+    /// k_s·C_e·jω/(jω − K_e) on the element's coordinate, C_e and K_e iterated with the RMS of
+    /// ḋ and z and their correlation. Needs the spectra on a frequency grid.
+    BoucWen {
+        /// The exponent n ≥ 1 \[-\].
+        exponent: f64,
+    },
+}
+
+/// The default Bouc–Wen exponent: the smallest integer n whose sinusoidal loop reproduces the
+/// Jenkins element's describing function (storage and loss) within 0.1·k_s at every amplitude
+/// (measured worst errors at X = δ_y: n = 4: 0.100, n = 5: 0.087, n = 1: 0.27).
+pub const DEFAULT_BOUC_WEN_EXPONENT: f64 = 5.0;
+
 /// Options of the statistical linearisation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StatLinOptions {
@@ -114,6 +139,8 @@ pub struct StatLinOptions {
     /// Nonlinear elements whose RMS values stay at their starting values (`base`) instead of
     /// being iterated: for scans of the map σ → σ′ along a one-parameter family.
     pub hold: Vec<String>,
+    /// The representation of the Jenkins elements (friction with a stick stiffness).
+    pub jenkins_closure: JenkinsClosure,
 }
 
 impl Default for StatLinOptions {
@@ -126,6 +153,7 @@ impl Default for StatLinOptions {
             profile: Vec::new(),
             geometry_tail: GeometryTail::Refuse,
             hold: Vec::new(),
+            jenkins_closure: JenkinsClosure::Rayleigh,
         }
     }
 }
@@ -193,7 +221,13 @@ struct Tracked {
     index: usize,
     /// Kept at its starting RMS values (`StatLinOptions::hold`).
     held: bool,
+    /// The Bouc–Wen element standing for it ([`JenkinsClosure::BoucWen`], Jenkins elements only).
+    hysteretic: Option<BoucWen>,
 }
+
+/// What [`Solver::element_rms`] returns: deflection RMS, rate RMS, element PSDs and each
+/// hysteretic element's (σ_z, ρ).
+type ElementRms = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<(f64, f64)>);
 
 /// Smallest RMS used for a gain \[m\] or \[rad\] (and per second for rates): an element that does
 /// not move is evaluated just off rest.
@@ -308,6 +342,32 @@ impl<'a> Solver<'a> {
                 GeometryTail::Refuse => table_quarter,
                 GeometryTail::Hold => f64::INFINITY,
             };
+            let hysteretic = match (opts.jenkins_closure, e) {
+                (
+                    JenkinsClosure::BoucWen { exponent },
+                    Resolved::Scalar {
+                        law: ScalarLaw::Jenkins(ks, surface),
+                        ..
+                    },
+                ) if surface.mean() > 0.0
+                    && opts.base.override_of(name, "stiffness").is_none()
+                    && opts.base.override_of(name, "damping").is_none() =>
+                {
+                    // The normal load at its mean N₀ (see the module documentation).
+                    Some(BoucWen::from_jenkins(*ks, surface.mean(), exponent)?)
+                }
+                (JenkinsClosure::BoucWen { exponent }, _) => {
+                    if !(exponent.is_finite() && exponent >= 1.0) {
+                        return Err(CoreError::InvalidInput {
+                            name: "bouc_wen_exponent",
+                            value: exponent,
+                            reason: "must be finite and >= 1 [-]",
+                        });
+                    }
+                    None
+                }
+                _ => None,
+            };
             if !linear {
                 tracked.push(Tracked {
                     name: name.clone(),
@@ -317,6 +377,7 @@ impl<'a> Solver<'a> {
                     table_quarter,
                     index,
                     held: opts.hold.contains(name),
+                    hysteretic,
                 });
             }
         }
@@ -333,6 +394,16 @@ impl<'a> Solver<'a> {
                     .collect::<Vec<_>>()
                     .join(", ")
             )));
+        }
+        if matches!(spectra, InputSpectra::Filter(_))
+            && tracked.iter().any(|t| t.hysteretic.is_some())
+        {
+            return Err(CoreError::InvalidArgument(
+                "the Bouc–Wen closure of the Jenkins elements needs the input spectra on a \
+                 frequency grid (its hysteretic coordinates are not states of the covariance \
+                 equation); give the spectrum on frequencies or use the rayleigh closure"
+                    .into(),
+            ));
         }
         Ok(Solver {
             model,
@@ -361,6 +432,11 @@ impl<'a> Solver<'a> {
             };
             if self.opts.geometry_tail == GeometryTail::Hold {
                 self.held_geometry(&mut lin, t, d)?;
+            }
+            if t.hysteretic.is_some() {
+                // Its force is the hysteretic coordinate's, added per frequency.
+                lin.overrides.insert(format!("{}.stiffness", t.name), 0.0);
+                lin.overrides.insert(format!("{}.damping", t.name), 0.0);
             }
             lin.elements.insert(
                 t.name.clone(),
@@ -437,8 +513,13 @@ impl<'a> Solver<'a> {
 
     /// Element-coordinate transfer functions (frequencies × elements × inputs) from the DOF
     /// transfer functions of `sys` (built with the DOF outputs).
-    fn element_transfer(&self, sys: &ForcedSystem, omega: &[f64]) -> Result<Vec<C64>> {
-        let t = sys.transfer(omega)?;
+    fn element_transfer(
+        &self,
+        sys: &ForcedSystem,
+        omega: &[f64],
+        wen: &[Option<WenCoefficients>],
+    ) -> Result<Vec<C64>> {
+        let t = self.transfer(sys, omega, wen)?;
         let (n, ni, ne) = (self.model.n(), self.inputs.len(), self.tracked.len());
         let delays = sys.delays();
         let mut out = vec![C64::new(0.0, 0.0); omega.len() * ne * ni];
@@ -458,6 +539,105 @@ impl<'a> Solver<'a> {
             }
         }
         Ok(out)
+    }
+
+    /// The transfer functions of `sys` with each hysteretic element's frequency-dependent
+    /// stiffness k_s·C_e·jω/(jω − K_e) on its coordinate (Wen coefficients `wen`, per tracked
+    /// element) added to the dynamic stiffness.
+    fn transfer(
+        &self,
+        sys: &ForcedSystem,
+        omega: &[f64],
+        wen: &[Option<WenCoefficients>],
+    ) -> Result<Transfer> {
+        if wen.iter().all(Option::is_none) {
+            return sys.transfer(omega);
+        }
+        let n = self.model.n();
+        sys.transfer_with(omega, |w, z| {
+            for (t, c) in self.tracked.iter().zip(wen) {
+                if let (Some(h), Some(c)) = (&t.hysteretic, c) {
+                    let k = h.complex_stiffness(*c, w);
+                    for &(i, ci) in &t.row {
+                        for &(j, cj) in &t.row {
+                            z[i * n + j] += k * (ci * cj);
+                        }
+                    }
+                }
+            }
+        })
+    }
+
+    /// Wen's coefficients of every hysteretic element at rate RMS `sv`, hysteretic-coordinate
+    /// RMS `sz` and correlation `rho` (None for the other elements).
+    fn wen(&self, sv: &[f64], sz: &[f64], rho: &[f64]) -> Result<Vec<Option<WenCoefficients>>> {
+        self.tracked
+            .iter()
+            .enumerate()
+            .map(|(e, t)| {
+                t.hysteretic
+                    .as_ref()
+                    .map(|h| h.wen_coefficients(sv[e], sz[e], rho[e]))
+                    .transpose()
+            })
+            .collect()
+    }
+
+    /// The rightmost eigenvalue of the equivalent system with its hysteretic coordinates as
+    /// states: \[q, q̇, z\], M q̈ + C q̇ + K q = −Σ J_eᵀ k_s z_e, ż_e = C_e J_e q̇ + K_e z_e.
+    fn rightmost_hysteretic(
+        &self,
+        lin: &Linearization,
+        wen: &[Option<WenCoefficients>],
+    ) -> Result<C64> {
+        use nalgebra::DMatrix;
+        let sys = self.system(lin, &self.dof_outputs())?;
+        let (mass, damping, stiffness) = sys.matrices();
+        let n = self.model.n();
+        let hs: Vec<(&Tracked, BoucWen, WenCoefficients)> = self
+            .tracked
+            .iter()
+            .zip(wen)
+            .filter_map(|(t, c)| Some((t, t.hysteretic?, (*c)?)))
+            .collect();
+        let m = hs.len();
+        let mut b = DMatrix::<f64>::zeros(n, m);
+        for (e, (t, h, _)) in hs.iter().enumerate() {
+            for &(i, c) in &t.row {
+                b[(i, e)] += c * h.stiffness;
+            }
+        }
+        let chol = DMatrix::from_row_slice(n, n, mass)
+            .cholesky()
+            .ok_or_else(|| {
+                CoreError::InvalidModel("the mass matrix is not positive definite".into())
+            })?;
+        let mk = chol.solve(&DMatrix::from_row_slice(n, n, stiffness));
+        let mc = chol.solve(&DMatrix::from_row_slice(n, n, damping));
+        let mb = chol.solve(&b);
+        let s = 2 * n + m;
+        let mut a = vec![0.0; s * s];
+        for i in 0..n {
+            a[i * s + n + i] = 1.0;
+            for j in 0..n {
+                a[(n + i) * s + j] = -mk[(i, j)];
+                a[(n + i) * s + n + j] = -mc[(i, j)];
+            }
+            for e in 0..m {
+                a[(n + i) * s + 2 * n + e] = -mb[(i, e)];
+            }
+        }
+        for (e, (t, _, c)) in hs.iter().enumerate() {
+            for &(j, cj) in &t.row {
+                a[(2 * n + e) * s + n + j] += c.rate * cj;
+            }
+            a[(2 * n + e) * s + 2 * n + e] = c.hysteretic;
+        }
+        let vals = ModalWork::new(s).eigenvalues(&a, s, self.speed)?;
+        Ok(vals
+            .into_iter()
+            .max_by(|x, y| x.re.total_cmp(&y.re))
+            .unwrap_or(C64::new(f64::NEG_INFINITY, 0.0)))
     }
 
     /// One-sided PSD per rad/s (frequencies × elements) of each element coordinate.
@@ -480,29 +660,60 @@ impl<'a> Solver<'a> {
         out
     }
 
-    /// The element RMS values (displacement, rate) of the equivalent system `lin`, and the
-    /// element PSDs on the grid (empty for the filter).
-    fn element_rms(&self, lin: &Linearization) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    /// The element RMS values (displacement, rate) of the equivalent system `lin` (with the
+    /// hysteretic elements' Wen coefficients `wen`), the element PSDs on the grid (empty for the
+    /// filter), and each hysteretic element's (σ_z, ρ): the RMS of its hysteretic coordinate
+    /// z = C_e·jω/(jω − K_e)·d and the correlation E\[ḋz\]/(σ_ḋ·σ_z) (NaN for the others).
+    fn element_rms(
+        &self,
+        lin: &Linearization,
+        wen: &[Option<WenCoefficients>],
+    ) -> Result<ElementRms> {
         let ne = self.tracked.len();
         let sys = self.system(lin, &self.dof_outputs())?;
         match self.spectra {
             InputSpectra::Grid { omega, psd } => {
-                let h = self.element_transfer(&sys, omega)?;
+                let h = self.element_transfer(&sys, omega, wen)?;
                 let p = self.element_psd(&h, omega, psd);
                 let mut sd = Vec::with_capacity(ne);
                 let mut sv = Vec::with_capacity(ne);
+                let mut zs = Vec::with_capacity(ne);
                 let w2: Vec<f64> = omega.iter().map(|w| w * w).collect();
                 for e in 0..ne {
                     let col: Vec<f64> = (0..omega.len()).map(|f| p[f * ne + e]).collect();
                     let colv: Vec<f64> = col.iter().zip(&w2).map(|(a, b)| a * b).collect();
-                    sd.push(trapezoid(omega, &col).max(0.0).sqrt());
-                    sv.push(trapezoid(omega, &colv).max(0.0).sqrt());
+                    let (d, v) = (
+                        trapezoid(omega, &col).max(0.0).sqrt(),
+                        trapezoid(omega, &colv).max(0.0).sqrt(),
+                    );
+                    sd.push(d);
+                    sv.push(v);
+                    zs.push(match wen[e] {
+                        Some(c) => {
+                            // S_zz = |G|²·S_dd and E[ḋz] = ∫ Re(jω·G*)·S_dd = ∫ ω·Im G·S_dd.
+                            let (mut zz, mut vz) = (Vec::new(), Vec::new());
+                            for (f, &w) in omega.iter().enumerate() {
+                                let g = hysteretic_gain(c, w);
+                                zz.push(g.norm_sqr() * col[f]);
+                                vz.push(w * g.im * col[f]);
+                            }
+                            let sz = trapezoid(omega, &zz).max(0.0).sqrt();
+                            let cov = trapezoid(omega, &vz);
+                            let rho = if sz > 0.0 && v > 0.0 {
+                                (cov / (sz * v)).clamp(-1.0, 1.0)
+                            } else {
+                                0.0
+                            };
+                            (sz, rho)
+                        }
+                        None => (f64::NAN, f64::NAN),
+                    });
                 }
-                Ok((sd, sv, p))
+                Ok((sd, sv, p, zs))
             }
             InputSpectra::Filter(filter) => {
                 let (sd, sv) = self.covariance_rms(&sys, filter)?;
-                Ok((sd, sv, Vec::new()))
+                Ok((sd, sv, Vec::new(), vec![(f64::NAN, f64::NAN); ne]))
             }
         }
     }
@@ -610,9 +821,27 @@ impl<'a> Solver<'a> {
         Ok((sd, sv))
     }
 
-    fn gains(&self, lin: &Linearization) -> Result<Vec<Vec<(&'static str, f64)>>> {
+    fn gains(
+        &self,
+        lin: &Linearization,
+        wen: &[Option<WenCoefficients>],
+        sz: &[f64],
+        rho: &[f64],
+    ) -> Result<Vec<Vec<(&'static str, f64)>>> {
         let mut out = Vec::with_capacity(self.tracked.len());
-        for t in &self.tracked {
+        for (e, t) in self.tracked.iter().enumerate() {
+            if let (Some(h), Some(c)) = (&t.hysteretic, wen[e]) {
+                out.push(vec![
+                    ("stick_stiffness", h.stiffness),
+                    ("yield_deflection", h.yield_deflection),
+                    ("exponent", h.exponent),
+                    ("rate_coefficient", c.rate),
+                    ("decay_rate", c.hysteretic),
+                    ("hysteretic_rms", sz[e]),
+                    ("correlation", rho[e]),
+                ]);
+                continue;
+            }
             let i = t.index;
             let op = lin.elements.get(&t.name).copied().unwrap_or_default();
             let amp = op.amplitude.unwrap_or(lin.amplitude);
@@ -655,6 +884,20 @@ impl<'a> Solver<'a> {
             sd.push(d);
             sv.push(d * w);
         }
+        // Hysteretic coordinates start stuck-like: σ_z = min(σ_d, δ_y/2), uncorrelated with ḋ.
+        let mut sz: Vec<f64> = self
+            .tracked
+            .iter()
+            .zip(&sd)
+            .map(|(t, d)| t.hysteretic.map_or(f64::NAN, |h| d.min(0.5 * h.yield_deflection)))
+            .collect();
+        let mut rho: Vec<f64> = self
+            .tracked
+            .iter()
+            .map(|t| if t.hysteretic.is_some() { 0.0 } else { f64::NAN })
+            .collect();
+        let hysteretic = self.tracked.iter().any(|t| t.hysteretic.is_some());
+        let mut wen = self.wen(&sv, &sz, &rho)?;
         let mut history = Vec::new();
         let mut relax = self.opts.relaxation;
         let mut error = None;
@@ -670,7 +913,12 @@ impl<'a> Solver<'a> {
             }
             it += 1;
             lin = self.linearization(&sd, &sv)?;
-            let lam = self.rightmost(&lin)?;
+            wen = self.wen(&sv, &sz, &rho)?;
+            let lam = if hysteretic {
+                self.rightmost_hysteretic(&lin, &wen)?
+            } else {
+                self.rightmost(&lin)?
+            };
             if lam.re >= 0.0 {
                 error = Some(self.stopped(
                     it,
@@ -685,14 +933,17 @@ impl<'a> Solver<'a> {
                 ));
                 break;
             }
-            let (mut nd, mut nv, p) = self.element_rms(&lin)?;
+            let (mut nd, mut nv, p, zs) = self.element_rms(&lin, &wen)?;
             elem_psd = p;
             response = (nd.clone(), nv.clone());
+            let (mut nz, mut nrho): (Vec<f64>, Vec<f64>) = zs.into_iter().unzip();
             // Held elements keep their values (their response is reported, not used).
             for (e, t) in self.tracked.iter().enumerate() {
                 if t.held {
                     nd[e] = sd[e];
                     nv[e] = sv[e];
+                    nz[e] = sz[e];
+                    nrho[e] = rho[e];
                 }
             }
             let rel = |a: f64, b: f64| {
@@ -707,6 +958,18 @@ impl<'a> Solver<'a> {
                 .zip(&nd)
                 .map(|(a, b)| rel(*a, *b))
                 .chain(sv.iter().zip(&nv).map(|(a, b)| rel(*a, *b)))
+                .chain(
+                    sz.iter()
+                        .zip(&nz)
+                        .filter(|(a, _)| !a.is_nan())
+                        .map(|(a, b)| rel(*a, *b)),
+                )
+                .chain(
+                    rho.iter()
+                        .zip(&nrho)
+                        .filter(|(a, _)| !a.is_nan())
+                        .map(|(a, b)| (a - b).abs()),
+                )
                 .fold(0.0f64, f64::max);
             if let Some(&prev) = history.last() {
                 if change >= prev {
@@ -717,6 +980,8 @@ impl<'a> Solver<'a> {
             if change < self.opts.tolerance || ne == 0 {
                 sd = nd;
                 sv = nv;
+                sz = nz;
+                rho = nrho;
                 converged = true;
                 break;
             }
@@ -730,6 +995,16 @@ impl<'a> Solver<'a> {
             };
             sd = sd.iter().zip(&nd).map(|(a, b)| upd(*a, *b)).collect();
             sv = sv.iter().zip(&nv).map(|(a, b)| upd(*a, *b)).collect();
+            sz = sz
+                .iter()
+                .zip(&nz)
+                .map(|(a, b)| if a.is_nan() { *a } else { upd(*a, *b) })
+                .collect();
+            rho = rho
+                .iter()
+                .zip(&nrho)
+                .map(|(a, b)| if a.is_nan() { *a } else { a + relax * (b - a) })
+                .collect();
         }
         if converged {
             if let Some((t, d)) = self.tracked.iter().zip(&sd).find(|(t, d)| **d > t.max_rms) {
@@ -771,7 +1046,8 @@ impl<'a> Solver<'a> {
         let sys = self.system(&lin, &outputs)?;
         let (omega, psd, rms, names, units) = match self.spectra {
             InputSpectra::Grid { omega, psd } => {
-                let t = sys.transfer(omega)?;
+                let mut t = self.transfer(&sys, omega, &wen)?;
+                self.hysteretic_forces(&mut t, &wen);
                 let y = output_psd(&t, psd)?;
                 let no = t.outputs.len();
                 let rms = (0..no)
@@ -794,7 +1070,7 @@ impl<'a> Solver<'a> {
                 )
             }
         };
-        let gains = self.gains(&lin)?;
+        let gains = self.gains(&lin, &wen, &sz, &rho)?;
         Ok(StatLinResult {
             speed: self.speed,
             elements: self.tracked.iter().map(|t| t.name.clone()).collect(),
@@ -815,6 +1091,28 @@ impl<'a> Solver<'a> {
             linearization: lin,
             error,
         })
+    }
+
+    /// The force outputs of the hysteretic elements in `t` (DOFs first, then every element's
+    /// force in model order): k_s·z = k_s·C_e·jω/(jω − K_e)·(J_e H) (their linear force rows
+    /// are zero).
+    fn hysteretic_forces(&self, t: &mut Transfer, wen: &[Option<WenCoefficients>]) {
+        let (n, ni, no) = (self.model.n(), self.inputs.len(), t.outputs.len());
+        for (tr, c) in self.tracked.iter().zip(wen) {
+            let (Some(h), Some(c)) = (&tr.hysteretic, c) else {
+                continue;
+            };
+            let o = n + tr.index;
+            for (f, &w) in t.omega.iter().enumerate() {
+                let k = h.complex_stiffness(*c, w);
+                for j in 0..ni {
+                    let d = tr.row.iter().fold(C64::new(0.0, 0.0), |a, &(i, ci)| {
+                        a + t.values[(f * no + i) * ni + j] * ci
+                    });
+                    t.values[(f * no + o) * ni + j] = k * d;
+                }
+            }
+        }
     }
 
     fn describe(&self, sd: &[f64]) -> String {

@@ -52,6 +52,7 @@
 //! [`describing`].
 
 pub mod describing;
+pub mod hysteretic;
 
 use crate::error::{CoreError, Result};
 
