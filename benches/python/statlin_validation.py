@@ -24,7 +24,12 @@ from pathlib import Path
 import numpy as np
 
 from freightdyn import track
-from freightdyn.analysis.statlin import plot_random_response, statistical_linearization
+from freightdyn.analysis.statlin import (
+    DEFAULT_BOUC_WEN_EXPONENT,
+    JENKINS_CLOSURES,
+    plot_random_response,
+    statistical_linearization,
+)
 from freightdyn.errors import ConvergenceError
 from freightdyn.models import vehicles
 from freightdyn.simulation import simulate
@@ -202,6 +207,15 @@ def main() -> None:
         help="also scan the map sigma -> sigma' of the lateral wedges (held at a range of RMS values)",
     )
     ap.add_argument("--frequencies", type=int, default=4000, help="log-spaced frequencies over the band")
+    ap.add_argument(
+        "--jenkins-closure",
+        choices=JENKINS_CLOSURES,
+        default="rayleigh",
+        help="statlin's closure of the Jenkins joints (see statistical_linearization)",
+    )
+    ap.add_argument(
+        "--bouc-wen-exponent", type=float, default=DEFAULT_BOUC_WEN_EXPONENT, help="n of the bouc-wen closure"
+    )
     args = ap.parse_args()
     length, seeds = (3000.0, 1) if args.quick else (args.length, args.seeds)
     model = vehicles.vehicle("ln-hopper", 6, "9dof")
@@ -238,7 +252,7 @@ def table_limit(md: dict) -> float:
     return min(min(abs(y[0]), abs(y[-1])) for y in ys)
 
 
-def scan(model, v: float, spec, f: np.ndarray, tail: str) -> None:
+def scan(model, v: float, spec, f: np.ndarray, tail: str, closure: str, exponent: float) -> None:
     """The map sigma_w -> sigma_w' of the lateral wedges: all four held at sigma_w, the rest iterated."""
     print(f"  scan of the lateral wedges (held at sigma_w, everything else iterated; geometry {tail}):")
     print(
@@ -250,7 +264,16 @@ def scan(model, v: float, spec, f: np.ndarray, tail: str) -> None:
         start = dict.fromkeys(WEDGES, float(sw))
         try:
             r = statistical_linearization(
-                model, v, spec, frequency=f, geometry_tail=tail, start_rms=start, hold=WEDGES, relaxation=0.5
+                model,
+                v,
+                spec,
+                frequency=f,
+                geometry_tail=tail,
+                start_rms=start,
+                hold=WEDGES,
+                relaxation=0.5,
+                jenkins_closure=closure,
+                bouc_wen_exponent=exponent,
             )
         except ConvergenceError as exc:
             r = exc.partial
@@ -284,7 +307,14 @@ def compare(
     note = ""
     try:
         r = statistical_linearization(
-            model, v, spec, frequency=f, geometry_tail=args.geometry_tail, start_rms=start
+            model,
+            v,
+            spec,
+            frequency=f,
+            geometry_tail=args.geometry_tail,
+            start_rms=start,
+            jenkins_closure=args.jenkins_closure,
+            bouc_wen_exponent=args.bouc_wen_exponent,
         )
     except ConvergenceError as exc:
         r = exc.partial
@@ -292,7 +322,9 @@ def compare(
     t_sl = time.perf_counter() - t0
     print(
         f"\n{track_name}, {mph:g} mph ({v:.2f} m/s): statlin {r.iterations} iterations in {t_sl:.2f} s "
-        f"(converged {r.converged}, geometry {args.geometry_tail}, start {args.start}){note}; "
+        f"(converged {r.converged}, geometry {args.geometry_tail}, start {args.start}, "
+        f"Jenkins closure {args.jenkins_closure}"
+        f"{f' n = {args.bouc_wen_exponent:g}' if args.jenkins_closure == 'bouc-wen' else ''}){note}; "
         f"{seeds} simulations of {length:g} m in {t_sim:.0f} s"
     )
     print(f"  simulation integration drift (0: converged): {sims.get('drift', [float('nan')])}")
@@ -332,6 +364,8 @@ def compare(
             spec,
             np.geomspace(v / BAND[1], v / BAND[0], min(args.frequencies, 1000)),
             args.geometry_tail,
+            args.jenkins_closure,
+            args.bouc_wen_exponent,
         )
     if mph == SPEEDS_MPH[0] and r.converged:
         fs = np.asarray(sims.get("psd frequency", []))
@@ -348,7 +382,8 @@ def compare(
         )
         for ax in fig.axes:
             ax.set_xlim(v / BAND[1], 10.0)
-        out = IMG / f"statlin_9dof_{track_name}_{mph:g}mph.png"
+        tag = "" if args.jenkins_closure == "rayleigh" else f"_boucwen{args.bouc_wen_exponent:g}"
+        out = IMG / f"statlin_9dof_{track_name}_{mph:g}mph{tag}.png"
         fig.savefig(out, dpi=110)
         print(f"  wrote {out}")
     return worst

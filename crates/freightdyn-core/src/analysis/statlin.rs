@@ -195,7 +195,8 @@ pub struct StatLinResult {
     pub element_psd: Vec<f64>,
     /// Iterations taken (linear systems solved).
     pub iterations: usize,
-    /// Largest relative RMS change at each iteration.
+    /// Largest relative RMS change at each iteration (NaN for an iterate of the hysteretic
+    /// closure that was unstable and retried with half the relaxation).
     pub history: Vec<f64>,
     /// Whether the RMS values became consistent to the tolerance.
     pub converged: bool,
@@ -228,6 +229,36 @@ struct Tracked {
 /// What [`Solver::element_rms`] returns: deflection RMS, rate RMS, element PSDs and each
 /// hysteretic element's (σ_z, ρ).
 type ElementRms = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<(f64, f64)>);
+
+/// The iterated RMS values: deflection, rate, hysteretic coordinate (NaN for elements without
+/// one) and the correlation of rate and hysteretic coordinate (NaN likewise).
+type State = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// The damped update from `from` towards `to` with relaxation `relax`: geometric in the RMS
+/// values, σ^(1−r)·σ_new^r, linear in the correlations.
+fn relaxed(from: &State, to: &State, relax: f64) -> State {
+    let upd = |a: f64, b: f64| {
+        if a.is_nan() {
+            a
+        } else if !b.is_finite() || !a.is_finite() {
+            b
+        } else {
+            let (a, b) = (a.max(RMS_FLOOR), b.max(RMS_FLOOR));
+            (a.ln() + relax * (b.ln() - a.ln())).exp()
+        }
+    };
+    let geo = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| upd(*a, *b)).collect();
+    (
+        geo(&from.0, &to.0),
+        geo(&from.1, &to.1),
+        geo(&from.2, &to.2),
+        from.3
+            .iter()
+            .zip(&to.3)
+            .map(|(a, b)| if a.is_nan() { *a } else { a + relax * (b - a) })
+            .collect(),
+    )
+}
 
 /// Smallest RMS used for a gain \[m\] or \[rad\] (and per second for rates): an element that does
 /// not move is evaluated just off rest.
@@ -584,12 +615,16 @@ impl<'a> Solver<'a> {
     }
 
     /// The rightmost eigenvalue of the equivalent system with its hysteretic coordinates as
-    /// states: \[q, q̇, z\], M q̈ + C q̇ + K q = −Σ J_eᵀ k_s z_e, ż_e = C_e J_e q̇ + K_e z_e.
+    /// states: \[q, q̇, z\], M q̈ + C q̇ + K q = −Σ J_eᵀ k_s z_e, ż_e = C_e J_e q̇ + K_e z_e; and
+    /// the bound below which a real part counts as neutral, 1e-10·max|A_ij| \[1/s\] (a nearly
+    /// locked joint has K_e → 0⁻: its slider offset is a neutral mode, whose eigenvalue the
+    /// eigen-solver returns within round-off of zero, of either sign; the per-frequency response
+    /// at ω > 0 is regular there).
     fn rightmost_hysteretic(
         &self,
         lin: &Linearization,
         wen: &[Option<WenCoefficients>],
-    ) -> Result<C64> {
+    ) -> Result<(C64, f64)> {
         use nalgebra::DMatrix;
         let sys = self.system(lin, &self.dof_outputs())?;
         let (mass, damping, stiffness) = sys.matrices();
@@ -633,11 +668,14 @@ impl<'a> Solver<'a> {
             }
             a[(2 * n + e) * s + 2 * n + e] = c.hysteretic;
         }
+        let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let vals = ModalWork::new(s).eigenvalues(&a, s, self.speed)?;
-        Ok(vals
-            .into_iter()
-            .max_by(|x, y| x.re.total_cmp(&y.re))
-            .unwrap_or(C64::new(f64::NEG_INFINITY, 0.0)))
+        Ok((
+            vals.into_iter()
+                .max_by(|x, y| x.re.total_cmp(&y.re))
+                .unwrap_or(C64::new(f64::NEG_INFINITY, 0.0)),
+            1e-10 * scale,
+        ))
     }
 
     /// One-sided PSD per rad/s (frequencies × elements) of each element coordinate.
@@ -889,15 +927,25 @@ impl<'a> Solver<'a> {
             .tracked
             .iter()
             .zip(&sd)
-            .map(|(t, d)| t.hysteretic.map_or(f64::NAN, |h| d.min(0.5 * h.yield_deflection)))
+            .map(|(t, d)| {
+                t.hysteretic
+                    .map_or(f64::NAN, |h| d.min(0.5 * h.yield_deflection))
+            })
             .collect();
         let mut rho: Vec<f64> = self
             .tracked
             .iter()
-            .map(|t| if t.hysteretic.is_some() { 0.0 } else { f64::NAN })
+            .map(|t| {
+                if t.hysteretic.is_some() {
+                    0.0
+                } else {
+                    f64::NAN
+                }
+            })
             .collect();
         let hysteretic = self.tracked.iter().any(|t| t.hysteretic.is_some());
         let mut wen = self.wen(&sv, &sz, &rho)?;
+        let mut back: Option<(State, State)> = None;
         let mut history = Vec::new();
         let mut relax = self.opts.relaxation;
         let mut error = None;
@@ -914,12 +962,22 @@ impl<'a> Solver<'a> {
             it += 1;
             lin = self.linearization(&sd, &sv)?;
             wen = self.wen(&sv, &sz, &rho)?;
-            let lam = if hysteretic {
+            let (lam, neutral) = if hysteretic {
                 self.rightmost_hysteretic(&lin, &wen)?
             } else {
-                self.rightmost(&lin)?
+                (self.rightmost(&lin)?, 0.0)
             };
-            if lam.re >= 0.0 {
+            if lam.re >= neutral && relax > 1.0 / 64.0 {
+                // The hysteretic closure: an unstable iterate (an overshoot of σ_z, which makes
+                // C_e < 0) is retried closer to the previous one, the relaxation halved.
+                if let Some((from, to)) = &back {
+                    relax *= 0.5;
+                    (sd, sv, sz, rho) = relaxed(from, to, relax);
+                    history.push(f64::NAN);
+                    continue;
+                }
+            }
+            if lam.re >= neutral {
                 error = Some(self.stopped(
                     it,
                     format!(
@@ -985,26 +1043,12 @@ impl<'a> Solver<'a> {
                 converged = true;
                 break;
             }
-            let upd = |a: f64, b: f64| {
-                if !b.is_finite() || !a.is_finite() {
-                    b
-                } else {
-                    let (a, b) = (a.max(RMS_FLOOR), b.max(RMS_FLOOR));
-                    (a.ln() + relax * (b.ln() - a.ln())).exp()
-                }
-            };
-            sd = sd.iter().zip(&nd).map(|(a, b)| upd(*a, *b)).collect();
-            sv = sv.iter().zip(&nv).map(|(a, b)| upd(*a, *b)).collect();
-            sz = sz
-                .iter()
-                .zip(&nz)
-                .map(|(a, b)| if a.is_nan() { *a } else { upd(*a, *b) })
-                .collect();
-            rho = rho
-                .iter()
-                .zip(&nrho)
-                .map(|(a, b)| if a.is_nan() { *a } else { a + relax * (b - a) })
-                .collect();
+            let from = (sd, sv, sz, rho);
+            let to = (nd, nv, nz, nrho);
+            (sd, sv, sz, rho) = relaxed(&from, &to, relax);
+            if hysteretic {
+                back = Some((from, to));
+            }
         }
         if converged {
             if let Some((t, d)) = self.tracked.iter().zip(&sd).find(|(t, d)| **d > t.max_rms) {

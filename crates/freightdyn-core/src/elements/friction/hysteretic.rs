@@ -333,8 +333,14 @@ mod tests {
         let x = 200.0 * xy;
         let (kp, kq) = e.sinusoidal_df(x, 20000).unwrap();
         let j = spring_slider_complex_stiffness(ks, f, x).unwrap();
-        assert!(kp < 1e-3 * ks && (kp - j.storage).abs() < 0.05 * j.storage, "{kp} {j:?}");
-        assert!((kq - 4.0 * f / (PI * x)).abs() < 0.02 * 4.0 * f / (PI * x), "{kq}");
+        assert!(
+            kp < 1e-3 * ks && (kp - j.storage).abs() < 0.05 * j.storage,
+            "{kp} {j:?}"
+        );
+        assert!(
+            (kq - 4.0 * f / (PI * x)).abs() < 0.02 * 4.0 * f / (PI * x),
+            "{kq}"
+        );
     }
 
     #[test]
