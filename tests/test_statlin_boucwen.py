@@ -167,7 +167,7 @@ def _compare(n: float, which: tuple[str, ...], rel: float) -> None:
 
 
 def test_n1_closure_matches_simulations_in_displacement_and_rate() -> None:
-    # Measured (256 realisations of 8 s; 1024 of 10 s agree to 0.3 %): x +2.7 %, xdot -2.7 %.
+    # Measured (256 realisations of 8 s): x +3.5 %, xdot -2.0 % (1024 of 10 s: +2.7 %, -2.7 %).
     _compare(1.0, ("x", "xdot"), 0.05)
 
 

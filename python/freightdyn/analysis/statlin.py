@@ -52,7 +52,7 @@ DEFAULT_FREQUENCIES: tuple[float, float, int] = (0.02, 30.0, 3000)
 JENKINS_CLOSURES: tuple[str, ...] = ("rayleigh", "bouc-wen")
 #: The default Bouc–Wen exponent n [-] (the Rust core's ``DEFAULT_BOUC_WEN_EXPONENT``): the smallest
 #: integer whose sinusoidal loop reproduces the Jenkins describing function within 0.1·k_s at
-#: every amplitude (worst at the yield amplitude: n = 4: 0.100, n = 5: 0.087).
+#: every amplitude (worst at the yield amplitude: n = 4: 0.100, n = 5: 0.086).
 DEFAULT_BOUC_WEN_EXPONENT: float = 5.0
 
 

@@ -114,7 +114,7 @@ pub enum JenkinsClosure {
 
 /// The default Bouc–Wen exponent: the smallest integer n whose sinusoidal loop reproduces the
 /// Jenkins element's describing function (storage and loss) within 0.1·k_s at every amplitude
-/// (measured worst errors at X = δ_y: n = 4: 0.100, n = 5: 0.087, n = 1: 0.27).
+/// (measured worst errors at X = δ_y: n = 4: 0.100, n = 5: 0.086, n = 1: 0.27).
 pub const DEFAULT_BOUC_WEN_EXPONENT: f64 = 5.0;
 
 /// Options of the statistical linearisation.

@@ -324,7 +324,7 @@ mod tests {
                 worst[i] = worst[i].max(err);
             }
         }
-        // Measured: n = 1: 0.27, 2: 0.15, 3: 0.12, 4: 0.10, 5: 0.087, 8: 0.061, 16: 0.035.
+        // Measured: n = 1: 0.27, 2: 0.15, 3: 0.12, 4: 0.10, 5: 0.086, 8: 0.061, 16: 0.034.
         assert!(worst[4] < 0.1, "{worst:?}");
         assert!(worst[3] > 0.1 && worst[0] > 0.25, "{worst:?}");
         assert!(worst.windows(2).all(|w| w[1] < w[0]), "{worst:?}");
