@@ -23,7 +23,7 @@ import pytest
 import scipy.linalg
 
 from freightdyn.analysis import response
-from freightdyn.analysis.statlin import DEFAULT_BOUC_WEN_EXPONENT, statistical_linearization
+from freightdyn.analysis.statlin import DEFAULT_BOUC_WEN_EXPONENT, RandomResponse, statistical_linearization
 from freightdyn.cli import main
 from freightdyn.errors import InvalidInputError
 from freightdyn.models import Model
@@ -50,14 +50,16 @@ class FirstOrder:
         return np.asarray(2 * ALPHA * SIGMA**2 / math.pi / (big**2 + ALPHA**2) / speed)
 
 
+Arr = np.ndarray  # a float array
+
 GRID = np.geomspace(1e-4, 300.0, 20_000)  # [Hz]
 
 
-def statlin(n: float):  # type: ignore[no-untyped-def]
+def statlin(n: float) -> RandomResponse:
     return statistical_linearization(
         oscillator(),
         V,
-        FirstOrder(),  # type: ignore[arg-type]
+        FirstOrder(),
         inputs=["profile"],
         profile_contacts=[("k", 0.0)],
         frequency=GRID,
@@ -129,7 +131,7 @@ def simulate_bouc_wen(
     v = np.zeros(realisations)
     z = np.zeros(realisations)
 
-    def rhs(x, v, z, uu):  # type: ignore[no-untyped-def]
+    def rhs(x: Arr, v: Arr, z: Arr, uu: Arr) -> tuple[Arr, Arr, Arr]:
         az = np.abs(z)
         dz = v - beta * np.abs(v) * az ** (n - 1) * z - beta * v * az**n
         return v, (-K * (x - uu) - C * v - KS * z) / M, dz
@@ -202,7 +204,7 @@ def test_option_errors() -> None:
         statistical_linearization(
             oscillator(),
             V,
-            FirstOrder(),  # type: ignore[arg-type]
+            FirstOrder(),
             jenkins_closure="bouc-wen",
             bouc_wen_exponent=0.5,
             **kw,  # type: ignore[arg-type]
