@@ -82,11 +82,16 @@ class RandomResponse:
     gains : Mapping[str, Mapping[str, float]]
         Equivalent gains of each nonlinear element: ``stiffness`` [N/m], ``damping`` [N·s/m] (or
         per radian) of one-coordinate elements; ``conicity`` [-], ``gravitational_stiffness``
-        [N/m], ``contact_angle_slope`` [rad/m], ``roll_slope`` [rad/m] of wheel/rail elements.
+        [N/m], ``contact_angle_slope`` [rad/m], ``roll_slope`` [rad/m] of wheel/rail elements;
+        with ``jenkins_closure="bouc-wen"`` each Jenkins element's ``stick_stiffness`` [N/m],
+        ``yield_deflection`` [m], ``exponent`` [-], Wen's ``rate_coefficient`` C_e [-] and
+        ``decay_rate`` K_e [1/s], the hysteretic coordinate's RMS ``hysteretic_rms`` [m] and its
+        ``correlation`` with the deflection rate [-] (per radian for rotations).
     iterations : int
         Linear systems solved.
     history : FloatArray
-        Largest relative RMS change at each iteration.
+        Largest relative RMS change at each iteration (NaN for an unstable iterate of the Bouc–Wen
+        closure, retried with half the relaxation).
     converged : bool
         Whether the RMS values became consistent.
     linearization : Linearization
