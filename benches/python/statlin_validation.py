@@ -376,7 +376,8 @@ def compare(
         fig = plot_random_response(
             r,
             title=f"L&N hopper config 6, 9 DOF, {mph:g} mph, {track_name} alignment "
-            f"({BAND[0]:g}-{BAND[1]:g} m)\nstatistical linearisation (geometry tail {args.geometry_tail}) "
+            f"({BAND[0]:g}-{BAND[1]:g} m)\nstatistical linearisation (geometry tail {args.geometry_tail}, "
+            f"Jenkins closure {args.jenkins_closure}) "
             "against simulation",
             reference=ref,
         )

@@ -44,6 +44,13 @@
 //! consistency; [`StatLinResult::element_response_rms`] gives what the response returns for
 //! them, so a fixed point of the whole map is where the two agree.
 //!
+//! With [`JenkinsClosure::BoucWen`] every Jenkins element is instead an internal hysteretic
+//! coordinate z (force k_s·z), Wen's equivalent linearisation of a Bouc–Wen element
+//! ([`crate::elements::friction::hysteretic`]): a frequency-dependent stiffness
+//! k_s·C_e·jω/(jω − K_e) on its coordinate in every per-frequency solve, with σ_z and E\[ḋz\]
+//! from the same responses iterated alongside the RMS values, and the stability checked on
+//! \[q, q̇, z\] (spectra on a grid only).
+//!
 //! The creep forces stay linear (Kalker's coefficients, or the centred ellipse's): no element
 //! defines a Gaussian gain for creep saturation, and at the small creepages of random response on
 //! tangent track the law is close to linear.
