@@ -32,7 +32,9 @@
 
 use crate::analysis::run::{Forcer, SpeedProfile, TrackSamples};
 use crate::elements::scalar::{ElementState, ScalarLaw};
-use crate::elements::wheel_rail::{TrackInputs, WheelRailLaw, WheelsetForces, WheelsetState};
+use crate::elements::wheel_rail::{
+    RollingSpeed, TrackInputs, WheelRailLaw, WheelsetForces, WheelsetState,
+};
 use crate::error::{CoreError, Result};
 use crate::integrate::SwitchedSystem;
 use crate::model::compile::{CompiledModel, Resolved, Sparse};
@@ -83,9 +85,97 @@ impl Drive {
 
 struct WheelRailTerms<'a> {
     rows: [Option<&'a Sparse>; 3],
+    /// The same coordinates as fixed arrays for the state gather and the force scatter (`None`
+    /// when a coordinate has more than [`GATHER_TERMS`] terms: `rows` are used then).
+    gather: Option<WheelsetGather>,
     law: &'a WheelRailLaw,
     /// Distance behind the leading wheelset \[m\] (x_max − x ≥ 0).
     offset: f64,
+    /// Whether the element's prepared speed is the previous element's (the same nominal rolling
+    /// radius): 1/V and V/r₀ are then not made again.
+    shares_speed: bool,
+}
+
+/// Most terms of one wheelset coordinate (y, ψ or ϑ) held in a [`WheelsetGather`].
+const GATHER_TERMS: usize = 6;
+
+/// A wheelset's three coordinates (y, ψ, ϑ) by their terms in fixed arrays: coordinate a has
+/// `len[a]` terms, DOF `index[a][j]` with coefficient `coef[a][j]` (ϑ none without a torsion
+/// coordinate), in the order of the model's coordinate.
+#[derive(Debug, Clone, Copy)]
+struct WheelsetGather {
+    index: [[usize; GATHER_TERMS]; 3],
+    coef: [[f64; GATHER_TERMS]; 3],
+    len: [usize; 3],
+}
+
+impl WheelsetGather {
+    /// The coordinates `rows`, if none has more than [`GATHER_TERMS`] terms.
+    fn new(rows: &[Option<&Sparse>; 3]) -> Option<Self> {
+        let mut g = WheelsetGather {
+            index: [[0; GATHER_TERMS]; 3],
+            coef: [[0.0; GATHER_TERMS]; 3],
+            len: [0; 3],
+        };
+        for (a, row) in rows.iter().enumerate() {
+            let row: &[(usize, f64)] = row.map_or(&[], |r| r.as_slice());
+            if row.len() > GATHER_TERMS {
+                return None;
+            }
+            for (j, &(i, c)) in row.iter().enumerate() {
+                g.index[a][j] = i;
+                g.coef[a][j] = c;
+            }
+            g.len[a] = row.len();
+        }
+        Some(g)
+    }
+
+    /// The wheelset's \[y, ψ, ϑ, ẏ, ψ̇, ϑ̇\] at configuration `q` and velocities `v`: each the sum
+    /// of its terms in order (as [`dot`] sums them; 0 for a missing coordinate).
+    #[inline(always)]
+    fn state(&self, q: &[f64], v: &[f64]) -> [f64; 6] {
+        let mut x = [0.0; 6];
+        for a in 0..3 {
+            let len = self.len[a].min(GATHER_TERMS);
+            if len == 0 {
+                continue;
+            }
+            let (mut sq, mut sv) = (-0.0, -0.0);
+            for j in 0..len {
+                let (i, c) = (self.index[a][j], self.coef[a][j]);
+                sq += c * q[i];
+                sv += c * v[i];
+            }
+            x[a] = sq;
+            x[3 + a] = sv;
+        }
+        x
+    }
+
+    /// Add the generalised forces `g` on (y, ψ, ϑ) to `qf` along the coordinates' terms.
+    #[inline(always)]
+    fn scatter(&self, g: &[f64; 3], qf: &mut [f64]) {
+        for (a, ga) in g.iter().enumerate() {
+            for j in 0..self.len[a].min(GATHER_TERMS) {
+                qf[self.index[a][j]] += self.coef[a][j] * ga;
+            }
+        }
+    }
+}
+
+/// What an evaluation makes of each wheel/rail element's outputs besides its generalised forces
+/// (ordered: each level includes the one before).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default)]
+enum WheelOutputs {
+    /// The generalised forces alone (the right-hand side's stages).
+    #[default]
+    Forces,
+    /// Each wheel's vertical force and L/V too ([`WheelRailLaw::wheel_loads_into`]): what the
+    /// derailment checks read at every step end.
+    Loads,
+    /// Every contact detail ([`WheelRailLaw::forces_at`]): recorded rows and outputs.
+    Details,
 }
 
 /// Sampled track irregularities with the leading wheelset's track position at t = 0.
@@ -119,10 +209,10 @@ struct Scratch {
     /// J_S·q̇ of the velocity projection.
     jv: Vec<f64>,
     /// The last forces of each wheel/rail element, in element order: the generalised forces
-    /// always, the wheels' details only when `details` is set.
+    /// always, the wheels' vertical forces and L/V or all their details as `outputs` says.
     forces: Vec<WheelsetForces>,
-    /// Whether `forces` holds the wheels' details of the cached evaluation.
-    details: bool,
+    /// What `forces` holds of the cached evaluation.
+    outputs: WheelOutputs,
     /// The nonzero pattern of `constrained_minv`.
     constrained_minv_rows: SparseRows,
     /// Each Jenkins element's deflection d \[m\] or \[rad\] and break-out F \[N\] or \[N·m\] (dither
@@ -189,10 +279,10 @@ pub struct ModelSystem<'a> {
     fused: Option<BlockRows>,
     /// Bumped by every change of the discrete state or the inputs (it keys the evaluation cache).
     version: u64,
-    /// Whether the event functions' evaluation also makes the wheels' contact details (a run
-    /// whose derailment checks read them at every step end: that evaluation is then the one the
-    /// checks read, instead of the wheel/rail elements run a second time for them).
-    event_details: bool,
+    /// What the event functions' evaluation makes of the wheels' outputs (their vertical forces
+    /// and L/V for a run whose derailment checks read them at every step end: that evaluation is
+    /// then the one the checks read, instead of the wheel/rail elements run a second time).
+    event_outputs: WheelOutputs,
     scratch: RefCell<Scratch>,
 }
 
@@ -226,23 +316,36 @@ fn dot(c: &Sparse, x: &[f64]) -> f64 {
 fn wheel_rail_generalised(
     law: &WheelRailLaw,
     state: &WheelsetState,
-    speed: f64,
+    speed: &RollingSpeed,
     inputs: &TrackInputs,
 ) -> Result<[f64; 3]> {
-    law.generalised_forces(state, speed, inputs)
+    law.generalised_forces_at(state, speed, inputs)
 }
 
-/// [`WheelRailLaw::forces`] (with the wheels' details), out of line like
+/// [`WheelRailLaw::wheel_loads_into`] (the wheels' vertical forces and L/V), out of line like
+/// [`wheel_rail_generalised`].
+#[inline(never)]
+fn wheel_rail_loads(
+    law: &WheelRailLaw,
+    state: &WheelsetState,
+    speed: &RollingSpeed,
+    inputs: &TrackInputs,
+    out: &mut WheelsetForces,
+) -> Result<()> {
+    law.wheel_loads_into(state, speed, inputs, out)
+}
+
+/// [`WheelRailLaw::forces_at`] (with the wheels' details), out of line like
 /// [`wheel_rail_generalised`].
 #[inline(never)]
 fn wheel_rail_forces(
     law: &WheelRailLaw,
     state: &WheelsetState,
-    speed: f64,
+    speed: &RollingSpeed,
     inputs: &TrackInputs,
     out: &mut WheelsetForces,
 ) -> Result<()> {
-    law.forces(state, speed, inputs, out)
+    law.forces_at(state, speed, inputs, out)
 }
 
 /// a·b of two equal-length dense rows.
@@ -461,11 +564,19 @@ impl<'a> ModelSystem<'a> {
                     torsion,
                     element,
                     position,
-                } => wheel_rail.push(WheelRailTerms {
-                    rows: [Some(lateral), Some(yaw), torsion.as_ref()],
-                    law: element,
-                    offset: lead - position,
-                }),
+                } => {
+                    let rows = [Some(lateral), Some(yaw), torsion.as_ref()];
+                    let shares_speed = wheel_rail
+                        .last()
+                        .is_some_and(|w: &WheelRailTerms<'_>| w.law.same_rolling_speed(element));
+                    wheel_rail.push(WheelRailTerms {
+                        rows,
+                        gather: WheelsetGather::new(&rows),
+                        law: element,
+                        offset: lead - position,
+                        shares_speed,
+                    });
+                }
             }
         }
         let state = scalar.iter().map(|(_, l)| l.initial_state()).collect();
@@ -592,7 +703,7 @@ impl<'a> ModelSystem<'a> {
             rhs: Vec::with_capacity(k * (n + k)),
             jv: Vec::with_capacity(k),
             forces: vec![WheelsetForces::default(); wheel_rail.len()],
-            details: false,
+            outputs: WheelOutputs::Forces,
             u: vec![0.0; width],
             acc_blocks: vec![0.0; 4 * n.div_ceil(4)],
             jenkins_dc: vec![(0.0, 0.0); jenkins.len()],
@@ -631,7 +742,7 @@ impl<'a> ModelSystem<'a> {
             minv_jt,
             fused,
             version: 0,
-            event_details: false,
+            event_outputs: WheelOutputs::Forces,
             scratch: RefCell::new(scratch),
         })
     }
@@ -670,11 +781,15 @@ impl<'a> ModelSystem<'a> {
     }
 
     /// Make the event functions' evaluation (at the end of every step of a method with located
-    /// events, when the model has rigid sliders) also fill the wheels' contact details, for a run
-    /// that reads them at every step end ([`ModelSystem::wheel_forces`]). The numbers are the same
-    /// either way.
+    /// events, when the model has rigid sliders) also make each wheel's vertical force and L/V,
+    /// for a run that reads them at every step end ([`ModelSystem::wheel_loads`]). The numbers
+    /// are the same either way.
     pub fn set_event_details(&mut self, on: bool) {
-        self.event_details = on;
+        self.event_outputs = if on {
+            WheelOutputs::Loads
+        } else {
+            WheelOutputs::Forces
+        };
     }
 
     /// Forward speed at time `t` \[m/s\].
@@ -704,24 +819,6 @@ impl<'a> ModelSystem<'a> {
     /// The wheel/rail laws, in element order.
     pub fn wheel_rail_laws(&self) -> Vec<&WheelRailLaw> {
         self.wheel_rail.iter().map(|w| w.law).collect()
-    }
-
-    /// The track inputs at wheelset `w` at time `t` (zero without a track).
-    #[inline]
-    fn track_inputs(&self, w: usize, t: f64) -> TrackInputs {
-        match &self.track {
-            None => TrackInputs::default(),
-            Some(tr) => {
-                let x = tr.lead_start + self.distance_at(t) - self.wheel_rail[w].offset;
-                let (values, slope) = tr.samples.at(x);
-                TrackInputs {
-                    alignment: values[0],
-                    alignment_rate: self.speed_at(t) * slope,
-                    cross_level: values[1],
-                    gauge: values[2],
-                }
-            }
-        }
     }
 
     /// Jenkins element `j`'s deflection d \[m\] or \[rad\] and break-out F \[N\] or \[N·m\] at
@@ -766,7 +863,7 @@ impl<'a> ModelSystem<'a> {
     ) {
         let n = self.n;
         let mut s = self.scratch.borrow_mut();
-        self.evaluate(t, y, &mut s, true);
+        self.evaluate(t, y, &mut s, WheelOutputs::Details);
         let (q, v) = (&y[..n], &y[n..2 * n]);
         let dither = self.dither_factor(t);
         let (mut slider, mut scalar, mut wr) = (0, 0, 0);
@@ -806,25 +903,25 @@ impl<'a> ModelSystem<'a> {
     /// `None` otherwise.
     pub fn cached_wheel_forces(&self, t: f64, y: &[f64]) -> Option<Vec<WheelsetForces>> {
         let s = self.scratch.borrow();
-        (self.is_cached(&s, t, y) && s.details).then(|| s.forces.clone())
+        (self.is_cached(&s, t, y) && s.outputs == WheelOutputs::Details).then(|| s.forces.clone())
     }
 
     /// The wheel/rail elements' forces at (`t`, `y`) into `wheels` (element order), from the last
     /// evaluation when it was at exactly this time, state and discrete state, else evaluated.
     pub fn wheel_forces(&self, t: f64, y: &[f64], wheels: &mut [WheelsetForces]) {
         let mut s = self.scratch.borrow_mut();
-        self.evaluate(t, y, &mut s, true);
+        self.evaluate(t, y, &mut s, WheelOutputs::Details);
         wheels.copy_from_slice(&s.forces);
     }
 
     /// Each wheel's vertical force \[N\] and L/V \[-\] at (`t`, `y`) into `out` (two per
-    /// wheel/rail element, in element order, right wheel first), from the last evaluation with the
-    /// wheels' details when it was at exactly this time, state and discrete state, else
-    /// evaluated: what the derailment checks read at every step end, without copying the rest of
-    /// the details.
+    /// wheel/rail element, in element order, right wheel first), from the last evaluation when it
+    /// was at exactly this time, state and discrete state, else evaluated with them (and without
+    /// the other contact details, [`WheelRailLaw::wheel_loads_into`]: the same numbers): what the
+    /// derailment checks read at every step end.
     pub fn wheel_loads(&self, t: f64, y: &[f64], out: &mut [[f64; 2]]) {
         let mut s = self.scratch.borrow_mut();
-        self.evaluate(t, y, &mut s, true);
+        self.evaluate(t, y, &mut s, WheelOutputs::Loads);
         for (o, f) in out.chunks_exact_mut(2).zip(&s.forces) {
             o[0] = [f.right.vertical_force, f.right.l_over_v];
             o[1] = [f.left.vertical_force, f.left.l_over_v];
@@ -914,20 +1011,20 @@ impl<'a> ModelSystem<'a> {
 
     /// Accelerations (into `s.acc`) and holding forces of the stuck sliders (into `s.hold`, by
     /// slider index) at time `t` and state `y`, the wheel/rail elements' generalised forces into
-    /// `s.forces` and, with `details`, their wheels' details too. The same inputs (time, state and
+    /// `s.forces` and their wheels' outputs as `want` says. The same inputs (time, state and
     /// discrete state, compared bit for bit) give the same results, so an evaluation that repeats
     /// the last one (the event check at a step's end and the next step's first stage, the
-    /// recorded outputs) is taken from it; details asked of an evaluation made without them are
-    /// added by evaluating the wheel/rail elements alone once more ([`WheelRailLaw::forces`],
-    /// the same numbers as the evaluation's [`WheelRailLaw::generalised_forces`]).
-    fn evaluate(&self, t: f64, y: &[f64], s: &mut Scratch, details: bool) {
+    /// recorded outputs) is taken from it; outputs asked of an evaluation made without them are
+    /// added by evaluating the wheel/rail elements alone once more (the same numbers: the force
+    /// law is one evaluation whatever it writes out).
+    fn evaluate(&self, t: f64, y: &[f64], s: &mut Scratch, want: WheelOutputs) {
         if self.is_cached(s, t, y) {
-            if details && !s.details {
-                self.wheel_details(t, y, s);
+            if want > s.outputs {
+                self.wheel_outputs(t, y, s, want);
             }
             return;
         }
-        self.evaluate_uncached(t, y, s, details);
+        self.evaluate_uncached(t, y, s, want);
         s.cached = true;
         s.key_version = self.version;
         s.key_t = t.to_bits();
@@ -936,35 +1033,88 @@ impl<'a> ModelSystem<'a> {
         }
     }
 
-    /// Wheel/rail element `k`'s generalised forces at time `t` \[s\], state (`q`, `v`) and
-    /// forward speed `speed` \[m/s\], with its contact details into `out` when `details` is set.
+    /// The leading wheelset's track position at time `t` \[m\] (0 without a track): the
+    /// per-evaluation part of [`ModelSystem::wheelset_inputs`].
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
+    fn lead_position(&self, t: f64) -> f64 {
+        self.track
+            .as_ref()
+            .map_or(0.0, |tr| tr.lead_start + self.distance_at(t))
+    }
+
+    /// The track inputs at wheelset `k` with the leading wheelset at track position `lead`
+    /// \[m\] ([`ModelSystem::lead_position`]) and forward speed `speed` \[m/s\] (zero without
+    /// a track): the time's part of the position made once per evaluation.
+    #[inline(always)]
+    fn wheelset_inputs(&self, k: usize, lead: f64, speed: f64) -> TrackInputs {
+        match &self.track {
+            None => TrackInputs::default(),
+            Some(tr) => {
+                let x = lead - self.wheel_rail[k].offset;
+                let (values, slope) = tr.samples.at(x);
+                TrackInputs {
+                    alignment: values[0],
+                    alignment_rate: speed * slope,
+                    cross_level: values[1],
+                    gauge: values[2],
+                }
+            }
+        }
+    }
+
+    /// Wheel/rail element `k`'s prepared speed at forward speed `speed` \[m/s\]: `prev` (the
+    /// previous element's) when the element shares it, else made (and kept in `prev`).
+    #[inline(always)]
+    fn rolling_speed(
+        &self,
+        k: usize,
+        speed: f64,
+        prev: &mut Option<RollingSpeed>,
+    ) -> Result<RollingSpeed> {
+        let w = &self.wheel_rail[k];
+        if let (true, Some(rs)) = (w.shares_speed, *prev) {
+            return Ok(rs);
+        }
+        let rs = w.law.rolling_speed(speed);
+        *prev = rs.as_ref().ok().copied();
+        rs
+    }
+
+    /// Wheel/rail element `k`'s generalised forces at state (`q`, `v`), prepared speed `speed`
+    /// and track inputs `inputs`, with its wheels' outputs into `out` as `want` says.
+    #[inline(always)]
     fn wheelset_forces(
         &self,
         k: usize,
-        t: f64,
         q: &[f64],
         v: &[f64],
-        speed: f64,
-        details: bool,
+        speed: &RollingSpeed,
+        inputs: &TrackInputs,
+        want: WheelOutputs,
         out: &mut WheelsetForces,
     ) -> Result<[f64; 3]> {
         let state = self.wheelset_state(k, q, v);
-        let inputs = self.track_inputs(k, t);
         let law = self.wheel_rail[k].law;
-        if details {
-            wheel_rail_forces(law, &state, speed, &inputs, out).map(|()| out.generalised)
-        } else {
-            wheel_rail_generalised(law, &state, speed, &inputs)
+        match want {
+            WheelOutputs::Forces => wheel_rail_generalised(law, &state, speed, inputs),
+            WheelOutputs::Loads => {
+                wheel_rail_loads(law, &state, speed, inputs, out).map(|()| out.generalised)
+            }
+            WheelOutputs::Details => {
+                wheel_rail_forces(law, &state, speed, inputs, out).map(|()| out.generalised)
+            }
         }
     }
 
     /// Wheel/rail element `k`'s state at configuration `q` and velocities `v`.
     #[inline(always)]
     fn wheelset_state(&self, k: usize, q: &[f64], v: &[f64]) -> WheelsetState {
+        let w = &self.wheel_rail[k];
+        if let Some(g) = &w.gather {
+            return WheelsetState::from_array(g.state(q, v));
+        }
         let mut x = [0.0; 6];
-        for (a, row) in self.wheel_rail[k].rows.iter().enumerate() {
+        for (a, row) in w.rows.iter().enumerate() {
             if let Some(row) = row {
                 x[a] = dot(row, q);
                 x[3 + a] = dot(row, v);
@@ -973,28 +1123,64 @@ impl<'a> ModelSystem<'a> {
         WheelsetState::from_array(x)
     }
 
-    /// The wheel/rail elements' forces with their details at (t, y) into `s.forces`.
-    fn wheel_details(&self, t: f64, y: &[f64], s: &mut Scratch) {
+    /// Every wheel/rail element's forces at (t, y) into `forces` (element order) with its wheels'
+    /// outputs as `want` says, each element's generalised forces also given to `put` (element
+    /// index, forces); false (the first error kept in `error`) when one failed.
+    #[inline(always)]
+    fn wheelsets(
+        &self,
+        t: f64,
+        y: &[f64],
+        forces: &mut [WheelsetForces],
+        error: &mut Option<CoreError>,
+        want: WheelOutputs,
+        mut put: impl FnMut(usize, &[f64; 3]),
+    ) -> bool {
         let n = self.n;
         let (q, v) = (&y[..n], &y[n..2 * n]);
         let speed = self.speed_at(t);
-        for (k, w) in self.wheel_rail.iter().enumerate() {
-            let state = self.wheelset_state(k, q, v);
-            let inputs = self.track_inputs(k, t);
-            if let Err(e) = wheel_rail_forces(w.law, &state, speed, &inputs, &mut s.forces[k]) {
-                s.error.get_or_insert(e);
+        let lead = self.lead_position(t);
+        let mut prev = None;
+        let mut ok = true;
+        for (k, out) in forces.iter_mut().enumerate() {
+            let inputs = self.wheelset_inputs(k, lead, speed);
+            let result = self
+                .rolling_speed(k, speed, &mut prev)
+                .and_then(|rs| self.wheelset_forces(k, q, v, &rs, &inputs, want, out));
+            match result {
+                Ok(g) => {
+                    out.generalised = g;
+                    put(k, &g);
+                }
+                Err(e) => {
+                    error.get_or_insert(e);
+                    ok = false;
+                }
             }
         }
-        s.details = true;
+        ok
+    }
+
+    /// The wheel/rail elements' forces with their wheels' outputs as `want` says at (t, y) into
+    /// `s.forces` (for an evaluation made with less).
+    fn wheel_outputs(&self, t: f64, y: &[f64], s: &mut Scratch, want: WheelOutputs) {
+        self.wheelsets(t, y, &mut s.forces, &mut s.error, want, |_, _| {});
+        s.outputs = want;
     }
 
     /// [`ModelSystem::evaluate_uncached`] without rigid sliders: every force into `s.u`, then the
     /// accelerations as one product ([`ModelSystem::fused`]).
-    fn evaluate_fused(&self, op: &BlockRows, t: f64, y: &[f64], s: &mut Scratch, details: bool) {
+    fn evaluate_fused(
+        &self,
+        op: &BlockRows,
+        t: f64,
+        y: &[f64],
+        s: &mut Scratch,
+        want: WheelOutputs,
+    ) {
         let n = self.n;
         let (q, v) = (&y[..n], &y[n..2 * n]);
         let dither = self.dither_factor(t);
-        let speed = self.speed_at(t);
         let jenkins_ready = s.jenkins_ready
             && s.jenkins_t == t.to_bits()
             && s.jenkins_q.iter().zip(q).all(|(k, x)| *k == x.to_bits());
@@ -1021,21 +1207,12 @@ impl<'a> ModelSystem<'a> {
                 law.force(dot(coord, q), rate, &self.state[e], cap)
             };
         }
-        let mut failed = false;
-        for k in 0..self.wheel_rail.len() {
-            let result = self.wheelset_forces(k, t, q, v, speed, details, &mut s.forces[k]);
-            match result {
-                Ok(g) => {
-                    s.forces[k].generalised = g;
-                    u[2 * n + nnl + 3 * k..2 * n + nnl + 3 * k + 3].copy_from_slice(&g);
-                }
-                Err(e) => {
-                    s.error.get_or_insert(e);
-                    failed = true;
-                }
-            }
-        }
-        s.details = details;
+        let wr = &mut u[2 * n + nnl..];
+        let ok = self.wheelsets(t, y, &mut s.forces, &mut s.error, want, |k, g| {
+            wr[3 * k..3 * k + 3].copy_from_slice(g);
+        });
+        let failed = !ok;
+        s.outputs = want;
         op.apply(u, &mut s.acc_blocks);
         s.acc.copy_from_slice(&s.acc_blocks[..n]);
         if failed {
@@ -1075,16 +1252,15 @@ impl<'a> ModelSystem<'a> {
         }
     }
 
-    fn evaluate_uncached(&self, t: f64, y: &[f64], s: &mut Scratch, details: bool) {
+    fn evaluate_uncached(&self, t: f64, y: &[f64], s: &mut Scratch, want: WheelOutputs) {
         let n = self.n;
         let (q, v) = (&y[..n], &y[n..2 * n]);
         self.ensure_stuck(s);
         if let Some(op) = &self.fused {
-            return self.evaluate_fused(op, t, y, s, details);
+            return self.evaluate_fused(op, t, y, s, want);
         }
         let qf = &mut s.q_force[..n];
         let dither = self.dither_factor(t);
-        let speed = self.speed_at(t);
         // The Jenkins elements' deflections and break-outs of the step end's commit, when this
         // evaluation is at its time and configuration (the same numbers, made once).
         let jenkins_ready = s.jenkins_ready
@@ -1134,26 +1310,25 @@ impl<'a> ModelSystem<'a> {
                 qf[i] -= c * f;
             }
         }
-        for (k, w) in self.wheel_rail.iter().enumerate() {
-            let result = self.wheelset_forces(k, t, q, v, speed, details, &mut s.forces[k]);
-            let g = match result {
-                Ok(g) => g,
-                Err(e) => {
-                    s.error.get_or_insert(e);
-                    qf.fill(f64::NAN);
-                    continue;
-                }
-            };
-            s.forces[k].generalised = g;
-            for (row, ga) in w.rows.iter().zip(g) {
-                if let Some(row) = row {
-                    for &(i, c) in row.iter() {
-                        qf[i] += c * ga;
+        let ok = self.wheelsets(t, y, &mut s.forces, &mut s.error, want, |k, g| {
+            let w = &self.wheel_rail[k];
+            match &w.gather {
+                Some(gather) => gather.scatter(g, qf),
+                None => {
+                    for (row, ga) in w.rows.iter().zip(g) {
+                        if let Some(row) = row {
+                            for &(i, c) in row.iter() {
+                                qf[i] += c * ga;
+                            }
+                        }
                     }
                 }
             }
+        });
+        if !ok {
+            qf.fill(f64::NAN);
         }
-        s.details = details;
+        s.outputs = want;
         self.add_prescribed(t, qf);
         // The accelerations with the stuck sliders' holding forces: the constrained inverse mass
         // times the generalised forces; the holding forces likewise.
@@ -1292,7 +1467,7 @@ impl<'a> ModelSystem<'a> {
     /// The holding force of slider `k` with the present discrete states at (t, y) \[N\].
     fn holding_force(&self, k: usize, t: f64, y: &[f64]) -> f64 {
         let mut s = self.scratch.borrow_mut();
-        self.evaluate(t, y, &mut s, false);
+        self.evaluate(t, y, &mut s, WheelOutputs::Forces);
         s.hold[k]
     }
 
@@ -1343,7 +1518,7 @@ impl SwitchedSystem for ModelSystem<'_> {
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let n = self.n;
         let mut s = self.scratch.borrow_mut();
-        self.evaluate(t, y, &mut s, false);
+        self.evaluate(t, y, &mut s, WheelOutputs::Forces);
         dydt[..n].copy_from_slice(&y[n..2 * n]);
         dydt[n..2 * n].copy_from_slice(&s.acc);
     }
@@ -1353,7 +1528,7 @@ impl SwitchedSystem for ModelSystem<'_> {
             return;
         }
         let mut s = self.scratch.borrow_mut();
-        self.evaluate(t, y, &mut s, self.event_details);
+        self.evaluate(t, y, &mut s, self.event_outputs);
         for (k, value) in values.iter_mut().enumerate().take(self.sliders.len()) {
             *value = if self.direction[k] == 0.0 {
                 self.break_out(k, t, &y[..self.n]) - s.hold[k].abs()

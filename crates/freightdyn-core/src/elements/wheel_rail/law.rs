@@ -236,6 +236,53 @@ impl Details for WheelLoads {
     }
 }
 
+/// The vertical forces and L/V written into a [`WheelsetForces`] (its `right` and `left`
+/// `vertical_force` and `l_over_v`; the other details left as they were): the
+/// [`WheelLoads`] outputs where a caller keeps one buffer for both kinds of request
+/// ([`WheelRailLaw::wheel_loads_into`]).
+struct LoadsInto<'a>(&'a mut WheelsetForces);
+
+impl Details for LoadsInto<'_> {
+    const FULL: bool = false;
+    const LOADS: bool = true;
+    #[inline(always)]
+    fn put(&mut self, _wheel: usize, _detail: ContactDetail) {}
+    #[inline(always)]
+    fn put_loads(&mut self, wheel: usize, vertical: f64, l_over_v: f64) {
+        let d = if wheel == 0 {
+            &mut self.0.right
+        } else {
+            &mut self.0.left
+        };
+        d.vertical_force = vertical;
+        d.l_over_v = l_over_v;
+    }
+}
+
+/// A forward speed prepared for one element's force law ([`WheelRailLaw::rolling_speed`]): V
+/// \[m/s\] checked finite and > 0, 1/V \[s/m\] and the axle's spin Ω = V/r₀ \[rad/s\] at the
+/// element's nominal rolling radius r₀. A simulator makes it once per evaluation for all the
+/// elements of one radius (the `*_at` entry points) instead of once per element call; the
+/// forces are bit for bit those of the calls taking V.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RollingSpeed {
+    speed: f64,
+    inv_speed: f64,
+    spin: f64,
+}
+
+impl RollingSpeed {
+    /// Forward speed V \[m/s\].
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// The axle's spin Ω \[rad/s\].
+    pub fn spin(&self) -> f64 {
+        self.spin
+    }
+}
+
 /// What both wheels of one evaluation share: the state, forward speed V \[m/s\] and 1/V
 /// \[s/m\], the axle's spin Ω \[rad/s\], the roll rate σ·(ẏ − ẏ_a) \[rad/s\], each wheel's
 /// lateral force of the normal loads and of the flange spring \[N\].
@@ -508,8 +555,48 @@ impl WheelRailLaw {
         inputs: &TrackInputs,
         out: &mut WheelsetForces,
     ) -> Result<()> {
-        let spin = speed / self.params.rolling_radius;
-        self.forces_at_spin(state, speed, spin, inputs, out)
+        let rs = self.rolling_speed(speed)?;
+        self.forces_at(state, &rs, inputs, out)
+    }
+
+    /// Forward speed `speed` \[m/s\] prepared for this element's `*_at` calls: 1/V and the
+    /// spin V/r₀ at its nominal rolling radius r₀, made once (the same for every element of the
+    /// same r₀).
+    ///
+    /// # Errors
+    /// `InvalidInput` for a speed that is not finite and > 0.
+    #[inline]
+    pub fn rolling_speed(&self, speed: f64) -> Result<RollingSpeed> {
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(bad_speed(speed));
+        }
+        Ok(RollingSpeed {
+            speed,
+            inv_speed: 1.0 / speed,
+            spin: speed / self.params.rolling_radius,
+        })
+    }
+
+    /// Whether `other`'s [`Self::rolling_speed`] is this element's at every speed (the same
+    /// nominal rolling radius, bit for bit).
+    pub fn same_rolling_speed(&self, other: &WheelRailLaw) -> bool {
+        self.params.rolling_radius.to_bits() == other.params.rolling_radius.to_bits()
+    }
+
+    /// [`Self::forces`] at the prepared speed `speed` ([`Self::rolling_speed`]).
+    ///
+    /// # Errors
+    /// As [`Self::forces`] (the speed is checked when it is prepared).
+    #[inline]
+    pub fn forces_at(
+        &self,
+        state: &WheelsetState,
+        speed: &RollingSpeed,
+        inputs: &TrackInputs,
+        out: &mut WheelsetForces,
+    ) -> Result<()> {
+        out.generalised = self.evaluate(state, speed, inputs, out)?;
+        Ok(())
     }
 
     /// [`Self::forces`] with the axle's spin Ω \[rad/s\] given by the caller (a host that
@@ -527,11 +614,18 @@ impl WheelRailLaw {
         out: &mut WheelsetForces,
     ) -> Result<()> {
         // A bad speed is reported first (by `evaluate`), then a bad spin.
-        if speed.is_finite() && speed > 0.0 && !(spin.is_finite() && spin >= 0.0) {
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(bad_speed(speed));
+        }
+        if !(spin.is_finite() && spin >= 0.0) {
             return Err(bad("spin", spin, "must be finite and >= 0 [rad/s]"));
         }
-        out.generalised = self.evaluate(state, speed, spin, inputs, out)?;
-        Ok(())
+        let rs = RollingSpeed {
+            speed,
+            inv_speed: 1.0 / speed,
+            spin,
+        };
+        self.forces_at(state, &rs, inputs, out)
     }
 
     /// The generalised forces on (y, ψ, ϑ) alone (\[N\], \[N·m\], \[N·m\]): the same evaluation
@@ -547,8 +641,22 @@ impl WheelRailLaw {
         speed: f64,
         inputs: &TrackInputs,
     ) -> Result<[f64; 3]> {
-        let spin = speed / self.params.rolling_radius;
-        self.evaluate(state, speed, spin, inputs, &mut ())
+        let rs = self.rolling_speed(speed)?;
+        self.generalised_forces_at(state, &rs, inputs)
+    }
+
+    /// [`Self::generalised_forces`] at the prepared speed `speed` ([`Self::rolling_speed`]).
+    ///
+    /// # Errors
+    /// As [`Self::forces`] (the speed is checked when it is prepared).
+    #[inline]
+    pub fn generalised_forces_at(
+        &self,
+        state: &WheelsetState,
+        speed: &RollingSpeed,
+        inputs: &TrackInputs,
+    ) -> Result<[f64; 3]> {
+        self.evaluate(state, speed, inputs, &mut ())
     }
 
     /// A non-finite value of `state` or `inputs` as an `InvalidInput` error naming it.
@@ -592,37 +700,55 @@ impl WheelRailLaw {
         inputs: &TrackInputs,
         out: &mut WheelLoads,
     ) -> Result<()> {
-        let spin = speed / self.params.rolling_radius;
-        out.generalised = self.evaluate(state, speed, spin, inputs, out)?;
+        let rs = self.rolling_speed(speed)?;
+        out.generalised = self.evaluate(state, &rs, inputs, out)?;
         Ok(())
     }
 
-    /// The force law at forward speed `speed` \[m/s\] and axle spin `spin` \[rad/s\]: the
-    /// generalised forces, each wheel's outputs into `details`. The creep law is chosen here,
+    /// [`Self::wheel_loads`] at the prepared speed `speed` ([`Self::rolling_speed`]) into a
+    /// [`WheelsetForces`]: its generalised forces and each wheel's `vertical_force` and
+    /// `l_over_v` are set (bit for bit those [`Self::forces_at`] gives), its other details left
+    /// as they were.
+    ///
+    /// # Errors
+    /// As [`Self::forces`] (the speed is checked when it is prepared).
+    #[inline]
+    pub fn wheel_loads_into(
+        &self,
+        state: &WheelsetState,
+        speed: &RollingSpeed,
+        inputs: &TrackInputs,
+        out: &mut WheelsetForces,
+    ) -> Result<()> {
+        out.generalised = self.evaluate(state, speed, inputs, &mut LoadsInto(out))?;
+        Ok(())
+    }
+
+    /// The force law at the prepared forward speed and axle spin `speed`: the generalised
+    /// forces, each wheel's outputs into `details`. The creep law is chosen here,
     /// once per call: the linear and Vermeulen–Johnson laws are evaluated inline (they cannot
     /// fail), the others through [`ResolvedCreepLaw::forces`].
     #[inline(always)]
     fn evaluate<D: Details>(
         &self,
         state: &WheelsetState,
-        speed: f64,
-        spin: f64,
+        speed: &RollingSpeed,
         inputs: &TrackInputs,
         details: &mut D,
     ) -> Result<[f64; 3]> {
         match &self.creep_law {
             ResolvedCreepLaw::Linear => {
-                self.evaluate_with(state, speed, spin, inputs, details, |f, _, _, c| {
+                self.evaluate_with(state, speed, inputs, details, |f, _, _, c| {
                     Ok(linear_forces(f, c))
                 })
             }
             ResolvedCreepLaw::VermeulenJohnson => {
                 let mu = self.friction;
-                self.evaluate_with(state, speed, spin, inputs, details, |f, _, n, c| {
+                self.evaluate_with(state, speed, inputs, details, |f, _, n, c| {
                     Ok(super::creep::vermeulen_johnson(f, c, n, mu))
                 })
             }
-            law => self.evaluate_with(state, speed, spin, inputs, details, |f, ab, n, c| {
+            law => self.evaluate_with(state, speed, inputs, details, |f, ab, n, c| {
                 law.forces(f, ab, n, self.friction, &self.material, c)
             }),
         }
@@ -634,15 +760,11 @@ impl WheelRailLaw {
     fn evaluate_with<D: Details>(
         &self,
         state: &WheelsetState,
-        speed: f64,
-        spin: f64,
+        speed: &RollingSpeed,
         inputs: &TrackInputs,
         details: &mut D,
         creep: impl Fn(&CreepCoefficients, [f64; 2], f64, &Creepage) -> Result<CreepForces>,
     ) -> Result<[f64; 3]> {
-        if !(speed.is_finite() && speed > 0.0) {
-            return Err(bad_speed(speed));
-        }
         // One test of the sum (non-finite if any value is; finite values that overflow it are
         // looked at one by one and pass).
         let sum = state.y
@@ -659,8 +781,7 @@ impl WheelRailLaw {
             Self::check_finite(state, inputs)?;
         }
         let p = &self.params;
-        let v = speed;
-        let inv_v = 1.0 / v;
+        let v = speed.speed;
         let y_mid = state.y - inputs.alignment;
         let half_gauge = 0.5 * inputs.gauge;
         let (y_right, y_left) = (y_mid - half_gauge, y_mid + half_gauge);
@@ -708,8 +829,8 @@ impl WheelRailLaw {
         let k = Kinematics {
             state,
             speed: v,
-            inv_speed: inv_v,
-            spin,
+            inv_speed: speed.inv_speed,
+            spin: speed.spin,
             roll_rate,
             grav_lateral,
             flange_force,

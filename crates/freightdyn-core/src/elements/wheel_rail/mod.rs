@@ -17,7 +17,8 @@ pub use creep_df::{
 pub use geometry::{geometry_gains, GeometryGains, WheelContact};
 pub use inputs::{InputGains, LATERAL_INPUTS};
 pub use law::{
-    ContactDetail, TrackInputs, WheelLoads, WheelRailLaw, WheelsetForces, WheelsetState,
+    ContactDetail, RollingSpeed, TrackInputs, WheelLoads, WheelRailLaw, WheelsetForces,
+    WheelsetState,
 };
 
 use crate::model::CreepCoefficients;
