@@ -1656,6 +1656,79 @@ mod tests {
     }
 
     #[test]
+    fn step_end_wheel_loads_equal_the_recorded_details_bit_for_bit() {
+        // The derailment checks' evaluation makes each wheel's vertical force and L/V only
+        // (`wheel_loads`), a recorded row every detail (`outputs`, re-running the wheel/rail
+        // elements of an evaluation made with less): the same bits either way round, and the
+        // same accelerations as an evaluation with the generalised forces alone; for the hopper's
+        // 9 and 23 DOF models (one product) and the 9 DOF with rigid sliders (the assembled
+        // forces), every DOF displaced and moving.
+        for (dofs, rigid) in [("9dof", false), ("23dof", false), ("9dof", true)] {
+            let mut description = crate::model::vehicles::vehicle("ln-hopper", 6, dofs).unwrap();
+            if rigid {
+                for e in &mut description.elements {
+                    if let crate::model::Element::CoulombFriction {
+                        stick_stiffness, ..
+                    } = e
+                    {
+                        *stick_stiffness = None;
+                    }
+                }
+            }
+            let model = description.compile().unwrap();
+            let n = model.n();
+            let y: Vec<f64> = (0..2 * n)
+                .map(|i| 2e-4 * (0.7 * i as f64 + 0.3).sin())
+                .collect();
+            let nw = model
+                .elements
+                .iter()
+                .filter(|e| matches!(e, Resolved::WheelRail { .. }))
+                .count();
+            let details = |sys: &ModelSystem<'_>| {
+                let mut forces = vec![0.0; model.elements.len()];
+                let mut wheels = vec![WheelsetForces::default(); nw];
+                sys.outputs(0.0, &y, &mut forces, &mut wheels);
+                wheels
+            };
+            let loads = |sys: &ModelSystem<'_>| {
+                let mut out = vec![[0.0; 2]; 2 * nw];
+                sys.wheel_loads(0.0, &y, &mut out);
+                out
+            };
+            let rhs = |sys: &ModelSystem<'_>| {
+                let mut d = vec![0.0; 2 * n];
+                sys.rhs(0.0, &y, &mut d);
+                d.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            };
+            // Loads first, then the details of the same evaluation.
+            let a = ModelSystem::new(&model, 20.0, Vec::new()).unwrap();
+            assert_eq!(a.fused.is_some(), !rigid);
+            let loads_a = loads(&a);
+            let rhs_a = rhs(&a);
+            let wheels_a = details(&a);
+            // Details first (a recorded row), then the loads from them.
+            let b = ModelSystem::new(&model, 20.0, Vec::new()).unwrap();
+            let wheels_b = details(&b);
+            let loads_b = loads(&b);
+            // The right-hand side alone.
+            let c = ModelSystem::new(&model, 20.0, Vec::new()).unwrap();
+            assert_eq!(rhs(&c), rhs_a, "{dofs}");
+            assert_eq!(format!("{wheels_a:?}"), format!("{wheels_b:?}"), "{dofs}");
+            let mut finite = 0;
+            for (k, w) in wheels_b.iter().enumerate() {
+                for (j, d) in [&w.right, &w.left].into_iter().enumerate() {
+                    let bits = [d.vertical_force.to_bits(), d.l_over_v.to_bits()];
+                    assert_eq!(loads_a[2 * k + j].map(f64::to_bits), bits, "{dofs} {k} {j}");
+                    assert_eq!(loads_b[2 * k + j].map(f64::to_bits), bits, "{dofs} {k} {j}");
+                    finite += usize::from(d.vertical_force.is_finite());
+                }
+            }
+            assert_eq!(finite, 2 * nw, "{dofs}: every wheel loaded");
+        }
+    }
+
+    #[test]
     fn fused_accelerations_equal_the_mass_solve_of_the_element_forces() {
         // The one-product accelerations A·[q, q̇, f, g] against M⁻¹·Q assembled element by element
         // from each element's force (`outputs`) and solved with M's LU factors (no precomputed

@@ -354,6 +354,17 @@ fn bad_input_is_a_typed_error() {
             .unwrap_err();
         assert!(matches!(err, CoreError::InvalidInput { .. }), "{err}");
     }
+    // A speed prepared for the simulator's entry points: checked once, named in the error.
+    for v in [0.0, -3.0, f64::NAN, f64::INFINITY] {
+        let err = l.rolling_speed(v).unwrap_err();
+        assert!(
+            matches!(err, CoreError::InvalidInput { name: "speed", .. }),
+            "{err}"
+        );
+    }
+    let rs = l.rolling_speed(V).unwrap();
+    assert_eq!(rs.speed(), V);
+    assert_eq!(rs.spin(), V / l.params.rolling_radius);
     let inputs = TrackInputs {
         gauge: f64::INFINITY,
         ..TrackInputs::default()
@@ -919,9 +930,27 @@ fn wheel_loads_and_generalised_forces_equal_the_details_bit_for_bit() {
                 l.forces(&state, V, &inputs, &mut out).unwrap();
                 l.wheel_loads(&state, V, &inputs, &mut loads).unwrap();
                 let g = l.generalised_forces(&state, V, &inputs).unwrap();
+                // The prepared-speed entry points a simulator calls: the same bits.
+                let rs = l.rolling_speed(V).unwrap();
+                let g_at = l.generalised_forces_at(&state, &rs, &inputs).unwrap();
+                let mut out_at = WheelsetForces::default();
+                l.forces_at(&state, &rs, &inputs, &mut out_at).unwrap();
+                // Loads written into a buffer holding other numbers: only its generalised
+                // forces, vertical forces and L/V change.
+                let mut into = WheelsetForces::default();
+                into.right.rolling_radius = 7.0;
+                into.left.contact_angle = 8.0;
+                l.wheel_loads_into(&state, &rs, &inputs, &mut into).unwrap();
                 let bits = |v: [f64; 3]| v.map(f64::to_bits);
                 assert_eq!(bits(g), bits(out.generalised), "{state:?}");
                 assert_eq!(bits(loads.generalised), bits(out.generalised));
+                assert_eq!(bits(g_at), bits(out.generalised));
+                assert_eq!(bits(into.generalised), bits(out.generalised));
+                assert_eq!(format!("{out_at:?}"), format!("{out:?}"));
+                assert_eq!(
+                    (into.right.rolling_radius, into.left.contact_angle),
+                    (7.0, 8.0)
+                );
                 for (k, d) in [&out.right, &out.left].into_iter().enumerate() {
                     finite += usize::from(d.vertical_force.is_finite() && d.l_over_v.is_finite());
                     assert_eq!(
@@ -929,6 +958,9 @@ fn wheel_loads_and_generalised_forces_equal_the_details_bit_for_bit() {
                         d.vertical_force.to_bits()
                     );
                     assert_eq!(loads.l_over_v[k].to_bits(), d.l_over_v.to_bits());
+                    let i = if k == 0 { &into.right } else { &into.left };
+                    assert_eq!(i.vertical_force.to_bits(), d.vertical_force.to_bits());
+                    assert_eq!(i.l_over_v.to_bits(), d.l_over_v.to_bits());
                 }
             }
             // Most wheels keep their load (a lifted wheel's L/V is not finite).
