@@ -1682,6 +1682,8 @@ fn run_adaptive(
         if rec.user.is_cancelled() {
             stop.cancel();
         }
+        // The derailment checks at the grid point come before its row: one evaluation for both.
+        system.set_details_at(Some(t_next));
         let out = dp.run(system, t, y, t_next, stop, rec)?;
         stats.steps += out.run.steps;
         stats.events += out.run.events;

@@ -283,6 +283,9 @@ pub struct ModelSystem<'a> {
     /// and L/V for a run whose derailment checks read them at every step end: that evaluation is
     /// then the one the checks read, instead of the wheel/rail elements run a second time).
     event_outputs: WheelOutputs,
+    /// A time (its bits) whose derailment-check evaluation also makes every contact detail,
+    /// because the run records a row there next ([`ModelSystem::set_details_at`]).
+    details_at: Option<u64>,
     scratch: RefCell<Scratch>,
 }
 
@@ -743,6 +746,7 @@ impl<'a> ModelSystem<'a> {
             fused,
             version: 0,
             event_outputs: WheelOutputs::Forces,
+            details_at: None,
             scratch: RefCell::new(scratch),
         })
     }
@@ -790,6 +794,15 @@ impl<'a> ModelSystem<'a> {
         } else {
             WheelOutputs::Forces
         };
+    }
+
+    /// Make [`ModelSystem::wheel_loads`] at exactly time `t` \[s\] (`None`: at no time) evaluate
+    /// every contact detail instead of the vertical forces and L/V alone: for a run that checks
+    /// the derailment events at a point before it records a row there (the adaptive run's grid
+    /// points), so that the row's details come from the same evaluation instead of the wheel/rail
+    /// elements run once more. The numbers are the same either way.
+    pub fn set_details_at(&mut self, t: Option<f64>) {
+        self.details_at = t.map(f64::to_bits);
     }
 
     /// Forward speed at time `t` \[m/s\].
@@ -921,7 +934,12 @@ impl<'a> ModelSystem<'a> {
     /// derailment checks read at every step end.
     pub fn wheel_loads(&self, t: f64, y: &[f64], out: &mut [[f64; 2]]) {
         let mut s = self.scratch.borrow_mut();
-        self.evaluate(t, y, &mut s, WheelOutputs::Loads);
+        let want = if self.details_at == Some(t.to_bits()) {
+            WheelOutputs::Details
+        } else {
+            WheelOutputs::Loads
+        };
+        self.evaluate(t, y, &mut s, want);
         for (o, f) in out.chunks_exact_mut(2).zip(&s.forces) {
             o[0] = [f.right.vertical_force, f.right.l_over_v];
             o[1] = [f.left.vertical_force, f.left.l_over_v];
