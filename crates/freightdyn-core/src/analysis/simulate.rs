@@ -1101,6 +1101,7 @@ impl<'a> ModelSystem<'a> {
     /// Wheel/rail element `k`'s generalised forces at state (`q`, `v`), prepared speed `speed`
     /// and track inputs `inputs`, with its wheels' outputs into `out` as `want` says.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn wheelset_forces(
         &self,
         k: usize,

@@ -363,8 +363,8 @@ fn bad_input_is_a_typed_error() {
         );
     }
     let rs = l.rolling_speed(V).unwrap();
-    assert_eq!(rs.speed(), V);
-    assert_eq!(rs.spin(), V / l.params.rolling_radius);
+    assert_eq!(rs.speed().to_bits(), V.to_bits());
+    assert_eq!(rs.spin().to_bits(), (V / l.params.rolling_radius).to_bits());
     let inputs = TrackInputs {
         gauge: f64::INFINITY,
         ..TrackInputs::default()
