@@ -1664,4 +1664,333 @@ mod tests {
         }
         assert!(compared >= 10, "{compared} orbits compared");
     }
+
+    /// Study (docs/validation/limit_cycles.md, "5 DOF half car: the stable flange-bounded
+    /// branch", step study): the 5 DOF car from a 12.5 mm lateral disturbance of the leading
+    /// wheelset at speed V (env, default 25 m/s) for TEND s (default 40) with the shooting's
+    /// integrator (RK4, Jenkins sliders committed at step ends) at each step of HS (comma list,
+    /// default 1e-4,2.5e-5,1e-5 s), twice: from the disturbance and from it + 1e-9 m. Prints the
+    /// last cycles' maxima (the Poincaré section at the reference velocity's zero), the ten-cycle
+    /// amplitude spread, the two runs' separation, and with MONO=1 the finite-difference
+    /// monodromy's largest multipliers at the settled state with N = T/h steps per period.
+    #[test]
+    #[ignore = "a study, not a unit test: run it with --ignored study_5dof_flange_resolution"]
+    fn study_5dof_flange_resolution() {
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "5dof")
+            .unwrap()
+            .compile()
+            .unwrap();
+        let env = |k: &str, d: f64| -> f64 {
+            std::env::var(k)
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(d)
+        };
+        let hs: Vec<f64> = std::env::var("HS")
+            .unwrap_or_else(|_| "1e-4,2.5e-5,1e-5".into())
+            .split(',')
+            .map(|v| v.trim().parse().unwrap())
+            .collect();
+        let (v, tend) = (env("V", 25.0), env("TEND", 40.0));
+        let flow = ModelFlow::new(&model).unwrap();
+        let d = flow.dim();
+        let (_, row) = super::super::quasilinear::reference_row(&model, None).unwrap();
+        let (phase, refr) = model_functionals(&model, &row);
+        let token = CancelToken::default();
+        for &h in &hs {
+            let steps = (tend / h).round() as usize;
+            let mut runs = Vec::new();
+            let mut ends = Vec::new();
+            for pert in [0.0, 1e-9] {
+                let mut x = vec![0.0; d];
+                // The leading wheelset's lateral: its DOF of the largest coefficient.
+                let &(i, c) = row
+                    .iter()
+                    .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+                    .unwrap();
+                x[i] = (env("A0", 0.0125) + pert) / c;
+                let mut rec: Vec<(f64, f64)> = Vec::with_capacity(steps);
+                let t0 = std::time::Instant::now();
+                flow.flow(
+                    v,
+                    &mut x,
+                    tend,
+                    steps,
+                    &token,
+                    Some(&mut |y: &[f64]| {
+                        let r: f64 = y.iter().zip(&refr).map(|(a, b)| a * b).sum();
+                        let u: f64 = y.iter().zip(&phase).map(|(a, b)| a * b).sum();
+                        rec.push((r, u));
+                    }),
+                )
+                .unwrap();
+                println!("h {h:e} pert {pert:e}: {steps} steps in {:?}", t0.elapsed());
+                runs.push(rec);
+                ends.push(x);
+            }
+            // Maxima and minima of the reference (its velocity through zero), by a parabola
+            // through the three samples around each discrete extreme.
+            let extremes = |rec: &[(f64, f64)]| {
+                let mut maxima = Vec::new();
+                let mut minima = Vec::new();
+                for k in 1..rec.len() - 1 {
+                    let (a, b, c) = (rec[k - 1].0, rec[k].0, rec[k + 1].0);
+                    let den = a - 2.0 * b + c;
+                    if den == 0.0 {
+                        continue;
+                    }
+                    let s = 0.5 * (a - c) / den;
+                    let val = b - 0.25 * (a - c) * s;
+                    let t = (k as f64 + 1.0 + s) * h;
+                    if b > a && b >= c {
+                        maxima.push((t, val));
+                    } else if b < a && b <= c {
+                        minima.push((t, val));
+                    }
+                }
+                (maxima, minima)
+            };
+            let (mx, mn) = extremes(&runs[0]);
+            let nc = mx.len().min(mn.len());
+            let amps: Vec<f64> = (0..nc).map(|k| 0.5 * (mx[k].1 - mn[k].1)).collect();
+            let last = &amps[nc.saturating_sub(10)..];
+            let (lo, hi) = last
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), a| (l.min(*a), u.max(*a)));
+            let per = (mx[mx.len() - 1].0 - mx[mx.len() - 11].0) / 10.0;
+            println!(
+                "h {h:e}: {nc} cycles, last-10 amplitude {:.7} mm spread {:.3e} m ({:.2e} rel), period {per:.6} s",
+                1e3 * last.iter().sum::<f64>() / last.len() as f64,
+                hi - lo,
+                (hi - lo) / hi
+            );
+            let tail: Vec<String> = mx[mx.len().saturating_sub(30)..]
+                .iter()
+                .map(|(_, m)| format!("{:.9}", 1e3 * m))
+                .collect();
+            println!("h {h:e}: last maxima [mm] {}", tail.join(" "));
+            // Early and late spreads (quarters of the run).
+            for q in 1..=4 {
+                let k1 = nc * q / 4;
+                let k0 = k1.saturating_sub(10);
+                let w = &amps[k0..k1];
+                let (l, u) = w
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), a| (l.min(*a), u.max(*a)));
+                println!("h {h:e}: quarter {q} ten-cycle spread {:.3e} m", u - l);
+            }
+            let sep = |t0: f64, t1: f64| {
+                let (k0, k1) = ((t0 / h) as usize, ((t1 / h) as usize).min(steps));
+                (k0..k1)
+                    .map(|k| (runs[0][k].0 - runs[1][k].0).abs())
+                    .fold(0.0, f64::max)
+            };
+            println!(
+                "h {h:e}: separation of the 1e-9 m twin: [0,1] s {:.3e}, [1,5] s {:.3e}, [5,10] s {:.3e}, last 10 s {:.3e} m",
+                sep(0.0, 1.0),
+                sep(1.0, 5.0),
+                sep(5.0, 10.0),
+                sep(tend - 10.0, tend)
+            );
+            if env("MONO", 0.0) > 0.0 {
+                let n = (per / h).round() as usize;
+                let opts = PeriodicOptions {
+                    steps_per_period: n,
+                    fd_step: env("FD", 1e-6),
+                    ..PeriodicOptions::default()
+                };
+                let mut ph = phase.clone();
+                ph.resize(d, 0.0);
+                let mut rf = refr.clone();
+                rf.resize(d, 0.0);
+                let shooting = Shooting::new(&flow, ph, rf, opts, None).unwrap();
+                let (z, w) = shooting.start(&ends[0], per, v).unwrap();
+                let (r, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
+                let m = free_multipliers(&jac, &locked, d, v);
+                let rs = r
+                    .iter()
+                    .zip(&w)
+                    .map(|(a, b)| (a / b).abs())
+                    .fold(0.0, f64::max);
+                println!("h {h:e}: N {n}, scaled residual {rs:.3e}, locked {locked:?}");
+                println!("h {h:e}: |mu|,arg {:.4?}", &m[..6.min(m.len())]);
+            }
+            if env("SHOOT", 0.0) > 0.0 {
+                let n = (per / h).round() as usize;
+                let mut ph = phase.clone();
+                ph.resize(d, 0.0);
+                let mut rf = refr.clone();
+                rf.resize(d, 0.0);
+                for maxn in [1, 2, 4, env("MAXN", 8.0) as usize] {
+                    let opts = PeriodicOptions {
+                        steps_per_period: n,
+                        max_newton: maxn,
+                        fd_step: env("FD", 1e-6),
+                        tolerance: env("TOL", 1e-10),
+                        ..PeriodicOptions::default()
+                    };
+                    let shooting = Shooting::new(&flow, ph.clone(), rf.clone(), opts, None).unwrap();
+                    let t0 = std::time::Instant::now();
+                    match shooting.correct(&ends[0], per, v) {
+                        Ok(o) => {
+                            let mut m: Vec<(f64, f64)> =
+                                o.multipliers.iter().map(|z| (z.norm(), z.arg())).collect();
+                            m.sort_by(|a, b| b.0.total_cmp(&a.0));
+                            println!(
+                                "h {h:e}: shooting N {n} converged in {} its ({:?}): T {:.7} A {:.7} mm fmax {:.4} |mu|,arg {:.4?}",
+                                o.newton_iterations,
+                                t0.elapsed(),
+                                o.period,
+                                1e3 * o.amplitude,
+                                o.floquet_max,
+                                &m[..6.min(m.len())]
+                            );
+                            break;
+                        }
+                        Err(e) => println!("h {h:e}: shooting N {n} max_newton {maxn}: {e}"),
+                    }
+                }
+            }
+        }
+    }
+
+    /// The FD monodromy's multipliers (modulus, argument; largest first) from the shooting
+    /// Jacobian's first d columns, without the memory states held fixed (whose rows are e_i).
+    fn free_multipliers(jac: &DMatrix<f64>, locked: &[usize], d: usize, v: f64) -> Vec<(f64, f64)> {
+        let free: Vec<usize> = (0..d).filter(|i| !locked.contains(i)).collect();
+        let m = free.len();
+        let mut mono = vec![0.0; m * m];
+        for (a, &i) in free.iter().enumerate() {
+            for (b, &j) in free.iter().enumerate() {
+                mono[a * m + b] = jac[(i, j)] + if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let (mu, _, _) = eigen_dense(&mono, m, v).unwrap();
+        let mut out: Vec<(f64, f64)> = mu.iter().map(|z| (z.norm(), z.arg())).collect();
+        out.sort_by(|a, b| b.0.total_cmp(&a.0));
+        out
+    }
+
+    /// Study (docs/validation/limit_cycles.md, "5 DOF half car: the stable flange-bounded
+    /// branch"): the sensitivity of the settled flange-bounded motion. Settles TSET s (default
+    /// 20) from the 12.5 mm disturbance at speed V with the shooting's integrator at N steps per
+    /// period PER \[s\] (env; default the 25 m/s period 0.884234 s), then: the growth per period
+    /// of a perturbation of DELTA (renormalised each period, K periods: the largest Lyapunov
+    /// multiplier of the period map), the FD monodromy for each difference step of FDS.
+    #[test]
+    #[ignore = "a study, not a unit test: run it with --ignored study_5dof_flange_sensitivity"]
+    fn study_5dof_flange_sensitivity() {
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "5dof")
+            .unwrap()
+            .compile()
+            .unwrap();
+        let env = |k: &str, d: f64| -> f64 {
+            std::env::var(k)
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(d)
+        };
+        let list = |k: &str, d: &str| -> Vec<f64> {
+            std::env::var(k)
+                .unwrap_or_else(|_| d.into())
+                .split(',')
+                .map(|v| v.trim().parse().unwrap())
+                .collect()
+        };
+        let (v, per, tset) = (env("V", 25.0), env("PER", 0.884234), env("TSET", 20.0));
+        let flow = ModelFlow::new(&model).unwrap();
+        let d = flow.dim();
+        let n = model.n();
+        let (_, row) = super::super::quasilinear::reference_row(&model, None).unwrap();
+        let (mut phase, mut refr) = model_functionals(&model, &row);
+        phase.resize(d, 0.0);
+        refr.resize(d, 0.0);
+        let token = CancelToken::default();
+        for nper in list("NS", "2000,8000,20000") {
+            let steps = nper as usize;
+            let h = per / nper;
+            let mut x = vec![0.0; d];
+            let &(i, c) = row
+                .iter()
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+                .unwrap();
+            x[i] = 0.0125 / c;
+            let ns = (tset / per).round() as usize;
+            flow.flow(v, &mut x, ns as f64 * per, ns * steps, &token, None)
+                .unwrap();
+            let mut y = x.clone();
+            flow.flow(v, &mut y, per, steps, &token, None).unwrap();
+            let res = x
+                .iter()
+                .zip(&y)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            println!("N {steps} (h {h:.3e}): settled {ns} periods, one-period residual {res:.3e}");
+            // Scaled norm: positions and memory by 1, velocities by 1/ω.
+            let omega = 2.0 * PI / per;
+            let scale = |j: usize| if (n..2 * n).contains(&j) { 1.0 / omega } else { 1.0 };
+            let norm = |u: &[f64]| {
+                u.iter()
+                    .enumerate()
+                    .map(|(j, a)| (a * scale(j)).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            };
+            for delta in list("DELTA", "1e-10,1e-8") {
+                // A fixed pseudo-random start direction (deterministic).
+                let mut u: Vec<f64> = (0..d)
+                    .map(|j| ((j as f64 + 1.0) * 12.9898).sin() / scale(j))
+                    .collect();
+                let nu = norm(&u);
+                u.iter_mut().for_each(|a| *a /= nu);
+                let mut base = x.clone();
+                let mut growth = Vec::new();
+                for _ in 0..env("K", 20.0) as usize {
+                    let mut pert: Vec<f64> = base.iter().zip(&u).map(|(a, b)| a + delta * b).collect();
+                    flow.flow(v, &mut base, per, steps, &token, None).unwrap();
+                    flow.flow(v, &mut pert, per, steps, &token, None).unwrap();
+                    let diff: Vec<f64> = pert.iter().zip(&base).map(|(a, b)| a - b).collect();
+                    let g = norm(&diff) / delta;
+                    growth.push(g);
+                    u = diff.iter().map(|a| a / (g * delta)).collect();
+                }
+                let geo = growth.iter().map(|g| g.ln()).sum::<f64>() / growth.len() as f64;
+                println!(
+                    "N {steps}: delta {delta:e}: growth per period {:.3?}, geometric mean {:.4}",
+                    growth,
+                    geo.exp()
+                );
+            }
+            for fd in list("FDS", "1e-8,1e-6,1e-4") {
+                let opts = PeriodicOptions {
+                    steps_per_period: steps,
+                    fd_step: fd,
+                    ..PeriodicOptions::default()
+                };
+                let shooting = Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+                let (z, w) = shooting.start(&x, per, v).unwrap();
+                let (_, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
+                let m = free_multipliers(&jac, &locked, d, v);
+                println!("N {steps}: fd {fd:e}: locked {locked:?} |mu|,arg {:.4?}", &m[..5.min(m.len())]);
+            }
+            if env("SHOOT", 1.0) > 0.0 {
+                let opts = PeriodicOptions {
+                    steps_per_period: steps,
+                    max_newton: env("MAXN", 8.0) as usize,
+                    ..PeriodicOptions::default()
+                };
+                let shooting = Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+                match shooting.correct(&x, per, v) {
+                    Ok(o) => println!(
+                        "N {steps}: shooting converged in {}: T {:.7} A {:.7} mm fmax {:.4}",
+                        o.newton_iterations,
+                        o.period,
+                        1e3 * o.amplitude,
+                        o.floquet_max
+                    ),
+                    Err(e) => println!("N {steps}: shooting: {e}"),
+                }
+            }
+        }
+    }
 }
