@@ -1954,12 +1954,67 @@ mod tests {
                     growth.push(g);
                     u = diff.iter().map(|a| a / (g * delta)).collect();
                 }
+                let mut comp: Vec<(f64, String)> = u
+                    .iter()
+                    .enumerate()
+                    .map(|(j, a)| {
+                        let name = if j < n {
+                            model.dof_names[j].clone()
+                        } else if j < 2 * n {
+                            format!("{}'", model.dof_names[j - n])
+                        } else {
+                            format!("z{}", j - 2 * n)
+                        };
+                        ((a * scale(j)).abs(), name)
+                    })
+                    .collect();
+                comp.sort_by(|a, b| b.0.total_cmp(&a.0));
+                println!("N {steps}: delta {delta:e}: growing direction {:.3?}", &comp[..6.min(d)]);
                 let geo = growth.iter().map(|g| g.ln()).sum::<f64>() / growth.len() as f64;
                 println!(
                     "N {steps}: delta {delta:e}: growth per period {:.3?}, geometric mean {:.4}",
                     growth,
                     geo.exp()
                 );
+            }
+            if let Ok(path) = std::env::var("RET") {
+                // The Poincaré section at the reference's maxima over NR periods: the successive
+                // maxima (parabola through the samples around each), one per line.
+                let nr = env("NR", 200.0) as usize;
+                let mut y = x.clone();
+                let mut rec: Vec<f64> = Vec::with_capacity(nr * steps);
+                let mut states: Vec<Vec<f64>> = Vec::with_capacity(nr * steps);
+                flow.flow(
+                    v,
+                    &mut y,
+                    nr as f64 * per,
+                    nr * steps,
+                    &token,
+                    Some(&mut |s: &[f64]| {
+                        rec.push(s.iter().zip(&refr).map(|(a, b)| a * b).sum());
+                        states.push(s.to_vec());
+                    }),
+                )
+                .unwrap();
+                // Each line: time, the maximum, then [q, q̇] at the sample nearest it.
+                let mut out = String::new();
+                for k in 1..rec.len() - 1 {
+                    let (a, b, c) = (rec[k - 1], rec[k], rec[k + 1]);
+                    if b > a && b >= c {
+                        let den = a - 2.0 * b + c;
+                        let s = 0.5 * (a - c) / den;
+                        out.push_str(&format!(
+                            "{:.15e} {:.15e}",
+                            (k as f64 + 1.0 + s) * h,
+                            b - 0.25 * (a - c) * s
+                        ));
+                        for q in &states[k] {
+                            out.push_str(&format!(" {q:.15e}"));
+                        }
+                        out.push('\n');
+                    }
+                }
+                std::fs::write(format!("{path}_{steps}.txt"), out).unwrap();
             }
             for fd in list("FDS", "1e-8,1e-6,1e-4") {
                 let opts = PeriodicOptions {
