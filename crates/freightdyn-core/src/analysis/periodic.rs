@@ -1561,15 +1561,7 @@ mod tests {
             let (z, w) = shooting.start(&x, period, speed).unwrap();
             let (r, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
             let d = flow.dim();
-            let mut mono = vec![0.0; d * d];
-            for i in 0..d {
-                for j in 0..d {
-                    mono[i * d + j] = jac[(i, j)] + if i == j { 1.0 } else { 0.0 };
-                }
-            }
-            let (mu, _, _) = eigen_dense(&mono, d, speed).unwrap();
-            let mut m: Vec<(f64, f64)> = mu.iter().map(|z| (z.norm(), z.arg())).collect();
-            m.sort_by(|a, b| b.0.total_cmp(&a.0));
+            let m = free_multipliers(&jac, &locked, d, speed);
             println!("locked {locked:?} w {w:.3?}");
             println!("r {:.3?}", r);
             println!("|mu|,arg {m:.4?}");
@@ -2047,5 +2039,84 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The finding of docs/validation/limit_cycles.md ("5 DOF half car: the stable
+    /// flange-bounded branch"): the motion the 5 DOF car settles on at 25 m/s in flange contact
+    /// expands a small perturbation about tenfold per period (the renormalised growth of a
+    /// 1e-10 perturbation along the settled trajectory, the flow itself, not a derivative), and
+    /// the finite-difference monodromy at the settled state has a real multiplier of the same
+    /// size for difference steps 1e-8 and 1e-6; the attracting motion is therefore not a
+    /// hyperbolic stable orbit, and Newton on the one-period map has nothing smooth to converge
+    /// on. Measured 9.98 (growth, 20 periods) and 13.23 (monodromy) at N = 2000, 10.8 and 9.9 at
+    /// N = 20000 (the study `study_5dof_flange_sensitivity`); asserted: above 4.
+    #[test]
+    fn flange_bounded_motion_of_the_5dof_car_expands_about_tenfold_per_period() {
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "5dof")
+            .unwrap()
+            .compile()
+            .unwrap();
+        let (v, per, steps) = (25.0, 0.884234, 2000);
+        let flow = ModelFlow::new(&model).unwrap();
+        let d = flow.dim();
+        let n = model.n();
+        let (_, row) = super::super::quasilinear::reference_row(&model, None).unwrap();
+        let (mut phase, mut refr) = model_functionals(&model, &row);
+        phase.resize(d, 0.0);
+        refr.resize(d, 0.0);
+        let token = CancelToken::default();
+        let mut x = vec![0.0; d];
+        let &(i, c) = row
+            .iter()
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .unwrap();
+        x[i] = 0.0125 / c;
+        flow.flow(v, &mut x, 20.0 * per, 20 * steps, &token, None)
+            .unwrap();
+        let omega = 2.0 * PI / per;
+        let scale = |j: usize| if (n..2 * n).contains(&j) { 1.0 / omega } else { 1.0 };
+        let norm = |u: &[f64]| {
+            u.iter()
+                .enumerate()
+                .map(|(j, a)| (a * scale(j)).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let delta = 1e-10;
+        let mut u: Vec<f64> = (0..d)
+            .map(|j| ((j as f64 + 1.0) * 12.9898).sin() / scale(j))
+            .collect();
+        let nu = norm(&u);
+        u.iter_mut().for_each(|a| *a /= nu);
+        let mut base = x.clone();
+        let mut logs = Vec::new();
+        for k in 0..6 {
+            let mut pert: Vec<f64> = base.iter().zip(&u).map(|(a, b)| a + delta * b).collect();
+            flow.flow(v, &mut base, per, steps, &token, None).unwrap();
+            flow.flow(v, &mut pert, per, steps, &token, None).unwrap();
+            let diff: Vec<f64> = pert.iter().zip(&base).map(|(a, b)| a - b).collect();
+            let g = norm(&diff) / delta;
+            // The first period turns the arbitrary direction into the growing one.
+            if k > 0 {
+                logs.push(g.ln());
+            }
+            u = diff.iter().map(|a| a / (g * delta)).collect();
+        }
+        let growth = (logs.iter().sum::<f64>() / logs.len() as f64).exp();
+        assert!(growth > 4.0, "growth per period {growth}");
+        let mut largest = Vec::new();
+        for fd in [1e-8, 1e-6] {
+            let opts = PeriodicOptions {
+                steps_per_period: steps,
+                fd_step: fd,
+                ..PeriodicOptions::default()
+            };
+            let shooting = Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+            let (z, w) = shooting.start(&x, per, v).unwrap();
+            let (_, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
+            largest.push(free_multipliers(&jac, &locked, d, v)[0].0);
+        }
+        assert!(largest[0] > 2.0, "{largest:?}");
+        assert!((largest[0] - largest[1]).abs() < 0.1 * largest[0], "{largest:?}");
     }
 }
