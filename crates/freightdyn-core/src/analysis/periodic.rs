@@ -1748,7 +1748,9 @@ mod tests {
             let last = &amps[nc.saturating_sub(10)..];
             let (lo, hi) = last
                 .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), a| (l.min(*a), u.max(*a)));
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), a| {
+                    (l.min(*a), u.max(*a))
+                });
             let per = (mx[mx.len() - 1].0 - mx[mx.len() - 11].0) / 10.0;
             println!(
                 "h {h:e}: {nc} cycles, last-10 amplitude {:.7} mm spread {:.3e} m ({:.2e} rel), period {per:.6} s",
@@ -1768,7 +1770,9 @@ mod tests {
                 let w = &amps[k0..k1];
                 let (l, u) = w
                     .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), a| (l.min(*a), u.max(*a)));
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), a| {
+                        (l.min(*a), u.max(*a))
+                    });
                 println!("h {h:e}: quarter {q} ten-cycle spread {:.3e} m", u - l);
             }
             let sep = |t0: f64, t1: f64| {
@@ -1821,7 +1825,8 @@ mod tests {
                         tolerance: env("TOL", 1e-10),
                         ..PeriodicOptions::default()
                     };
-                    let shooting = Shooting::new(&flow, ph.clone(), rf.clone(), opts, None).unwrap();
+                    let shooting =
+                        Shooting::new(&flow, ph.clone(), rf.clone(), opts, None).unwrap();
                     let t0 = std::time::Instant::now();
                     match shooting.correct(&ends[0], per, v) {
                         Ok(o) => {
@@ -1920,7 +1925,13 @@ mod tests {
             println!("N {steps} (h {h:.3e}): settled {ns} periods, one-period residual {res:.3e}");
             // Scaled norm: positions and memory by 1, velocities by 1/ω.
             let omega = 2.0 * PI / per;
-            let scale = |j: usize| if (n..2 * n).contains(&j) { 1.0 / omega } else { 1.0 };
+            let scale = |j: usize| {
+                if (n..2 * n).contains(&j) {
+                    1.0 / omega
+                } else {
+                    1.0
+                }
+            };
             let norm = |u: &[f64]| {
                 u.iter()
                     .enumerate()
@@ -1938,7 +1949,8 @@ mod tests {
                 let mut base = x.clone();
                 let mut growth = Vec::new();
                 for _ in 0..env("K", 20.0) as usize {
-                    let mut pert: Vec<f64> = base.iter().zip(&u).map(|(a, b)| a + delta * b).collect();
+                    let mut pert: Vec<f64> =
+                        base.iter().zip(&u).map(|(a, b)| a + delta * b).collect();
                     flow.flow(v, &mut base, per, steps, &token, None).unwrap();
                     flow.flow(v, &mut pert, per, steps, &token, None).unwrap();
                     let diff: Vec<f64> = pert.iter().zip(&base).map(|(a, b)| a - b).collect();
@@ -1961,7 +1973,10 @@ mod tests {
                     })
                     .collect();
                 comp.sort_by(|a, b| b.0.total_cmp(&a.0));
-                println!("N {steps}: delta {delta:e}: growing direction {:.3?}", &comp[..6.min(d)]);
+                println!(
+                    "N {steps}: delta {delta:e}: growing direction {:.3?}",
+                    &comp[..6.min(d)]
+                );
                 let geo = growth.iter().map(|g| g.ln()).sum::<f64>() / growth.len() as f64;
                 println!(
                     "N {steps}: delta {delta:e}: growth per period {:.3?}, geometric mean {:.4}",
@@ -2014,20 +2029,49 @@ mod tests {
                     fd_step: fd,
                     ..PeriodicOptions::default()
                 };
-                let shooting = Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+                let shooting =
+                    Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
                 let (z, w) = shooting.start(&x, per, v).unwrap();
                 let (_, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
                 let m = free_multipliers(&jac, &locked, d, v);
-                println!("N {steps}: fd {fd:e}: locked {locked:?} |mu|,arg {:.4?}", &m[..5.min(m.len())]);
+                println!(
+                    "N {steps}: fd {fd:e}: locked {locked:?} |mu|,arg {:.4?}",
+                    &m[..5.min(m.len())]
+                );
             }
             if env("SHOOT", 1.0) > 0.0 {
+                // Start on the phase section: the step after which the reference velocity turns
+                // from positive to negative (a maximum), found over one period.
+                let mut vel = Vec::with_capacity(steps);
+                let mut probe = x.clone();
+                flow.flow(
+                    v,
+                    &mut probe,
+                    per,
+                    steps,
+                    &token,
+                    Some(&mut |y: &[f64]| {
+                        vel.push(y.iter().zip(&phase).map(|(a, b)| a * b).sum::<f64>())
+                    }),
+                )
+                .unwrap();
+                let k = (1..vel.len())
+                    .find(|&k| vel[k - 1] > 0.0 && vel[k] <= 0.0)
+                    .unwrap()
+                    + 1;
+                let mut xs = x.clone();
+                flow.flow(v, &mut xs, k as f64 * h, k, &token, None)
+                    .unwrap();
                 let opts = PeriodicOptions {
                     steps_per_period: steps,
                     max_newton: env("MAXN", 8.0) as usize,
+                    fd_step: env("FD", 1e-6),
+                    tolerance: env("TOL", 1e-10),
                     ..PeriodicOptions::default()
                 };
-                let shooting = Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
-                match shooting.correct(&x, per, v) {
+                let shooting =
+                    Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+                match shooting.correct(&xs, per, v) {
                     Ok(o) => println!(
                         "N {steps}: shooting converged in {}: T {:.7} A {:.7} mm fmax {:.4}",
                         o.newton_iterations,
@@ -2074,7 +2118,13 @@ mod tests {
         flow.flow(v, &mut x, 20.0 * per, 20 * steps, &token, None)
             .unwrap();
         let omega = 2.0 * PI / per;
-        let scale = |j: usize| if (n..2 * n).contains(&j) { 1.0 / omega } else { 1.0 };
+        let scale = |j: usize| {
+            if (n..2 * n).contains(&j) {
+                1.0 / omega
+            } else {
+                1.0
+            }
+        };
         let norm = |u: &[f64]| {
             u.iter()
                 .enumerate()
@@ -2117,6 +2167,9 @@ mod tests {
             largest.push(free_multipliers(&jac, &locked, d, v)[0].0);
         }
         assert!(largest[0] > 2.0, "{largest:?}");
-        assert!((largest[0] - largest[1]).abs() < 0.1 * largest[0], "{largest:?}");
+        assert!(
+            (largest[0] - largest[1]).abs() < 0.1 * largest[0],
+            "{largest:?}"
+        );
     }
 }
