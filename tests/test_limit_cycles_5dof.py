@@ -13,7 +13,8 @@ rises from 110 N to 291 kN of lateral force between its nodes at 12.25 and 12.5 
 * the continuation started from a simulated cycle (``continuation(start_speed=...)``) on the
   flanged restrained wheelset, a smooth flow, against a settled simulation;
 * the known limitation: the shooting does not converge on the 5 DOF car's flange-bounded cycles
-  (``xfail``, strict: it fails loudly once it does; docs/validation/limit_cycles.md).
+  (``xfail``, strict: it fails loudly once it does; docs/validation/limit_cycles.md, "The shooting
+  on the flange-bounded cycles does not converge: why").
 """
 
 from __future__ import annotations
@@ -211,14 +212,18 @@ def test_simulated_cycle_and_start_speed_errors() -> None:
 @pytest.mark.xfail(
     strict=True,
     raises=ConvergenceError,
-    reason="open in issue 17: shooting diverges on the flange-bounded cycles (limit_cycles.md, "
-    "'5 DOF half car: the stable flange-bounded branch')",
+    reason="open in issue 17: shooting diverges on the flange-bounded cycles, the fixed-step flow's "
+    "one-period map being rough below a band of width proportional to the step (limit_cycles.md, "
+    "'The shooting on the flange-bounded cycles does not converge: why')",
 )
 def test_continuation_converges_on_the_flange_bounded_cycle(car: Model) -> None:
-    # Open (docs/validation/limit_cycles.md): the finite-difference monodromy at the settled state
-    # has a complex pair of modulus 3.7 and no multiplier near 1, and Newton's first step increases
-    # the residual. Once the shooting converges here, this test fails and the acceptance numbers
-    # against the continuation can be asserted instead.
+    # Open (docs/validation/limit_cycles.md): the settled motion is a band whose width is
+    # proportional to the step (periodic in the limit h -> 0: 12.26379 mm, 1.13094 Hz at 25 m/s),
+    # and the fixed-step flow's one-period map expands perturbations below that scale about tenfold
+    # per period at every step, so the finite-difference Jacobian describes nothing Newton can use.
+    # Once the shooting converges here (event-located table nodes and Jenkins transitions, or
+    # collocation), this test fails and the acceptance numbers against the continuation can be
+    # asserted instead.
     continuation(
         car, start_speed=25.0, start_amplitude=0.0125, steps_per_period=2000, max_points=1, directions=(1,)
     )

@@ -60,6 +60,14 @@
 //!   continuous and piecewise smooth with kinks where a stage of a step passes the clamp's
 //!   corner; the differences (of 1e-6 of the sizes) straddle one rarely, so Newton converges,
 //!   but the multipliers carry the O(h) error of the step-end commit, not round-off.
+//!   Where that is not so: the 5 DOF freight car's flange-bounded cycles (its table's flange
+//!   segment of 1.16e9 N/m, five Jenkins joints). There the settled motion of the fixed-step flow
+//!   is a band of width proportional to h (periodic in the limit h → 0), and below the band's
+//!   scale the one-period map expands perturbations about tenfold per period at every h, so the
+//!   difference Jacobian describes nothing Newton can use and the shooting diverges
+//!   (docs/validation/limit_cycles.md; the studies `study_5dof_flange_*` and the test
+//!   `flange_bounded_motion_of_the_5dof_car_expands_about_tenfold_per_period`). Located table
+//!   nodes and Jenkins transitions would be needed there.
 //!
 //! **Zero and conserved multipliers.** A stuck phase forgets the state's past: a slider stuck
 //! over part of the orbit contributes multipliers 0 (the belt oscillator's monodromy has rank
