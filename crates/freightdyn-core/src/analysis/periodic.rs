@@ -26,7 +26,9 @@
 //! period doublings (a multiplier through −1) where Π(1 + μ_i) over the non-trivial multipliers
 //! changes sign, by linear interpolation.
 //! Both are regular points of the arclength parametrisation, so the branch is followed through a
-//! fold onto its unstable part.
+//! fold onto its unstable part. Where the branch passes the equilibrium at a Hopf point and comes
+//! back (x₀ through zero: the same cycles half a period on) p is extreme too; such a sign change,
+//! with the amplitude at a small minimum there ([`HOPF_TURN`]), is not reported as a fold.
 //!
 //! **Floquet multipliers** are the eigenvalues of M at the converged orbit; the trivial one (the
 //! flow direction, μ = 1) is the one nearest 1. An orbit is stable when every other multiplier
@@ -419,6 +421,12 @@ pub const NEUTRAL_NONSMOOTH: f64 = 1e-3;
 /// unknowns at both ends) is vertical there, a neutral family of cycles at one parameter value;
 /// sign changes of dp/ds on it are noise, not folds.
 pub const VERTICAL: f64 = 1e-4;
+
+/// A sign change of dp/ds between two orbits whose smaller amplitude is below this fraction of the
+/// branch's largest and is a local minimum of the amplitude is the branch turning back through a
+/// Hopf point (the cycles shrinking onto the equilibrium and growing again, half a period out of
+/// phase), not a fold \[-\].
+pub const HOPF_TURN: f64 = 0.1;
 
 /// One periodic orbit.
 #[derive(Debug, Clone, PartialEq)]
@@ -948,10 +956,28 @@ fn locate(
             .fold(C64::new(1.0, 0.0), |acc, (_, m)| acc * (m + 1.0))
             .re
     };
+    let largest = points.iter().map(|o| o.amplitude).fold(0.0, f64::max);
+    // The branch passing (near) the equilibrium at a Hopf point and returning on the same cycles
+    // (x₀ through zero, half a period on): p is extreme there too, but the amplitude has a small
+    // minimum between the two points, where at a fold it is monotonic.
+    let hopf_turn = |k: usize| {
+        let low = points[k - 1].amplitude.min(points[k].amplitude);
+        let before = if k >= 2 {
+            points[k - 2].amplitude
+        } else {
+            f64::INFINITY
+        };
+        let after = points.get(k + 1).map_or(f64::INFINITY, |o| o.amplitude);
+        low < HOPF_TURN * largest && low < before && low < after
+    };
     for k in 1..points.len() {
         let (a, b) = (&points[k - 1], &points[k]);
         let (ta, tb) = (taus[k - 1][d + 1], taus[k][d + 1]);
-        if ta.signum() != tb.signum() && ta != 0.0 && ta.abs().max(tb.abs()) >= VERTICAL {
+        if ta.signum() != tb.signum()
+            && ta != 0.0
+            && ta.abs().max(tb.abs()) >= VERTICAL
+            && !hopf_turn(k)
+        {
             // dp/ds linear between the points: the extremum of p at its zero.
             let f = ta / (ta - tb);
             let parameter = {
@@ -2179,5 +2205,48 @@ mod tests {
             (largest[0] - largest[1]).abs() < 0.1 * largest[0],
             "{largest:?}"
         );
+    }
+
+    #[test]
+    fn the_turn_through_a_hopf_point_is_not_a_fold() {
+        // r' = r(μ − r²): stable cycles r = √μ. Continued from μ = 0.25 towards lower μ, the branch
+        // reaches the Hopf point μ = 0 (r → 0), passes x₀ through zero and comes back on the same
+        // cycles half a period on, μ rising again: dμ/ds changes sign, but there is no fold.
+        let omega = 2.0 * PI;
+        let flow = SystemFlow::new(
+            |m: f64| {
+                Ok(Hopf {
+                    mu: m,
+                    omega,
+                    sub: false,
+                })
+            },
+            0.25,
+        )
+        .unwrap();
+        let opts = PeriodicOptions {
+            steps_per_period: 400,
+            step: 0.05,
+            step_max: 0.1,
+            max_points: 40,
+            param_min: -0.1,
+            param_max: 0.3,
+            direction: -1.0,
+            parameter_scale: Some(0.1),
+            ..PeriodicOptions::default()
+        };
+        let s = Shooting::new(&flow, vec![0.0, 1.0], vec![1.0, 0.0], opts, None).unwrap();
+        let b = s.branch(&[0.5, 0.0], 1.0, 0.25).unwrap();
+        let p: Vec<f64> = b.points.iter().map(|o| o.parameter).collect();
+        let lowest = (0..p.len()).min_by(|&i, &j| p[i].total_cmp(&p[j])).unwrap();
+        assert!(
+            lowest > 0 && lowest + 1 < p.len() && p[lowest] < 0.01,
+            "the branch did not turn at the Hopf point: {p:?}"
+        );
+        for o in &b.points {
+            let r2 = o.amplitude * o.amplitude;
+            assert!((r2 - o.parameter).abs() < 1e-6, "off the cycle: {o:?}");
+        }
+        assert!(b.folds.is_empty(), "{:?}", b.folds);
     }
 }
