@@ -26,7 +26,9 @@
 //! period doublings (a multiplier through −1) where Π(1 + μ_i) over the non-trivial multipliers
 //! changes sign, by linear interpolation.
 //! Both are regular points of the arclength parametrisation, so the branch is followed through a
-//! fold onto its unstable part.
+//! fold onto its unstable part. Where the branch passes the equilibrium at a Hopf point and comes
+//! back (x₀ through zero: the same cycles half a period on) p is extreme too; such a sign change,
+//! with the amplitude at a small minimum there ([`HOPF_TURN`]), is not reported as a fold.
 //!
 //! **Floquet multipliers** are the eigenvalues of M at the converged orbit; the trivial one (the
 //! flow direction, μ = 1) is the one nearest 1. An orbit is stable when every other multiplier
@@ -60,6 +62,14 @@
 //!   continuous and piecewise smooth with kinks where a stage of a step passes the clamp's
 //!   corner; the differences (of 1e-6 of the sizes) straddle one rarely, so Newton converges,
 //!   but the multipliers carry the O(h) error of the step-end commit, not round-off.
+//!   Where that is not so: the 5 DOF freight car's flange-bounded cycles (its table's flange
+//!   segment of 1.16e9 N/m, five Jenkins joints). There the settled motion of the fixed-step flow
+//!   is a band of width proportional to h (periodic in the limit h → 0), and below the band's
+//!   scale the one-period map expands perturbations about tenfold per period at every h, so the
+//!   difference Jacobian describes nothing Newton can use and the shooting diverges
+//!   (docs/validation/limit_cycles.md; the studies `study_5dof_flange_*` and the test
+//!   `flange_bounded_motion_of_the_5dof_car_expands_about_tenfold_per_period`). Located table
+//!   nodes and Jenkins transitions would be needed there.
 //!
 //! **Zero and conserved multipliers.** A stuck phase forgets the state's past: a slider stuck
 //! over part of the orbit contributes multipliers 0 (the belt oscillator's monodromy has rank
@@ -411,6 +421,12 @@ pub const NEUTRAL_NONSMOOTH: f64 = 1e-3;
 /// unknowns at both ends) is vertical there, a neutral family of cycles at one parameter value;
 /// sign changes of dp/ds on it are noise, not folds.
 pub const VERTICAL: f64 = 1e-4;
+
+/// A sign change of dp/ds between two orbits whose smaller amplitude is below this fraction of the
+/// branch's largest and is a local minimum of the amplitude is the branch turning back through a
+/// Hopf point (the cycles shrinking onto the equilibrium and growing again, half a period out of
+/// phase), not a fold \[-\].
+pub const HOPF_TURN: f64 = 0.1;
 
 /// One periodic orbit.
 #[derive(Debug, Clone, PartialEq)]
@@ -940,10 +956,28 @@ fn locate(
             .fold(C64::new(1.0, 0.0), |acc, (_, m)| acc * (m + 1.0))
             .re
     };
+    let largest = points.iter().map(|o| o.amplitude).fold(0.0, f64::max);
+    // The branch passing (near) the equilibrium at a Hopf point and returning on the same cycles
+    // (x₀ through zero, half a period on): p is extreme there too, but the amplitude has a small
+    // minimum between the two points, where at a fold it is monotonic.
+    let hopf_turn = |k: usize| {
+        let low = points[k - 1].amplitude.min(points[k].amplitude);
+        let before = if k >= 2 {
+            points[k - 2].amplitude
+        } else {
+            f64::INFINITY
+        };
+        let after = points.get(k + 1).map_or(f64::INFINITY, |o| o.amplitude);
+        low < HOPF_TURN * largest && low < before && low < after
+    };
     for k in 1..points.len() {
         let (a, b) = (&points[k - 1], &points[k]);
         let (ta, tb) = (taus[k - 1][d + 1], taus[k][d + 1]);
-        if ta.signum() != tb.signum() && ta != 0.0 && ta.abs().max(tb.abs()) >= VERTICAL {
+        if ta.signum() != tb.signum()
+            && ta != 0.0
+            && ta.abs().max(tb.abs()) >= VERTICAL
+            && !hopf_turn(k)
+        {
             // dp/ds linear between the points: the extremum of p at its zero.
             let f = ta / (ta - tb);
             let parameter = {
@@ -1561,15 +1595,7 @@ mod tests {
             let (z, w) = shooting.start(&x, period, speed).unwrap();
             let (r, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
             let d = flow.dim();
-            let mut mono = vec![0.0; d * d];
-            for i in 0..d {
-                for j in 0..d {
-                    mono[i * d + j] = jac[(i, j)] + if i == j { 1.0 } else { 0.0 };
-                }
-            }
-            let (mu, _, _) = eigen_dense(&mono, d, speed).unwrap();
-            let mut m: Vec<(f64, f64)> = mu.iter().map(|z| (z.norm(), z.arg())).collect();
-            m.sort_by(|a, b| b.0.total_cmp(&a.0));
+            let m = free_multipliers(&jac, &locked, d, speed);
             println!("locked {locked:?} w {w:.3?}");
             println!("r {:.3?}", r);
             println!("|mu|,arg {m:.4?}");
@@ -1663,5 +1689,564 @@ mod tests {
             }
         }
         assert!(compared >= 10, "{compared} orbits compared");
+    }
+
+    /// Study (docs/validation/limit_cycles.md, "5 DOF half car: the stable flange-bounded
+    /// branch", step study): the 5 DOF car from a 12.5 mm lateral disturbance of the leading
+    /// wheelset at speed V (env, default 25 m/s) for TEND s (default 40) with the shooting's
+    /// integrator (RK4, Jenkins sliders committed at step ends) at each step of HS (comma list,
+    /// default 1e-4,2.5e-5,1e-5 s), twice: from the disturbance and from it + 1e-9 m. Prints the
+    /// last cycles' maxima (the Poincaré section at the reference velocity's zero), the ten-cycle
+    /// amplitude spread, the two runs' separation, and with MONO=1 the finite-difference
+    /// monodromy's largest multipliers at the settled state with N = T/h steps per period.
+    #[test]
+    #[ignore = "a study, not a unit test: run it with --ignored study_5dof_flange_resolution"]
+    fn study_5dof_flange_resolution() {
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "5dof")
+            .unwrap()
+            .compile()
+            .unwrap();
+        let env = |k: &str, d: f64| -> f64 {
+            std::env::var(k)
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(d)
+        };
+        let hs: Vec<f64> = std::env::var("HS")
+            .unwrap_or_else(|_| "1e-4,2.5e-5,1e-5".into())
+            .split(',')
+            .map(|v| v.trim().parse().unwrap())
+            .collect();
+        let (v, tend) = (env("V", 25.0), env("TEND", 40.0));
+        let flow = ModelFlow::new(&model).unwrap();
+        let d = flow.dim();
+        let (_, row) = super::super::quasilinear::reference_row(&model, None).unwrap();
+        let (phase, refr) = model_functionals(&model, &row);
+        let token = CancelToken::default();
+        for &h in &hs {
+            let steps = (tend / h).round() as usize;
+            let mut runs = Vec::new();
+            let mut ends = Vec::new();
+            for pert in [0.0, 1e-9] {
+                let mut x = vec![0.0; d];
+                // The leading wheelset's lateral: its DOF of the largest coefficient.
+                let &(i, c) = row
+                    .iter()
+                    .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+                    .unwrap();
+                x[i] = (env("A0", 0.0125) + pert) / c;
+                let mut rec: Vec<(f64, f64)> = Vec::with_capacity(steps);
+                let t0 = std::time::Instant::now();
+                flow.flow(
+                    v,
+                    &mut x,
+                    tend,
+                    steps,
+                    &token,
+                    Some(&mut |y: &[f64]| {
+                        let r: f64 = y.iter().zip(&refr).map(|(a, b)| a * b).sum();
+                        let u: f64 = y.iter().zip(&phase).map(|(a, b)| a * b).sum();
+                        rec.push((r, u));
+                    }),
+                )
+                .unwrap();
+                println!("h {h:e} pert {pert:e}: {steps} steps in {:?}", t0.elapsed());
+                runs.push(rec);
+                ends.push(x);
+            }
+            // Maxima and minima of the reference (its velocity through zero), by a parabola
+            // through the three samples around each discrete extreme.
+            let extremes = |rec: &[(f64, f64)]| {
+                let mut maxima = Vec::new();
+                let mut minima = Vec::new();
+                for k in 1..rec.len() - 1 {
+                    let (a, b, c) = (rec[k - 1].0, rec[k].0, rec[k + 1].0);
+                    let den = a - 2.0 * b + c;
+                    if den == 0.0 {
+                        continue;
+                    }
+                    let s = 0.5 * (a - c) / den;
+                    let val = b - 0.25 * (a - c) * s;
+                    let t = (k as f64 + 1.0 + s) * h;
+                    if b > a && b >= c {
+                        maxima.push((t, val));
+                    } else if b < a && b <= c {
+                        minima.push((t, val));
+                    }
+                }
+                (maxima, minima)
+            };
+            let (mx, mn) = extremes(&runs[0]);
+            let nc = mx.len().min(mn.len());
+            let amps: Vec<f64> = (0..nc).map(|k| 0.5 * (mx[k].1 - mn[k].1)).collect();
+            let last = &amps[nc.saturating_sub(10)..];
+            let (lo, hi) = last
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), a| {
+                    (l.min(*a), u.max(*a))
+                });
+            let per = (mx[mx.len() - 1].0 - mx[mx.len() - 11].0) / 10.0;
+            println!(
+                "h {h:e}: {nc} cycles, last-10 amplitude {:.7} mm spread {:.3e} m ({:.2e} rel), period {per:.6} s",
+                1e3 * last.iter().sum::<f64>() / last.len() as f64,
+                hi - lo,
+                (hi - lo) / hi
+            );
+            let tail: Vec<String> = mx[mx.len().saturating_sub(30)..]
+                .iter()
+                .map(|(_, m)| format!("{:.9}", 1e3 * m))
+                .collect();
+            println!("h {h:e}: last maxima [mm] {}", tail.join(" "));
+            // Early and late spreads (quarters of the run).
+            for q in 1..=4 {
+                let k1 = nc * q / 4;
+                let k0 = k1.saturating_sub(10);
+                let w = &amps[k0..k1];
+                let (l, u) = w
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), a| {
+                        (l.min(*a), u.max(*a))
+                    });
+                println!("h {h:e}: quarter {q} ten-cycle spread {:.3e} m", u - l);
+            }
+            let sep = |t0: f64, t1: f64| {
+                let (k0, k1) = ((t0 / h) as usize, ((t1 / h) as usize).min(steps));
+                (k0..k1)
+                    .map(|k| (runs[0][k].0 - runs[1][k].0).abs())
+                    .fold(0.0, f64::max)
+            };
+            println!(
+                "h {h:e}: separation of the 1e-9 m twin: [0,1] s {:.3e}, [1,5] s {:.3e}, [5,10] s {:.3e}, last 10 s {:.3e} m",
+                sep(0.0, 1.0),
+                sep(1.0, 5.0),
+                sep(5.0, 10.0),
+                sep(tend - 10.0, tend)
+            );
+            if env("MONO", 0.0) > 0.0 {
+                let n = (per / h).round() as usize;
+                let opts = PeriodicOptions {
+                    steps_per_period: n,
+                    fd_step: env("FD", 1e-6),
+                    ..PeriodicOptions::default()
+                };
+                let mut ph = phase.clone();
+                ph.resize(d, 0.0);
+                let mut rf = refr.clone();
+                rf.resize(d, 0.0);
+                let shooting = Shooting::new(&flow, ph, rf, opts, None).unwrap();
+                let (z, w) = shooting.start(&ends[0], per, v).unwrap();
+                let (r, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
+                let m = free_multipliers(&jac, &locked, d, v);
+                let rs = r
+                    .iter()
+                    .zip(&w)
+                    .map(|(a, b)| (a / b).abs())
+                    .fold(0.0, f64::max);
+                println!("h {h:e}: N {n}, scaled residual {rs:.3e}, locked {locked:?}");
+                println!("h {h:e}: |mu|,arg {:.4?}", &m[..6.min(m.len())]);
+            }
+            if env("SHOOT", 0.0) > 0.0 {
+                let n = (per / h).round() as usize;
+                let mut ph = phase.clone();
+                ph.resize(d, 0.0);
+                let mut rf = refr.clone();
+                rf.resize(d, 0.0);
+                for maxn in [1, 2, 4, env("MAXN", 8.0) as usize] {
+                    let opts = PeriodicOptions {
+                        steps_per_period: n,
+                        max_newton: maxn,
+                        fd_step: env("FD", 1e-6),
+                        tolerance: env("TOL", 1e-10),
+                        ..PeriodicOptions::default()
+                    };
+                    let shooting =
+                        Shooting::new(&flow, ph.clone(), rf.clone(), opts, None).unwrap();
+                    let t0 = std::time::Instant::now();
+                    match shooting.correct(&ends[0], per, v) {
+                        Ok(o) => {
+                            let mut m: Vec<(f64, f64)> =
+                                o.multipliers.iter().map(|z| (z.norm(), z.arg())).collect();
+                            m.sort_by(|a, b| b.0.total_cmp(&a.0));
+                            println!(
+                                "h {h:e}: shooting N {n} converged in {} its ({:?}): T {:.7} A {:.7} mm fmax {:.4} |mu|,arg {:.4?}",
+                                o.newton_iterations,
+                                t0.elapsed(),
+                                o.period,
+                                1e3 * o.amplitude,
+                                o.floquet_max,
+                                &m[..6.min(m.len())]
+                            );
+                            break;
+                        }
+                        Err(e) => println!("h {h:e}: shooting N {n} max_newton {maxn}: {e}"),
+                    }
+                }
+            }
+        }
+    }
+
+    /// The FD monodromy's multipliers (modulus, argument; largest first) from the shooting
+    /// Jacobian's first d columns, without the memory states held fixed (whose rows are e_i).
+    fn free_multipliers(jac: &DMatrix<f64>, locked: &[usize], d: usize, v: f64) -> Vec<(f64, f64)> {
+        let free: Vec<usize> = (0..d).filter(|i| !locked.contains(i)).collect();
+        let m = free.len();
+        let mut mono = vec![0.0; m * m];
+        for (a, &i) in free.iter().enumerate() {
+            for (b, &j) in free.iter().enumerate() {
+                mono[a * m + b] = jac[(i, j)] + if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let (mu, _, _) = eigen_dense(&mono, m, v).unwrap();
+        let mut out: Vec<(f64, f64)> = mu.iter().map(|z| (z.norm(), z.arg())).collect();
+        out.sort_by(|a, b| b.0.total_cmp(&a.0));
+        out
+    }
+
+    /// Study (docs/validation/limit_cycles.md, "5 DOF half car: the stable flange-bounded
+    /// branch"): the sensitivity of the settled flange-bounded motion. Settles TSET s (default
+    /// 20) from the 12.5 mm disturbance at speed V with the shooting's integrator at N steps per
+    /// period PER \[s\] (env; default the 25 m/s period 0.884234 s), then: the growth per period
+    /// of a perturbation of DELTA (renormalised each period, K periods: the largest Lyapunov
+    /// multiplier of the period map), the FD monodromy for each difference step of FDS.
+    #[test]
+    #[ignore = "a study, not a unit test: run it with --ignored study_5dof_flange_sensitivity"]
+    fn study_5dof_flange_sensitivity() {
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "5dof")
+            .unwrap()
+            .compile()
+            .unwrap();
+        let env = |k: &str, d: f64| -> f64 {
+            std::env::var(k)
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(d)
+        };
+        let list = |k: &str, d: &str| -> Vec<f64> {
+            std::env::var(k)
+                .unwrap_or_else(|_| d.into())
+                .split(',')
+                .map(|v| v.trim().parse().unwrap())
+                .collect()
+        };
+        let (v, per, tset) = (env("V", 25.0), env("PER", 0.884234), env("TSET", 20.0));
+        let flow = ModelFlow::new(&model).unwrap();
+        let d = flow.dim();
+        let n = model.n();
+        let (_, row) = super::super::quasilinear::reference_row(&model, None).unwrap();
+        let (mut phase, mut refr) = model_functionals(&model, &row);
+        phase.resize(d, 0.0);
+        refr.resize(d, 0.0);
+        let token = CancelToken::default();
+        for nper in list("NS", "2000,8000,20000") {
+            let steps = nper as usize;
+            let h = per / nper;
+            let mut x = vec![0.0; d];
+            let &(i, c) = row
+                .iter()
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+                .unwrap();
+            x[i] = 0.0125 / c;
+            let ns = (tset / per).round() as usize;
+            flow.flow(v, &mut x, ns as f64 * per, ns * steps, &token, None)
+                .unwrap();
+            let mut y = x.clone();
+            flow.flow(v, &mut y, per, steps, &token, None).unwrap();
+            let res = x
+                .iter()
+                .zip(&y)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            println!("N {steps} (h {h:.3e}): settled {ns} periods, one-period residual {res:.3e}");
+            // Scaled norm: positions and memory by 1, velocities by 1/ω.
+            let omega = 2.0 * PI / per;
+            let scale = |j: usize| {
+                if (n..2 * n).contains(&j) {
+                    1.0 / omega
+                } else {
+                    1.0
+                }
+            };
+            let norm = |u: &[f64]| {
+                u.iter()
+                    .enumerate()
+                    .map(|(j, a)| (a * scale(j)).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            };
+            for delta in list("DELTA", "1e-10,1e-8") {
+                // A fixed pseudo-random start direction (deterministic).
+                let mut u: Vec<f64> = (0..d)
+                    .map(|j| ((j as f64 + 1.0) * 12.9898).sin() / scale(j))
+                    .collect();
+                let nu = norm(&u);
+                u.iter_mut().for_each(|a| *a /= nu);
+                let mut base = x.clone();
+                let mut growth = Vec::new();
+                for _ in 0..env("K", 20.0) as usize {
+                    let mut pert: Vec<f64> =
+                        base.iter().zip(&u).map(|(a, b)| a + delta * b).collect();
+                    flow.flow(v, &mut base, per, steps, &token, None).unwrap();
+                    flow.flow(v, &mut pert, per, steps, &token, None).unwrap();
+                    let diff: Vec<f64> = pert.iter().zip(&base).map(|(a, b)| a - b).collect();
+                    let g = norm(&diff) / delta;
+                    growth.push(g);
+                    u = diff.iter().map(|a| a / (g * delta)).collect();
+                }
+                let mut comp: Vec<(f64, String)> = u
+                    .iter()
+                    .enumerate()
+                    .map(|(j, a)| {
+                        let name = if j < n {
+                            model.dof_names[j].clone()
+                        } else if j < 2 * n {
+                            format!("{}'", model.dof_names[j - n])
+                        } else {
+                            format!("z{}", j - 2 * n)
+                        };
+                        ((a * scale(j)).abs(), name)
+                    })
+                    .collect();
+                comp.sort_by(|a, b| b.0.total_cmp(&a.0));
+                println!(
+                    "N {steps}: delta {delta:e}: growing direction {:.3?}",
+                    &comp[..6.min(d)]
+                );
+                let geo = growth.iter().map(|g| g.ln()).sum::<f64>() / growth.len() as f64;
+                println!(
+                    "N {steps}: delta {delta:e}: growth per period {:.3?}, geometric mean {:.4}",
+                    growth,
+                    geo.exp()
+                );
+            }
+            if let Ok(path) = std::env::var("RET") {
+                // The Poincaré section at the reference's maxima over NR periods: the successive
+                // maxima (parabola through the samples around each), one per line.
+                let nr = env("NR", 200.0) as usize;
+                let mut y = x.clone();
+                let mut rec: Vec<f64> = Vec::with_capacity(nr * steps);
+                let mut states: Vec<Vec<f64>> = Vec::with_capacity(nr * steps);
+                flow.flow(
+                    v,
+                    &mut y,
+                    nr as f64 * per,
+                    nr * steps,
+                    &token,
+                    Some(&mut |s: &[f64]| {
+                        rec.push(s.iter().zip(&refr).map(|(a, b)| a * b).sum());
+                        states.push(s.to_vec());
+                    }),
+                )
+                .unwrap();
+                // Each line: time, the maximum, then [q, q̇] at the sample nearest it.
+                let mut out = String::new();
+                for k in 1..rec.len() - 1 {
+                    let (a, b, c) = (rec[k - 1], rec[k], rec[k + 1]);
+                    if b > a && b >= c {
+                        let den = a - 2.0 * b + c;
+                        let s = 0.5 * (a - c) / den;
+                        out.push_str(&format!(
+                            "{:.15e} {:.15e}",
+                            (k as f64 + 1.0 + s) * h,
+                            b - 0.25 * (a - c) * s
+                        ));
+                        for q in &states[k] {
+                            out.push_str(&format!(" {q:.15e}"));
+                        }
+                        out.push('\n');
+                    }
+                }
+                std::fs::write(format!("{path}_{steps}.txt"), out).unwrap();
+            }
+            for fd in list("FDS", "1e-8,1e-6,1e-4") {
+                let opts = PeriodicOptions {
+                    steps_per_period: steps,
+                    fd_step: fd,
+                    ..PeriodicOptions::default()
+                };
+                let shooting =
+                    Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+                let (z, w) = shooting.start(&x, per, v).unwrap();
+                let (_, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
+                let m = free_multipliers(&jac, &locked, d, v);
+                println!(
+                    "N {steps}: fd {fd:e}: locked {locked:?} |mu|,arg {:.4?}",
+                    &m[..5.min(m.len())]
+                );
+            }
+            if env("SHOOT", 1.0) > 0.0 {
+                // Start on the phase section: the step after which the reference velocity turns
+                // from positive to negative (a maximum), found over one period.
+                let mut vel = Vec::with_capacity(steps);
+                let mut probe = x.clone();
+                flow.flow(
+                    v,
+                    &mut probe,
+                    per,
+                    steps,
+                    &token,
+                    Some(&mut |y: &[f64]| {
+                        vel.push(y.iter().zip(&phase).map(|(a, b)| a * b).sum::<f64>())
+                    }),
+                )
+                .unwrap();
+                let k = (1..vel.len())
+                    .find(|&k| vel[k - 1] > 0.0 && vel[k] <= 0.0)
+                    .unwrap()
+                    + 1;
+                let mut xs = x.clone();
+                flow.flow(v, &mut xs, k as f64 * h, k, &token, None)
+                    .unwrap();
+                let opts = PeriodicOptions {
+                    steps_per_period: steps,
+                    max_newton: env("MAXN", 8.0) as usize,
+                    fd_step: env("FD", 1e-6),
+                    tolerance: env("TOL", 1e-10),
+                    ..PeriodicOptions::default()
+                };
+                let shooting =
+                    Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+                match shooting.correct(&xs, per, v) {
+                    Ok(o) => println!(
+                        "N {steps}: shooting converged in {}: T {:.7} A {:.7} mm fmax {:.4}",
+                        o.newton_iterations,
+                        o.period,
+                        1e3 * o.amplitude,
+                        o.floquet_max
+                    ),
+                    Err(e) => println!("N {steps}: shooting: {e}"),
+                }
+            }
+        }
+    }
+
+    /// The finding of docs/validation/limit_cycles.md ("5 DOF half car: the stable
+    /// flange-bounded branch"): the motion the 5 DOF car settles on at 25 m/s in flange contact
+    /// expands a small perturbation about tenfold per period (the renormalised growth of a
+    /// 1e-10 perturbation along the settled trajectory, the flow itself, not a derivative), and
+    /// the finite-difference monodromy at the settled state has a real multiplier of the same
+    /// size for difference steps 1e-8 and 1e-6; the attracting motion is therefore not a
+    /// hyperbolic stable orbit, and Newton on the one-period map has nothing smooth to converge
+    /// on. Measured 9.98 (growth, 20 periods) and 13.23 (monodromy) at N = 2000, 10.8 and 9.9 at
+    /// N = 20000 (the study `study_5dof_flange_sensitivity`); asserted: above 4.
+    #[test]
+    fn flange_bounded_motion_of_the_5dof_car_expands_about_tenfold_per_period() {
+        let model = crate::model::vehicles::vehicle("ln-hopper", 6, "5dof")
+            .unwrap()
+            .compile()
+            .unwrap();
+        let (v, per, steps) = (25.0, 0.884234, 2000);
+        let flow = ModelFlow::new(&model).unwrap();
+        let d = flow.dim();
+        let n = model.n();
+        let (_, row) = super::super::quasilinear::reference_row(&model, None).unwrap();
+        let (mut phase, mut refr) = model_functionals(&model, &row);
+        phase.resize(d, 0.0);
+        refr.resize(d, 0.0);
+        let token = CancelToken::default();
+        let mut x = vec![0.0; d];
+        let &(i, c) = row
+            .iter()
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .unwrap();
+        x[i] = 0.0125 / c;
+        flow.flow(v, &mut x, 20.0 * per, 20 * steps, &token, None)
+            .unwrap();
+        let omega = 2.0 * PI / per;
+        let scale = |j: usize| {
+            if (n..2 * n).contains(&j) {
+                1.0 / omega
+            } else {
+                1.0
+            }
+        };
+        let norm = |u: &[f64]| {
+            u.iter()
+                .enumerate()
+                .map(|(j, a)| (a * scale(j)).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let delta = 1e-10;
+        let mut u: Vec<f64> = (0..d)
+            .map(|j| ((j as f64 + 1.0) * 12.9898).sin() / scale(j))
+            .collect();
+        let nu = norm(&u);
+        u.iter_mut().for_each(|a| *a /= nu);
+        let mut base = x.clone();
+        let mut logs = Vec::new();
+        for k in 0..6 {
+            let mut pert: Vec<f64> = base.iter().zip(&u).map(|(a, b)| a + delta * b).collect();
+            flow.flow(v, &mut base, per, steps, &token, None).unwrap();
+            flow.flow(v, &mut pert, per, steps, &token, None).unwrap();
+            let diff: Vec<f64> = pert.iter().zip(&base).map(|(a, b)| a - b).collect();
+            let g = norm(&diff) / delta;
+            // The first period turns the arbitrary direction into the growing one.
+            if k > 0 {
+                logs.push(g.ln());
+            }
+            u = diff.iter().map(|a| a / (g * delta)).collect();
+        }
+        let growth = (logs.iter().sum::<f64>() / logs.len() as f64).exp();
+        assert!(growth > 4.0, "growth per period {growth}");
+        let mut largest = Vec::new();
+        for fd in [1e-8, 1e-6] {
+            let opts = PeriodicOptions {
+                steps_per_period: steps,
+                fd_step: fd,
+                ..PeriodicOptions::default()
+            };
+            let shooting = Shooting::new(&flow, phase.clone(), refr.clone(), opts, None).unwrap();
+            let (z, w) = shooting.start(&x, per, v).unwrap();
+            let (_, jac, locked) = shooting.residual_jacobian(&z, &w).unwrap();
+            largest.push(free_multipliers(&jac, &locked, d, v)[0].0);
+        }
+        assert!(largest[0] > 2.0, "{largest:?}");
+        assert!(
+            (largest[0] - largest[1]).abs() < 0.1 * largest[0],
+            "{largest:?}"
+        );
+    }
+
+    #[test]
+    fn the_turn_through_a_hopf_point_is_not_a_fold() {
+        // r' = r(μ − r²): stable cycles r = √μ. Continued from μ = 0.25 towards lower μ, the branch
+        // reaches the Hopf point μ = 0 (r → 0), passes x₀ through zero and comes back on the same
+        // cycles half a period on, μ rising again: dμ/ds changes sign, but there is no fold.
+        let omega = 2.0 * PI;
+        let flow = SystemFlow::new(
+            |m: f64| {
+                Ok(Hopf {
+                    mu: m,
+                    omega,
+                    sub: false,
+                })
+            },
+            0.25,
+        )
+        .unwrap();
+        let opts = PeriodicOptions {
+            steps_per_period: 400,
+            step: 0.05,
+            step_max: 0.1,
+            max_points: 40,
+            param_min: -0.1,
+            param_max: 0.3,
+            direction: -1.0,
+            parameter_scale: Some(0.1),
+            ..PeriodicOptions::default()
+        };
+        let s = Shooting::new(&flow, vec![0.0, 1.0], vec![1.0, 0.0], opts, None).unwrap();
+        let b = s.branch(&[0.5, 0.0], 1.0, 0.25).unwrap();
+        let p: Vec<f64> = b.points.iter().map(|o| o.parameter).collect();
+        let lowest = (0..p.len()).min_by(|&i, &j| p[i].total_cmp(&p[j])).unwrap();
+        assert!(
+            lowest > 0 && lowest + 1 < p.len() && p[lowest] < 0.01,
+            "the branch did not turn at the Hopf point: {p:?}"
+        );
+        for o in &b.points {
+            let r2 = o.amplitude * o.amplitude;
+            assert!((r2 - o.parameter).abs() < 1e-6, "off the cycle: {o:?}");
+        }
+        assert!(b.folds.is_empty(), "{:?}", b.folds);
     }
 }
