@@ -17,9 +17,12 @@
 //! creepages of the mode — the complex amplitudes A·J v of its lateral, yaw and torsion rows at
 //! the cycle's frequency and speed — and those amplitudes and the speed join the fixed point
 //! (iterated to the same tolerance; at the first point of a branch the creep starts linear). At a given A
-//! the equations are solved by a fixed-point iteration on (X, ω), each step solving the speed V
-//! at which the critical pair has zero real part, until the amplitudes change by less than the
-//! tolerance. The speed solve follows the critical eigenpair by Newton's method on the bordered
+//! the equations are solved as a fixed point a = g(a) of a = (X, ω, creepages, their speed), each
+//! evaluation of g solving the speed V at which the critical pair has zero real part, until the
+//! amplitudes change by less than the tolerance: by substitution while it contracts fast, and by
+//! Newton's method on F(a) = a − g(a) = 0 (forward-difference Jacobian, step limited to a quarter
+//! of each unknown's scale and halved until ‖F‖∞ falls) once the substitution is seen to diverge
+//! or contract slowly, falling back to the substitution (relaxed to ½ and ¼) when Newton fails. The speed solve follows the critical eigenpair by Newton's method on the bordered
 //! eigen system ([`crate::linalg::eigenpair`]) from the previous evaluation's pair and Newton's
 //! method on Re λ(V) with the exact ∂λ/∂V; a full eigen decomposition starts the branch, checks
 //! each point's pair, and with bracketing and the Illinois variant of regula falsi on Re λ(V) is
@@ -29,8 +32,14 @@
 //! (not a grid search over V): each new amplitude A + h starts from the secant extrapolation of
 //! the last two points, and the step h grows after easy steps and halves after a failed or
 //! too-large jump, down to a minimum step. Folds of the curve in speed (points A and B of the
-//! report's Figure 2-4, where dV/dA = 0) are regular points of this parametrisation; a fold in
-//! amplitude would not be, and stops the branch with the points found so far kept.
+//! report's Figure 2-4, where dV/dA = 0) are regular points of this parametrisation. Where it
+//! finds no cycle at the smallest step (a fold in amplitude, or the speed solve at fixed element
+//! amplitudes having no root although the coupled system has one, as where V(A) is nearly
+//! vertical), the branch goes on by pseudo-arclength steps in the scaled (A, V) plane: A and V
+//! both unknowns beside the fixed point's, the speed solve replaced by the equation Re λ = 0, and
+//! the step normal to the secant; the whole system solved by Newton's method as above. The points
+//! are then in order along the branch (A need not increase), and it ends at `amplitude_max`, at
+//! the speed range or at the smallest arclength step, with the points found so far kept.
 //!
 //! **Stability.** A cycle is stable when a small growth of its amplitude at fixed speed makes the
 //! critical pair damped, i.e. ∂Re λ/∂A < 0 at fixed V (the amplitude decays back); this is
@@ -119,7 +128,8 @@ pub struct QuasiLinearPoint {
     /// Operating amplitude of each nonlinear element, in [`QuasiLinearBranch::elements`] order
     /// \[m\] or \[rad\].
     pub element_amplitudes: Vec<f64>,
-    /// Fixed-point iterations this point took.
+    /// Evaluations of the fixed-point map this point took (substitution steps, and with
+    /// Newton's method each Jacobian column and line-search trial).
     pub iterations: usize,
     /// Configuration part of the critical mode shape, scaled so that the reference coordinate's
     /// entry is 1 (multiply by A for the cycle's complex amplitudes) \[-\].
@@ -145,7 +155,8 @@ pub struct QuasiLinearBranch {
     pub reference: String,
     /// Names of the nonlinear elements whose amplitudes follow the mode shape.
     pub elements: Vec<String>,
-    /// Points in order of increasing amplitude.
+    /// Points in order along the branch: increasing amplitude, except past a fold in amplitude
+    /// (the pseudo-arclength part, see the module documentation).
     pub points: Vec<QuasiLinearPoint>,
     /// Point A: lowest speed at which a limit cycle exists.
     pub point_a: Option<BranchPoint>,
@@ -203,6 +214,65 @@ struct Pair {
 const PAIR_ITERATIONS: usize = 12;
 /// Newton steps of the speed solve on the followed pair before falling back to bracketing.
 const SPEED_ITERATIONS: usize = 40;
+/// Substitution iterations of a point's fixed point before it may switch to Newton's method.
+const NEWTON_AFTER: usize = 4;
+/// Factor by which the change of one substitution step must exceed the previous one for the
+/// substitution to count as diverging.
+const DIVERGING: f64 = 2.0;
+/// Number of changes over which the substitution's contraction rate is estimated.
+const RATE_WINDOW: usize = 3;
+/// Newton's method is worth it when the substitution needs more than this many iterations per
+/// unknown of the fixed point (a Newton step costs one evaluation per unknown and one more).
+const NEWTON_WORTH: f64 = 2.0;
+/// Iteration after which the substitution is relaxed to ½ (and Newton's method is tried if it
+/// was not).
+const RELAX_AFTER: usize = 30;
+/// Newton steps on the fixed point per attempt.
+const NEWTON_ITERATIONS: usize = 12;
+/// Relative forward-difference step of the fixed point's Jacobian \[-\].
+const NEWTON_STEP: f64 = 1e-6;
+/// Largest Newton step on any unknown, relative to its scale \[-\].
+const NEWTON_TRUST: f64 = 0.25;
+/// Step halvings of a Newton step before the attempt fails.
+const NEWTON_HALVINGS: usize = 8;
+
+/// The fixed-point map g at one iterate (see `Solver::map`).
+struct MapValue {
+    /// The quasi-linear model at the iterate.
+    lin: LinearModel,
+    /// Speed with the critical pair on the imaginary axis \[m/s\].
+    speed: f64,
+    /// That pair.
+    critical: Critical,
+    /// Element amplitudes of its mode shape \[m\] or \[rad\].
+    x: Vec<f64>,
+    /// Its frequency \[rad/s\].
+    w: f64,
+    /// Creepage amplitudes of the saturating elements in its mode shape \[m, rad\].
+    motion: Vec<Option<[C64; 3]>>,
+}
+
+/// The line of one pseudo-arclength step in the (amplitude, speed) plane.
+struct Arc {
+    /// Predicted (A \[m\], V \[m/s\]).
+    predicted: [f64; 2],
+    /// Unit tangent in the scaled plane (A/s_A, V/s_V) \[-\].
+    tangent: [f64; 2],
+    /// Scales (s_A \[m\], s_V \[m/s\]).
+    scale: [f64; 2],
+}
+
+/// An iterate of a point's fixed point and where its map evaluation started.
+struct Best {
+    change: f64,
+    x: Vec<f64>,
+    w: f64,
+    motion: Vec<Option<[C64; 3]>>,
+    motion_speed: f64,
+    pair: Option<Pair>,
+    v: f64,
+    near: Option<C64>,
+}
 
 /// The solver state shared by the points of one branch.
 struct Solver<'a> {
@@ -236,6 +306,8 @@ struct Solver<'a> {
     motion_speed: f64,
     /// The mode shape of the last accepted branch point (the creepages' start at the next).
     accepted_shape: Option<Vec<C64>>,
+    /// Newton steps of the last pseudo-arclength point.
+    arc_steps: usize,
 }
 
 /// The reference coordinate and the nonlinear elements of a model: (name, row), tracked.
@@ -386,6 +458,7 @@ impl<'a> Solver<'a> {
             motion: vec![None; tracked_len],
             motion_speed: f64::NAN,
             accepted_shape: None,
+            arc_steps: 0,
         })
     }
 
@@ -701,7 +774,228 @@ impl<'a> Solver<'a> {
             .collect()
     }
 
+    /// One evaluation of the fixed-point map g at the iterate (element amplitudes `x`,
+    /// frequency `w`, and the creepage amplitudes and speed in `self.motion`,
+    /// `self.motion_speed`): the linear model, the speed with the critical pair on the imaginary
+    /// axis (from speed `v` and pair `near`), and the element amplitudes, frequency and creepage
+    /// amplitudes of that pair's mode shape.
+    fn map(&mut self, amp: f64, x: &[f64], w: f64, v: f64, near: Option<C64>) -> Result<MapValue> {
+        let lin = self
+            .linearise(x, w)
+            .map_err(|e| stopped("quasi-linear analysis", amp, v, e))?;
+        let followed = match self.pair.take().filter(|_| self.follow) {
+            Some(mut p) => self.solve_speed_newton(&lin, v, &mut p).map(|vs| (vs, p)),
+            None => None,
+        };
+        let (speed, critical) = match followed {
+            Some((vs, p)) => {
+                let c = Critical {
+                    lambda: p.lambda,
+                    shape: p.vector[..lin.n()].to_vec(),
+                };
+                self.pair = Some(p);
+                (vs, c)
+            }
+            None => {
+                let (vs, lambda) = self
+                    .solve_speed(&lin, v, near)
+                    .map_err(|e| stopped("quasi-linear analysis", amp, v, e))?;
+                (vs, self.critical(&lin, vs, Some(lambda), true)?)
+            }
+        };
+        Ok(MapValue {
+            x: self.amplitudes(&critical.shape, amp),
+            w: critical.lambda.im,
+            motion: self.motion_of(&critical.shape, amp),
+            lin,
+            speed,
+            critical,
+        })
+    }
+
+    /// Relative change from the iterate (`x`, `w`, `self.motion`, `self.motion_speed`) to its
+    /// image `g` under the map \[-\]: the largest over the element amplitudes, the frequency, the
+    /// creepage amplitudes and (with creep saturation) the speed.
+    fn change(&self, x: &[f64], w: f64, g: &MapValue) -> f64 {
+        x.iter()
+            .zip(&g.x)
+            .map(|(a, b)| (a - b).abs() / b.abs().max(1e-300))
+            .fold((g.w - w).abs() / g.w, f64::max)
+            .max(self.motion_change(&g.motion))
+            .max(if self.motion.iter().any(Option::is_some) {
+                (g.speed - self.motion_speed).abs() / g.speed
+            } else {
+                0.0
+            })
+    }
+
+    /// The iterate as one real vector: element amplitudes, frequency, then (re, im) of each
+    /// saturating element's creepage amplitudes and their speed when any are set.
+    fn pack(x: &[f64], w: f64, motion: &[Option<[C64; 3]>], speed: f64) -> Vec<f64> {
+        let mut u: Vec<f64> = x.to_vec();
+        u.push(w);
+        for z in motion.iter().flatten() {
+            for c in z {
+                u.extend([c.re, c.im]);
+            }
+        }
+        if motion.iter().any(Option::is_some) {
+            u.push(speed);
+        }
+        u
+    }
+
+    /// Set the iterate from the vector `u` of [`Self::pack`]'s layout (with the current motion's
+    /// set elements): `x`, `w`, `self.motion` and `self.motion_speed`.
+    fn unpack(&mut self, u: &[f64], amp: f64, x: &mut [f64], w: &mut f64) {
+        let n = x.len();
+        for (xe, &ue) in x.iter_mut().zip(u) {
+            *xe = ue.max(amp * 1e-9);
+        }
+        *w = u[n];
+        let mut k = n + 1;
+        for z in self.motion.iter_mut().flatten() {
+            for c in z.iter_mut() {
+                *c = C64::new(u[k], u[k + 1]);
+                k += 2;
+            }
+        }
+        if k < u.len() {
+            self.motion_speed = u[k];
+        }
+    }
+
+    /// Scales of the unknowns of [`Self::pack`]'s layout: each element amplitude, the
+    /// frequency, each saturating element's largest creepage amplitude, the speed.
+    fn scales(u: &[f64], n: usize, motion: &[Option<[C64; 3]>]) -> Vec<f64> {
+        let mut s: Vec<f64> = u[..=n].iter().map(|a| a.abs().max(1e-300)).collect();
+        for z in motion.iter().flatten() {
+            let m = z.iter().map(|c| c.norm()).fold(0.0, f64::max).max(1e-300);
+            s.extend(std::iter::repeat_n(m, 6));
+        }
+        if s.len() < u.len() {
+            s.push(u[u.len() - 1].abs().max(1e-300));
+        }
+        s
+    }
+
+    /// Newton's method on F(u) = (u − g(u))/s = 0, the fixed point of the map g in the scaled
+    /// unknowns u/s of [`Self::pack`], from the iterate (`x`, `w`, `self.motion`) whose image
+    /// `g0` is known: the Jacobian of F by forward differences (relative step
+    /// [`NEWTON_STEP`], each evaluation starting from the same followed pair), the step limited
+    /// to [`NEWTON_TRUST`] of each unknown's scale and halved until ‖F‖∞ decreases. On success
+    /// the iterate is the last one and the map value at it is returned (its change below the
+    /// tolerance); `None` when a step does not reduce ‖F‖, an evaluation fails or
+    /// [`NEWTON_ITERATIONS`] pass, with the iterate restored to the start.
+    #[allow(clippy::too_many_arguments)]
+    fn newton(
+        &mut self,
+        amp: f64,
+        x: &mut [f64],
+        w: &mut f64,
+        g0: MapValue,
+        evaluations: &mut usize,
+    ) -> Option<MapValue> {
+        let n = x.len();
+        let start = (x.to_vec(), *w, self.motion.clone(), self.motion_speed);
+        let mut u = Self::pack(x, *w, &self.motion, self.motion_speed);
+        let m = u.len();
+        let s = Self::scales(&u, n, &self.motion);
+        let residual = |u: &[f64], g: &MapValue, motion: &[Option<[C64; 3]>]| -> Vec<f64> {
+            let gu = Self::pack(&g.x, g.w, motion, g.speed);
+            u.iter()
+                .zip(&gu)
+                .zip(&s)
+                .map(|((a, b), sc)| (a - b) / sc)
+                .collect()
+        };
+        let norm = |f: &[f64]| f.iter().fold(0.0_f64, |a, b| a.max(b.abs()));
+        let mut g = g0;
+        let mut f = residual(&u, &g, &g.motion.clone());
+        let mut jac = vec![C64::new(0.0, 0.0); m * m];
+        let mut piv = vec![0; m];
+        let mut ut = u.clone();
+        let ok = 'newton: {
+            for _ in 0..NEWTON_ITERATIONS {
+                if self.change(x, *w, &g) < self.opts.tolerance {
+                    break 'newton true;
+                }
+                let (v, near, pair) = (g.speed, Some(g.critical.lambda), self.pair.clone());
+                let (x0, w0, motion0, speed0) =
+                    (x.to_vec(), *w, self.motion.clone(), self.motion_speed);
+                // Forward-difference Jacobian of F, column by column.
+                for j in 0..m {
+                    ut.copy_from_slice(&u);
+                    ut[j] += NEWTON_STEP * s[j];
+                    self.unpack(&ut, amp, x, w);
+                    self.pair = pair.clone();
+                    *evaluations += 1;
+                    let Ok(gj) = self.map(amp, x, *w, v, near) else {
+                        break 'newton false;
+                    };
+                    let fj = residual(&ut, &gj, &gj.motion.clone());
+                    for i in 0..m {
+                        jac[i * m + j] = C64::new((fj[i] - f[i]) / NEWTON_STEP, 0.0);
+                    }
+                }
+                if !crate::linalg::lu::lu_factor_in_place(&mut jac, &mut piv, m) {
+                    break 'newton false;
+                }
+                let mut d: Vec<C64> = f.iter().map(|&fi| C64::new(-fi, 0.0)).collect();
+                crate::linalg::lu::lu_solve(&jac, &piv, m, &mut d);
+                let largest = d.iter().fold(0.0_f64, |a, z| a.max(z.re.abs()));
+                if !largest.is_finite() {
+                    break 'newton false;
+                }
+                let mut t = (NEWTON_TRUST / largest).min(1.0);
+                let f_norm = norm(&f);
+
+                let mut accepted = false;
+                for _ in 0..NEWTON_HALVINGS {
+                    for (k, uk) in ut.iter_mut().enumerate() {
+                        *uk = u[k] + t * d[k].re * s[k];
+                    }
+                    x.copy_from_slice(&x0);
+                    (*w, self.motion, self.motion_speed) = (w0, motion0.clone(), speed0);
+                    self.unpack(&ut, amp, x, w);
+                    self.pair = pair.clone();
+                    *evaluations += 1;
+                    if let Ok(gt) = self.map(amp, x, *w, v, near) {
+                        let ft = residual(&ut, &gt, &gt.motion.clone());
+                        if norm(&ft) < (1.0 - 1e-4 * t) * f_norm {
+                            u.copy_from_slice(&ut);
+                            (f, g) = (ft, gt);
+                            accepted = true;
+                            break;
+                        }
+                    }
+                    t *= 0.5;
+                }
+                if !accepted {
+                    break 'newton false;
+                }
+            }
+            self.change(x, *w, &g) < self.opts.tolerance
+        };
+        if ok {
+            Some(g)
+        } else {
+            x.copy_from_slice(&start.0);
+            (*w, self.motion, self.motion_speed) = (start.1, start.2, start.3);
+            self.pair = None;
+            None
+        }
+    }
+
     /// The limit cycle at reference amplitude `amp`, starting from speed `v` and pair `near`.
+    ///
+    /// The fixed point a = g(a) of the element amplitudes (with the frequency, and the creepage
+    /// amplitudes and speed of saturating creep) is iterated by substitution while it contracts
+    /// fast; where it contracts slowly or not at all (estimated from the last
+    /// [`RATE_WINDOW`] changes after [`NEWTON_AFTER`] iterations, or still unconverged at
+    /// iteration [`RELAX_AFTER`]) it switches once to Newton's method on a − g(a) = 0
+    /// ([`Self::newton`]), and when that fails it goes on with the substitution, relaxed to ½
+    /// and then ¼. The point's `iterations` count every evaluation of g.
     fn point(
         &mut self,
         amp: f64,
@@ -726,65 +1020,96 @@ impl<'a> Solver<'a> {
             (Some(z), Some(p)) if p.lambda == z => Some(p.clone()),
             _ => None,
         };
-        for it in 1..=self.opts.max_iterations {
-            let lin = self
-                .linearise(&x, w)
-                .map_err(|e| stopped("quasi-linear analysis", amp, v, e))?;
-            let followed = match self.pair.take().filter(|_| self.follow) {
-                Some(mut p) => self.solve_speed_newton(&lin, v, &mut p).map(|vs| (vs, p)),
-                None => None,
-            };
-            let c = match followed {
-                Some((vs, p)) => {
-                    let c = Critical {
-                        lambda: p.lambda,
-                        shape: p.vector[..lin.n()].to_vec(),
-                    };
-                    v = vs;
-                    self.pair = Some(p);
-                    c
-                }
-                None => {
-                    let (vs, lambda) = self
-                        .solve_speed(&lin, v, near)
-                        .map_err(|e| stopped("quasi-linear analysis", amp, v, e))?;
-                    v = vs;
-                    self.critical(&lin, vs, Some(lambda), true)?
-                }
-            };
-            let vs = v;
-            let new_x = self.amplitudes(&c.shape, amp);
-            let new_w = c.lambda.im;
-            let new_motion = self.motion_of(&c.shape, amp);
-            let change = x
-                .iter()
-                .zip(&new_x)
-                .map(|(a, b)| (a - b).abs() / b.abs().max(1e-300))
-                .fold((new_w - w).abs() / new_w, f64::max)
-                .max(self.motion_change(&new_motion))
-                .max(if self.motion.iter().any(Option::is_some) {
-                    (vs - self.motion_speed).abs() / vs
-                } else {
-                    0.0
+        let mut changes: Vec<f64> = Vec::new();
+        let mut evaluations = 0;
+        let mut newton_tried = false;
+        // The iterate with the smallest change so far: where Newton's method starts.
+        let mut best: Option<Best> = None;
+        let mut it = 0;
+        while it < self.opts.max_iterations {
+            it += 1;
+            evaluations += 1;
+            let pair_before = self.pair.clone();
+            let g = self.map(amp, &x, w, v, near)?;
+            let change = self.change(&x, w, &g);
+            let converged = change < self.opts.tolerance;
+            if best.as_ref().is_none_or(|b| change < b.change) {
+                best = Some(Best {
+                    change,
+                    x: x.clone(),
+                    w,
+                    motion: self.motion.clone(),
+                    motion_speed: self.motion_speed,
+                    pair: pair_before,
+                    v,
+                    near,
                 });
+            }
+            // Newton's method once the substitution is seen to diverge, to contract slowly (more
+            // iterations left than a few Newton steps cost) or not at all.
+            let slow = !converged
+                && !newton_tried
+                && self
+                    .motion
+                    .iter()
+                    .zip(&g.motion)
+                    .all(|(a, b)| a.is_some() == b.is_some())
+                && (it >= RELAX_AFTER
+                    || changes.last().is_some_and(|&c| change > DIVERGING * c)
+                    || (it >= NEWTON_AFTER && {
+                        let k = changes.len();
+                        let rate =
+                            (change / changes[k - RATE_WINDOW]).powf(1.0 / RATE_WINDOW as f64);
+                        let unknowns = (Self::pack(&x, w, &self.motion, 0.0).len() + 1) as f64;
+                        rate >= 1.0
+                            || (self.opts.tolerance / change).ln() / rate.ln()
+                                > NEWTON_WORTH * unknowns
+                    }));
+            changes.push(change);
+            let g = if slow {
+                newton_tried = true;
+                // Start from the best iterate when the last one is worse.
+                let g = match best.take() {
+                    Some(b) if b.change < change => {
+                        (x, w, self.motion, self.motion_speed) =
+                            (b.x, b.w, b.motion, b.motion_speed);
+                        (v, near, self.pair) = (b.v, b.near, b.pair);
+                        evaluations += 1;
+                        self.map(amp, &x, w, v, near)?
+                    }
+                    _ => g,
+                };
+                match self.newton(amp, &mut x, &mut w, g, &mut evaluations) {
+                    Some(g) => g,
+                    None => {
+                        // Back to the substitution from where Newton started.
+                        evaluations += 1;
+                        self.map(amp, &x, w, v, near)?
+                    }
+                }
+            } else {
+                g
+            };
+            let change = self.change(&x, w, &g);
             // Relax after many iterations (an oscillating fixed point).
             let relax = if it > 80 {
                 0.25
-            } else if it > 30 {
+            } else if it > RELAX_AFTER {
                 0.5
             } else {
                 1.0
             };
+            let vs = g.speed;
             x = x
                 .iter()
-                .zip(&new_x)
+                .zip(&g.x)
                 .map(|(a, b)| a + relax * (b - a))
                 .collect();
-            w += relax * (new_w - w);
+            w += relax * (g.w - w);
             self.motion = self
                 .motion
                 .iter()
-                .zip(new_motion)
+                .zip(g.motion)
                 .map(|(a, b)| match (a, b) {
                     (Some(a), Some(b)) => Some([0, 1, 2].map(|k| a[k] + (b[k] - a[k]) * relax)),
                     (_, b) => b,
@@ -792,9 +1117,10 @@ impl<'a> Solver<'a> {
                 .collect();
             self.motion_speed = vs;
             v = vs;
-            near = Some(c.lambda);
+            near = Some(g.critical.lambda);
             if change < self.opts.tolerance {
-                self.verify_pair(&lin, v, amp)?;
+                self.verify_pair(&g.lin, v, amp)?;
+                let c = g.critical;
                 let slope = self.growth_slope(amp, &x, w, v, c.lambda)?;
                 return Ok((
                     QuasiLinearPoint {
@@ -804,7 +1130,7 @@ impl<'a> Solver<'a> {
                         growth_slope: slope,
                         stable: slope < 0.0,
                         element_amplitudes: x,
-                        iterations: it,
+                        iterations: evaluations,
                         mode_shape: c.shape,
                     },
                     c.lambda,
@@ -817,9 +1143,193 @@ impl<'a> Solver<'a> {
             v,
             format!(
                 "the element amplitudes did not become consistent with the mode shape in {} \
-                 iterations",
+                 iterations (substitution, with Newton's method tried: {newton_tried})",
                 self.opts.max_iterations
             ),
+        ))
+    }
+
+    /// The residual of the extended system at z = (u, A, V) (u in [`Self::pack`]'s layout):
+    /// (u − g(u; A, V))/s with g's speed solve replaced by V itself, then Re λ/Im λ of the
+    /// critical pair at V, then the arclength condition tᵀ((A, V) − (A_p, V_p))/(s_A, s_V) = 0.
+    /// The pair is followed from `pair` (or found nearest `near` by a full eigen decomposition);
+    /// `None` when the model cannot be linearised there or the pair is lost.
+    #[allow(clippy::too_many_arguments)]
+    fn arc_residual(
+        &mut self,
+        z: &[f64],
+        s: &[f64],
+        x: &mut [f64],
+        w: &mut f64,
+        arc: &Arc,
+        pair: &Option<Pair>,
+        near: C64,
+    ) -> Option<(Vec<f64>, MapValue)> {
+        let m = z.len() - 2;
+        let (amp, v) = (z[m], z[m + 1]);
+        if !(amp > 0.0 && v >= self.opts.speed_min && v <= self.opts.speed_max) {
+            return None;
+        }
+        self.unpack(&z[..m], amp, x, w);
+        let lin = self.linearise(x, *w).ok()?;
+        let followed = pair
+            .clone()
+            .filter(|_| self.follow)
+            .and_then(|mut p| self.refine_pair(&lin, v, &mut p).then_some(p));
+        let critical = match followed {
+            Some(p) => {
+                let c = Critical {
+                    lambda: p.lambda,
+                    shape: p.vector[..lin.n()].to_vec(),
+                };
+                self.pair = Some(p);
+                c
+            }
+            None => self.critical(&lin, v, Some(near), true).ok()?,
+        };
+        let g = MapValue {
+            x: self.amplitudes(&critical.shape, amp),
+            w: critical.lambda.im,
+            motion: self.motion_of(&critical.shape, amp),
+            lin,
+            speed: v,
+            critical,
+        };
+        let gu = Self::pack(&g.x, g.w, &g.motion, v);
+        let mut f: Vec<f64> = z[..m]
+            .iter()
+            .zip(&gu)
+            .zip(s)
+            .map(|((a, b), sc)| (a - b) / sc)
+            .collect();
+        f.push(g.critical.lambda.re / g.critical.lambda.im.abs().max(1e-300));
+        f.push(
+            arc.tangent[0] * (amp - arc.predicted[0]) / arc.scale[0]
+                + arc.tangent[1] * (v - arc.predicted[1]) / arc.scale[1],
+        );
+        f.iter().all(|v| v.is_finite()).then_some((f, g))
+    }
+
+    /// One pseudo-arclength step of the branch: the limit cycle on the line through the
+    /// prediction `arc.predicted` (amplitude \[m\], speed \[m/s\]) normal to the tangent, by
+    /// Newton's method on the extended system of [`Self::arc_residual`] (amplitude and speed
+    /// unknowns besides the fixed point's, the speed solve replaced by Re λ = 0), started from
+    /// the element amplitudes `x_pred` (relative to A), frequency `w`, the creepages of the last
+    /// accepted mode shape and pair `near`. Passes folds of the curve in amplitude, where the
+    /// continuation in A cannot.
+    fn arc_point(
+        &mut self,
+        arc: &Arc,
+        x_pred: &[f64],
+        w0: f64,
+        near: C64,
+    ) -> Result<(QuasiLinearPoint, C64)> {
+        let (amp0, v0) = (arc.predicted[0], arc.predicted[1]);
+        let fail = |why: &str| stopped("quasi-linear analysis (arclength step)", amp0, v0, why);
+        let mut x: Vec<f64> = x_pred.iter().map(|r| r * amp0).collect();
+        let mut w = w0;
+        self.motion = match self.accepted_shape.clone() {
+            Some(shape) => self.motion_of(&shape, amp0),
+            None => vec![None; self.tracked.len()],
+        };
+        self.motion_speed = v0;
+        let mut pair = self.accepted.clone();
+        let mut z = Self::pack(&x, w, &self.motion, v0);
+        let m = z.len();
+        let mut s = Self::scales(&z, x.len(), &self.motion);
+        z.extend([amp0, v0]);
+        s.extend(arc.scale);
+        let norm = |f: &[f64]| f.iter().fold(0.0_f64, |a, b| a.max(b.abs()));
+        let (mut f, mut g) = self
+            .arc_residual(&z, &s[..m], &mut x, &mut w, arc, &pair, near)
+            .ok_or_else(|| fail("the predicted cycle cannot be evaluated"))?;
+        let k = m + 2;
+        let mut jac = vec![C64::new(0.0, 0.0); k * k];
+        let mut piv = vec![0; k];
+        let mut zt = z.clone();
+        let mut evaluations = 1;
+        let mut converged = false;
+        self.arc_steps = 0;
+        for _ in 0..NEWTON_ITERATIONS {
+            self.arc_steps += 1;
+            pair = self.pair.clone();
+            let lambda = g.critical.lambda;
+            for j in 0..k {
+                zt.copy_from_slice(&z);
+                zt[j] += NEWTON_STEP * s[j];
+                evaluations += 1;
+                let (fj, _) = self
+                    .arc_residual(&zt, &s[..m], &mut x, &mut w, arc, &pair, lambda)
+                    .ok_or_else(|| fail("a difference step of the Jacobian failed"))?;
+                for i in 0..k {
+                    jac[i * k + j] = C64::new((fj[i] - f[i]) / NEWTON_STEP, 0.0);
+                }
+            }
+            if !crate::linalg::lu::lu_factor_in_place(&mut jac, &mut piv, k) {
+                return Err(fail("the extended system's Jacobian is singular"));
+            }
+            let mut d: Vec<C64> = f.iter().map(|&fi| C64::new(-fi, 0.0)).collect();
+            crate::linalg::lu::lu_solve(&jac, &piv, k, &mut d);
+            let largest = d.iter().fold(0.0_f64, |a, z| a.max(z.re.abs()));
+            if !largest.is_finite() {
+                return Err(fail("the Newton step is not finite"));
+            }
+            let mut t = (NEWTON_TRUST / largest).min(1.0);
+            let f_norm = norm(&f);
+            let mut accepted = false;
+            for _ in 0..NEWTON_HALVINGS {
+                for (i, zi) in zt.iter_mut().enumerate() {
+                    *zi = z[i] + t * d[i].re * s[i];
+                }
+                evaluations += 1;
+                if let Some((ft, gt)) =
+                    self.arc_residual(&zt, &s[..m], &mut x, &mut w, arc, &pair, lambda)
+                {
+                    if norm(&ft) < (1.0 - 1e-4 * t) * f_norm {
+                        z.copy_from_slice(&zt);
+                        (f, g) = (ft, gt);
+                        accepted = true;
+                        break;
+                    }
+                }
+                t *= 0.5;
+            }
+            if !accepted {
+                return Err(fail("a Newton step did not reduce the residual"));
+            }
+            // The unknowns' last step and the residual both small: converged to the tolerance.
+            if t * largest < self.opts.tolerance && norm(&f) < self.opts.tolerance {
+                converged = true;
+                break;
+            }
+            if norm(&f) < 1e-3 * self.opts.tolerance {
+                converged = true;
+                break;
+            }
+        }
+        if !converged {
+            return Err(fail(&format!(
+                "Newton's method on the extended system did not converge in {NEWTON_ITERATIONS} steps"
+            )));
+        }
+        let (amp, v) = (z[m], z[m + 1]);
+        // The iterate at the solution, and the pair there (from the last evaluation).
+        self.unpack(&z[..m], amp, &mut x, &mut w);
+        self.verify_pair(&g.lin, v, amp)?;
+        let c = g.critical;
+        let slope = self.growth_slope(amp, &x, w, v, c.lambda)?;
+        Ok((
+            QuasiLinearPoint {
+                amplitude: amp,
+                speed: v,
+                frequency: c.lambda.im,
+                growth_slope: slope,
+                stable: slope < 0.0,
+                element_amplitudes: x,
+                iterations: evaluations,
+                mode_shape: c.shape,
+            },
+            c.lambda,
         ))
     }
 
@@ -1074,6 +1584,80 @@ fn branch_with(
             Err(e) => {
                 error = Some(e);
                 break;
+            }
+        }
+    }
+    // Where the continuation in A found no cycle at the smallest step (a fold of the curve in
+    // amplitude: no cycle of a slightly larger A near there), go on by pseudo-arclength steps in
+    // the (A, V) plane, with amplitude and speed both unknowns.
+    if matches!(error, Some(CoreError::Stopped(_))) && points.len() >= 2 {
+        let scale = [o.amplitude_step, 0.01 * span];
+        let secant = |p: &QuasiLinearPoint, q: &QuasiLinearPoint| {
+            [
+                (p.amplitude - q.amplitude) / scale[0],
+                (p.speed - q.speed) / scale[1],
+            ]
+        };
+        let d = secant(&points[points.len() - 1], &points[points.len() - 2]);
+        let mut ds = d[0].hypot(d[1]);
+        let (ds_min, ds_max) = (ds / 64.0, 2.0_f64.max(ds));
+        let natural = error.take();
+        let first_arc = points.len();
+        loop {
+            if points.len() >= o.max_points {
+                break;
+            }
+            if should_stop(cancel) {
+                error = Some(CoreError::Cancelled {
+                    completed: points.len(),
+                });
+                break;
+            }
+            let (last, prev) = (&points[points.len() - 1], &points[points.len() - 2]);
+            if last.amplitude >= o.amplitude_max || last.amplitude <= o.amplitude_min {
+                break;
+            }
+            let d = secant(last, prev);
+            let len = d[0].hypot(d[1]);
+            let tangent = [d[0] / len, d[1] / len];
+            let arc = Arc {
+                predicted: [
+                    last.amplitude + ds * tangent[0] * scale[0],
+                    last.speed + ds * tangent[1] * scale[1],
+                ],
+                tangent,
+                scale,
+            };
+            let t = ds / len;
+            let x_pred: Vec<f64> = last
+                .element_amplitudes
+                .iter()
+                .zip(&prev.element_amplitudes)
+                .map(|(a, b)| {
+                    let (ra, rb) = (a / last.amplitude, b / prev.amplitude);
+                    (ra + t * (ra - rb)).max(1e-9)
+                })
+                .collect();
+            match s.arc_point(&arc, &x_pred, last.frequency, lambda) {
+                Ok((p, l)) => {
+                    let easy = s.arc_steps <= 2;
+                    s.accepted_shape = Some(p.mode_shape.clone());
+                    points.push(p);
+                    lambda = l;
+                    s.accepted = s.pair.take().filter(|q| q.lambda == l);
+                    if easy {
+                        ds = (ds * 1.5).min(ds_max);
+                    }
+                }
+                Err(_) if ds > ds_min => ds *= 0.5,
+                Err(e) => {
+                    error = Some(if points.len() == first_arc {
+                        natural.unwrap_or(e)
+                    } else {
+                        e
+                    });
+                    break;
+                }
             }
         }
     }
@@ -1353,6 +1937,66 @@ pub(crate) mod tests {
         assert!(!a.fold);
         for p in b.points.iter().filter(|p| p.amplitude > 1.05 * FLANGE.0) {
             assert!(p.stable && p.speed > vc, "{p:?}");
+        }
+    }
+    /// Study (not a check): the 5 DOF car's curve into the flange and the Vermeulen–Johnson
+    /// bogie's stable branch, printed point by point.
+    /// `cargo test --release -p freightdyn-core study_ql_curves -- --ignored --nocapture`
+    #[test]
+    #[ignore = "study: prints the curves"]
+    fn study_ql_curves() {
+        let which = std::env::var("QL_STUDY").unwrap_or_else(|_| "5dof".into());
+        let (model, opts) = if which == "5dof" {
+            (
+                crate::model::vehicles::vehicle("ln-hopper", 6, "5dof")
+                    .unwrap()
+                    .compile()
+                    .unwrap(),
+                QuasiLinearOptions {
+                    amplitude_min: 0.0121,
+                    amplitude_max: 0.0145,
+                    amplitude_step: 5e-6,
+                    speed_max: 80.0,
+                    speed_guess: Some(22.1),
+                    ..QuasiLinearOptions::default()
+                },
+            )
+        } else {
+            (
+                vj_cooperrider().compile().unwrap(),
+                QuasiLinearOptions {
+                    amplitude_min: 5e-5,
+                    amplitude_max: 0.025,
+                    amplitude_step: 1e-4,
+                    speed_min: 30.0,
+                    speed_max: 150.0,
+                    ..QuasiLinearOptions::default()
+                },
+            )
+        };
+        let t = std::time::Instant::now();
+        let b = limit_cycle_branch(&model, &opts, None).unwrap();
+        eprintln!(
+            "{} points in {:?}; error {:?}",
+            b.points.len(),
+            t.elapsed(),
+            b.error
+        );
+        eprintln!("A {:?}\nB {:?}", b.point_a, b.point_b);
+        eprintln!("elements {:?}", b.elements);
+        for p in b.points.iter().rev().step_by(10) {
+            eprintln!("{:.6e} {:?}", p.amplitude, p.element_amplitudes);
+        }
+        for p in &b.points {
+            eprintln!(
+                "{:.6e} {:.5} {:.5} {} {} {:.3e}",
+                p.amplitude,
+                p.speed,
+                p.frequency / (2.0 * PI),
+                p.stable,
+                p.iterations,
+                p.growth_slope
+            );
         }
     }
 }
