@@ -45,8 +45,9 @@ def car() -> Model:
 def flange_curve(car: Model) -> LimitCycleBranch:
     """The quasi-linear curve through the corner at the flange's root, in 5 µm amplitude steps.
 
-    It stops at 12.2988 mm (31.7 m/s), where the element amplitudes' fixed-point iteration no
-    longer converges; what it found is kept.
+    With Newton's method on the element amplitudes (and pseudo-arclength steps where the
+    continuation in amplitude finds no cycle) it runs past 12.2988 mm (31.7 m/s), where the relaxed
+    substitution used to stop, to the end of the range (14.5 mm); if it stops, what it found is kept.
     """
     try:
         return quasi_linear(
@@ -72,10 +73,23 @@ def settled(model: Model, speed: float, duration: float = 40.0) -> tuple[float, 
 
 
 def corner(b: LimitCycleBranch) -> int:
-    """Index of the curve's lowest speed (point A: the falling branch turns into the rising one)."""
-    k = int(np.argmin(b.speed))
+    """Index of the lowest speed up to 12.3 mm (point A: the falling branch turns into the rising one).
+
+    Beyond the flange node the curve rises to point B and falls again (to 13 m/s at 14.5 mm, past
+    the table's force peak at 12.5 mm), so the corner is the lowest speed near the node.
+    """
+    near = np.flatnonzero(b.amplitude <= 0.0123)
+    k = int(near[np.argmin(b.speed[near])])
     assert 0 < k < len(b) - 1
     return k
+
+
+def top(b: LimitCycleBranch) -> int:
+    """Index of the first speed maximum after the corner (the quasi-linear point B)."""
+    k = corner(b)
+    falls = np.flatnonzero(np.diff(b.speed[k:]) < 0)
+    assert falls.size > 0
+    return k + int(falls[0])
 
 
 def test_quasi_linear_curve_turns_at_the_flange_onto_a_stable_branch(flange_curve: LimitCycleBranch) -> None:
@@ -85,13 +99,41 @@ def test_quasi_linear_curve_turns_at_the_flange_onto_a_stable_branch(flange_curv
     # (unstable) branch, above it the stable one rising steeply in speed with amplitude.
     assert abs(b.amplitude[k] - 0.01225) < 1e-8
     assert 21.5 < b.speed[k] < 22.5
-    assert np.all(np.diff(b.speed[: k + 1]) < 0) and np.all(np.diff(b.speed[k:]) > 0)
-    assert b.speed[-1] > 30.0  # the stable part reaches at least 30 m/s before the curve stops
-    # Stable (dRe(lambda)/dA < 0) from the corner on; the flag turns two points (10 µm) early.
-    assert np.all(b.stable[k:]) and not b.stable[: k - 2].any()
+    kb = top(b)
+    assert np.all(np.diff(b.speed[: k + 1]) < 0) and np.all(np.diff(b.speed[k : kb + 1]) > 0)
+    assert b.speed[kb] > 32.5  # the stable part reaches past the simulation table's 32.5 m/s
+    # Stable (dRe(lambda)/dA < 0) from the corner to point B; the flag turns two points (10 µm) early.
+    assert np.all(b.stable[k : kb + 1]) and not b.stable[: k - 2].any()
+    # The curve no longer stops where the relaxed substitution did (12.2988 mm, 31.69 m/s).
+    assert b.amplitude.max() > 0.0125
 
 
-@pytest.mark.parametrize("speed", [25.0, 30.0])
+def test_quasi_linear_point_b_is_the_fold_of_the_stable_branch(flange_curve: LimitCycleBranch) -> None:
+    # Point B: the highest speed of a stable cycle, an interior maximum of V(A) (a fold), located
+    # by a parabola through the points around the curve's first speed maximum (measured 34.163 m/s at
+    # 12.323 mm, where the trailing wheelset reaches the flange node at 12.25 mm).
+    b = flange_curve
+    kb = top(b)
+    pb = b.point_b
+    assert pb is not None and pb.fold
+    assert abs(pb.speed - b.speed[kb]) < 0.01 and abs(pb.amplitude - b.amplitude[kb]) < 5e-6
+    assert b.speed[b.stable].max() <= pb.speed + 0.01
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 17: the quasi-linear point B (34.2 m/s) is 38 % below the simulations' B (hunting to "
+    "54 m/s, Nadal's limit at 55 m/s); docs/validation/limit_cycles.md, 5 DOF half car section",
+)
+def test_quasi_linear_point_b_against_the_simulations(flange_curve: LimitCycleBranch) -> None:
+    # Independent: the long simulations of the docs table hunt on flange-bounded cycles up to
+    # 54 m/s and stop at Nadal's limit at 55 m/s (studies.md's B = 55 m/s).
+    pb = flange_curve.point_b
+    assert pb is not None
+    assert abs(pb.speed - 55.0) < 0.05 * 55.0
+
+
+@pytest.mark.parametrize("speed", [25.0, 30.0, 32.5])
 def test_quasi_linear_stable_branch_against_settled_simulation(
     car: Model, flange_curve: LimitCycleBranch, speed: float
 ) -> None:
@@ -105,7 +147,7 @@ def test_quasi_linear_stable_branch_against_settled_simulation(
     assert spread < 1e-4 * amp
     # Acceptance: 10 % in amplitude (measured 0.07 % at 25 and 30 m/s: both are pinned at the flange).
     assert abs(q - amp) < 0.10 * amp
-    # The frequency is the sharper check: measured -3.6 % (25 m/s) and -1.8 % (30 m/s).
+    # The frequency is the sharper check: measured -3.6 % (25 m/s), -1.8 % (30 m/s), 32.5 m/s below.
     assert abs(qf - freq) < 0.05 * freq
 
 

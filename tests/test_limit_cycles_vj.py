@@ -10,6 +10,7 @@ the stable branch, points A and B within 5 % in speed. See docs/validation/limit
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 import pytest
 
 from freightdyn.analysis import critical_speed
@@ -17,6 +18,8 @@ from freightdyn.analysis.limit_cycles import LimitCycleBranch, continuation, qua
 from freightdyn.errors import ConvergenceError
 from freightdyn.models import Model
 from freightdyn.models.builders import cooperrider_bogie
+
+FloatArray = npt.NDArray[np.float64]
 
 FLANGE_CLEARANCE = 9.1e-3  # [m], the builder's dead band
 
@@ -100,3 +103,65 @@ def test_quasi_linear_against_the_continuation(model: Model, ql: LimitCycleBranc
     assert uns.sum() >= 5
     k = int(np.argmin(a[uns]))
     assert abs(ql.speed[0] - v[uns][k]) < 0.05 * v[uns][k]
+
+
+@pytest.fixture(scope="module")
+def whole_branches(model: Model) -> tuple[LimitCycleBranch, LimitCycleBranch]:
+    """The quasi-linear curve to 25 mm (past its fold in amplitude, about 30 s) and the continuation up
+    the stable branch from 11.5 mm, 150 orbits to 140 m/s (about 2.5 minutes)."""
+    q = quasi_linear(
+        model, amplitude_min=5e-5, amplitude_max=0.025, amplitude_step=1e-4, speed_min=30.0, speed_max=150.0
+    )
+    try:
+        up = continuation(
+            model, start_amplitude=0.0115, speed_min=40.0, speed_max=140.0, max_points=150, directions=(1,)
+        )
+    except ConvergenceError as exc:
+        assert isinstance(exc.partial, LimitCycleBranch)
+        up = exc.partial
+    return q, up
+
+
+def _stable_run(q: LimitCycleBranch, up: LimitCycleBranch) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(speed [m/s], exact amplitude [m], quasi-linear amplitude [m]) on the continuation's first stable run.
+
+    The quasi-linear amplitude is interpolated in speed on its branch from point A to its first speed
+    maximum (103.3 m/s), where V(A) is single-valued.
+    """
+    assert q.point_a is not None
+    ka = int(np.argmin(np.abs(q.amplitude - q.point_a.amplitude)))
+    falls = np.flatnonzero(np.diff(q.speed[ka:]) < 0)
+    kb = ka + int(falls[0]) if falls.size else len(q) - 1
+    n = int(np.flatnonzero(~up.stable)[0]) if (~up.stable).any() else len(up)
+    v, a = up.speed[:n], up.amplitude[:n]
+    return v, a, np.interp(v, q.speed[ka : kb + 1], q.amplitude[ka : kb + 1])
+
+
+@pytest.mark.slow
+def test_quasi_linear_covers_the_continuations_stable_branch(
+    whole_branches: tuple[LimitCycleBranch, LimitCycleBranch],
+) -> None:
+    q, up = whole_branches
+    # The curve no longer stops at 13.25 mm: it passes its fold in amplitude (14.55 mm, 97 m/s) and
+    # reaches the end of the speed range, stable.
+    assert q.amplitude.max() > 0.0145 and q.speed.max() > 140.0
+    v, a, aq = _stable_run(q, up)
+    # The continuation's stable run: measured 60 orbits, 66.4-98.4 m/s (then unstable, fold 99.24 m/s).
+    assert v.size >= 40 and v.max() > 95.0
+    err = (aq - a) / a
+    # Acceptance 10 %: met up to 76 m/s (measured max 9.7 %) and from 91 m/s on (max 9.6 %).
+    assert np.all(np.abs(err[v <= 76.1]) < 0.10), err[v <= 76.1]
+    assert np.all(np.abs(err[v >= 91.0]) < 0.10), err[v >= 91.0]
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 17: the quasi-linear stable branch exceeds 10 % against the continuation at 77-90 m/s "
+    "(max 13.7 % at 84 m/s); docs/validation/limit_cycles.md, Cooperrider bogie with Vermeulen-Johnson creep",
+)
+def test_quasi_linear_whole_stable_branch_within_ten_percent(
+    whole_branches: tuple[LimitCycleBranch, LimitCycleBranch],
+) -> None:
+    _, a, aq = _stable_run(*whole_branches)
+    assert np.all(np.abs(aq - a) < 0.10 * a)

@@ -190,7 +190,10 @@ def quasi_linear(
     Returns
     -------
     LimitCycleBranch
-        Points in order of increasing amplitude, with points A and B.
+        Points in order along the branch, with points A and B: increasing amplitude, except past a
+        fold in amplitude, which the analysis passes by pseudo-arclength steps in (amplitude,
+        speed) (the element amplitudes' fixed point is solved by substitution and, where that
+        diverges or contracts slowly, by Newton's method).
 
     Raises
     ------
