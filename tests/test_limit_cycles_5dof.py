@@ -138,9 +138,9 @@ def test_quasi_linear_stable_branch_against_settled_simulation(
     car: Model, flange_curve: LimitCycleBranch, speed: float
 ) -> None:
     b = flange_curve
-    k = corner(b)
-    q = float(np.interp(speed, b.speed[k:], b.amplitude[k:]))
-    qf = float(np.interp(speed, b.speed[k:], b.frequency[k:]))
+    k, kb = corner(b), top(b)  # the rising stable part, from point A to point B
+    q = float(np.interp(speed, b.speed[k : kb + 1], b.amplitude[k : kb + 1]))
+    qf = float(np.interp(speed, b.speed[k : kb + 1], b.frequency[k : kb + 1]))
     amp, freq, spread = settled(car, speed)
     # Settled: the last ten cycles agree to 1e-4 (measured 3.4e-5 at 25 m/s, 5.3e-5 at 30 m/s: a small
     # cycle-to-cycle modulation remains, see limit_cycles.md).
