@@ -109,9 +109,18 @@ def test_quasi_linear_against_the_continuation(model: Model, ql: LimitCycleBranc
 def whole_branches(model: Model) -> tuple[LimitCycleBranch, LimitCycleBranch]:
     """The quasi-linear curve to 25 mm (past its fold in amplitude, about 30 s) and the continuation up
     the stable branch from 11.5 mm, 150 orbits to 140 m/s (about 2.5 minutes)."""
-    q = quasi_linear(
-        model, amplitude_min=5e-5, amplitude_max=0.025, amplitude_step=1e-4, speed_min=30.0, speed_max=150.0
-    )
+    # It runs to the end of the speed range (150 m/s), where it stops with the points kept.
+    with pytest.raises(ConvergenceError, match="speed range") as info:
+        quasi_linear(
+            model,
+            amplitude_min=5e-5,
+            amplitude_max=0.025,
+            amplitude_step=1e-4,
+            speed_min=30.0,
+            speed_max=150.0,
+        )
+    q = info.value.partial
+    assert isinstance(q, LimitCycleBranch)
     try:
         up = continuation(
             model, start_amplitude=0.0115, speed_min=40.0, speed_max=140.0, max_points=150, directions=(1,)

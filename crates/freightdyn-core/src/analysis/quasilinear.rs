@@ -38,9 +38,9 @@
 //! vertical), the branch goes on by pseudo-arclength steps in the scaled (A, V) plane: A and V
 //! both unknowns beside the fixed point's, the speed solve replaced by the equation Re λ = 0, and
 //! the step normal to the secant; the whole system solved by Newton's method as above. The points
-//! are then in order along the branch (A need not increase), and it ends at `amplitude_max`, where
-//! the next step would leave the speed range, or (with an error, the points found so far kept) at
-//! the smallest arclength step.
+//! are then in order along the branch (A need not increase), and it ends at `amplitude_max`, or
+//! with an error and the points found so far kept where the next step would leave the speed range
+//! or at the smallest arclength step.
 //!
 //! **Stability.** A cycle is stable when a small growth of its amplitude at fixed speed makes the
 //! critical pair damped, i.e. ∂Re λ/∂A < 0 at fixed V (the amplitude decays back); this is
@@ -1629,9 +1629,21 @@ fn branch_with(
                 tangent,
                 scale,
             };
-            // The next step would leave the speed range: the branch ends there (as the
-            // continuation in A ends at amplitude_max).
+            // The next step would leave the speed range: the branch stops there, as the
+            // continuation in A does when no speed in the range has a crossing.
             if !(arc.predicted[1] >= o.speed_min && arc.predicted[1] <= o.speed_max) {
+                error = Some(match natural.filter(|_| points.len() == first_arc) {
+                    Some(e) => e,
+                    None => stopped(
+                        "quasi-linear analysis (arclength step)",
+                        last.amplitude,
+                        last.speed,
+                        format!(
+                            "the branch leaves the speed range [{}, {}] m/s",
+                            o.speed_min, o.speed_max
+                        ),
+                    ),
+                });
                 break;
             }
             let t = ds / len;
