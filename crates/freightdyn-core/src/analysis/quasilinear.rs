@@ -1120,22 +1120,7 @@ impl<'a> Solver<'a> {
             v = vs;
             near = Some(g.critical.lambda);
             if change < self.opts.tolerance {
-                self.verify_pair(&g.lin, v, amp)?;
-                let c = g.critical;
-                let slope = self.growth_slope(amp, &x, w, v, c.lambda)?;
-                return Ok((
-                    QuasiLinearPoint {
-                        amplitude: amp,
-                        speed: v,
-                        frequency: c.lambda.im,
-                        growth_slope: slope,
-                        stable: slope < 0.0,
-                        element_amplitudes: x,
-                        iterations: evaluations,
-                        mode_shape: c.shape,
-                    },
-                    c.lambda,
-                ));
+                return self.converged_point(&g.lin, g.critical, amp, v, x, w, evaluations);
             }
         }
         Err(stopped(
@@ -1316,8 +1301,24 @@ impl<'a> Solver<'a> {
         let (amp, v) = (z[m], z[m + 1]);
         // The iterate at the solution, and the pair there (from the last evaluation).
         self.unpack(&z[..m], amp, &mut x, &mut w);
-        self.verify_pair(&g.lin, v, amp)?;
-        let c = g.critical;
+        self.converged_point(&g.lin, g.critical, amp, v, x, w, evaluations)
+    }
+
+    /// The point at a converged fixed point: the critical pair `c` of the map's last evaluation
+    /// verified on its linear model `lin`, and the growth slope ∂Re λ/∂A that classifies the
+    /// cycle. `amp` \[m\] or \[rad\], `v` \[m/s\], element amplitudes `x`, frequency `w` \[rad/s\].
+    #[allow(clippy::too_many_arguments)]
+    fn converged_point(
+        &mut self,
+        lin: &LinearModel,
+        c: Critical,
+        amp: f64,
+        v: f64,
+        x: Vec<f64>,
+        w: f64,
+        evaluations: usize,
+    ) -> Result<(QuasiLinearPoint, C64)> {
+        self.verify_pair(lin, v, amp)?;
         let slope = self.growth_slope(amp, &x, w, v, c.lambda)?;
         Ok((
             QuasiLinearPoint {
