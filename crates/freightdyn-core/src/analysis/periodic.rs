@@ -1887,6 +1887,60 @@ mod tests {
 
     /// The FD monodromy's multipliers (modulus, argument; largest first) from the shooting
     /// Jacobian's first d columns, without the memory states held fixed (whose rows are e_i).
+    /// Scale of state component `j` in the growth norm: positions and slider memory by 1,
+    /// velocities (components n..2n) by 1/ω \[s\].
+    fn period_scale(j: usize, n: usize, omega: f64) -> f64 {
+        if (n..2 * n).contains(&j) {
+            1.0 / omega
+        } else {
+            1.0
+        }
+    }
+
+    /// Growth per period of a perturbation of size `delta` about the flow from `x` over `periods`
+    /// periods of `steps` steps (period `per` \[s\], speed `v` \[m/s\]), in the scaled norm of
+    /// [`period_scale`], started along a fixed pseudo-random direction (deterministic) and
+    /// renormalised every period; also the last direction.
+    #[allow(clippy::too_many_arguments)]
+    fn period_growth(
+        flow: &ModelFlow,
+        v: f64,
+        x: &[f64],
+        per: f64,
+        steps: usize,
+        n: usize,
+        delta: f64,
+        periods: usize,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let d = x.len();
+        let omega = 2.0 * PI / per;
+        let norm = |u: &[f64]| {
+            u.iter()
+                .enumerate()
+                .map(|(j, a)| (a * period_scale(j, n, omega)).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let token = CancelToken::default();
+        let mut u: Vec<f64> = (0..d)
+            .map(|j| ((j as f64 + 1.0) * 12.9898).sin() / period_scale(j, n, omega))
+            .collect();
+        let nu = norm(&u);
+        u.iter_mut().for_each(|a| *a /= nu);
+        let mut base = x.to_vec();
+        let mut growth = Vec::with_capacity(periods);
+        for _ in 0..periods {
+            let mut pert: Vec<f64> = base.iter().zip(&u).map(|(a, b)| a + delta * b).collect();
+            flow.flow(v, &mut base, per, steps, &token, None).unwrap();
+            flow.flow(v, &mut pert, per, steps, &token, None).unwrap();
+            let diff: Vec<f64> = pert.iter().zip(&base).map(|(a, b)| a - b).collect();
+            let g = norm(&diff) / delta;
+            growth.push(g);
+            u = diff.iter().map(|a| a / (g * delta)).collect();
+        }
+        (growth, u)
+    }
+
     fn free_multipliers(jac: &DMatrix<f64>, locked: &[usize], d: usize, v: f64) -> Vec<(f64, f64)> {
         let free: Vec<usize> = (0..d).filter(|i| !locked.contains(i)).collect();
         let m = free.len();
@@ -1957,41 +2011,11 @@ mod tests {
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
             println!("N {steps} (h {h:.3e}): settled {ns} periods, one-period residual {res:.3e}");
-            // Scaled norm: positions and memory by 1, velocities by 1/ω.
             let omega = 2.0 * PI / per;
-            let scale = |j: usize| {
-                if (n..2 * n).contains(&j) {
-                    1.0 / omega
-                } else {
-                    1.0
-                }
-            };
-            let norm = |u: &[f64]| {
-                u.iter()
-                    .enumerate()
-                    .map(|(j, a)| (a * scale(j)).powi(2))
-                    .sum::<f64>()
-                    .sqrt()
-            };
+            let scale = |j: usize| period_scale(j, n, omega);
             for delta in list("DELTA", "1e-10,1e-8") {
-                // A fixed pseudo-random start direction (deterministic).
-                let mut u: Vec<f64> = (0..d)
-                    .map(|j| ((j as f64 + 1.0) * 12.9898).sin() / scale(j))
-                    .collect();
-                let nu = norm(&u);
-                u.iter_mut().for_each(|a| *a /= nu);
-                let mut base = x.clone();
-                let mut growth = Vec::new();
-                for _ in 0..env("K", 20.0) as usize {
-                    let mut pert: Vec<f64> =
-                        base.iter().zip(&u).map(|(a, b)| a + delta * b).collect();
-                    flow.flow(v, &mut base, per, steps, &token, None).unwrap();
-                    flow.flow(v, &mut pert, per, steps, &token, None).unwrap();
-                    let diff: Vec<f64> = pert.iter().zip(&base).map(|(a, b)| a - b).collect();
-                    let g = norm(&diff) / delta;
-                    growth.push(g);
-                    u = diff.iter().map(|a| a / (g * delta)).collect();
-                }
+                let periods = env("K", 20.0) as usize;
+                let (growth, u) = period_growth(&flow, v, &x, per, steps, n, delta, periods);
                 let mut comp: Vec<(f64, String)> = u
                     .iter()
                     .enumerate()
@@ -2151,41 +2175,9 @@ mod tests {
         x[i] = 0.0125 / c;
         flow.flow(v, &mut x, 20.0 * per, 20 * steps, &token, None)
             .unwrap();
-        let omega = 2.0 * PI / per;
-        let scale = |j: usize| {
-            if (n..2 * n).contains(&j) {
-                1.0 / omega
-            } else {
-                1.0
-            }
-        };
-        let norm = |u: &[f64]| {
-            u.iter()
-                .enumerate()
-                .map(|(j, a)| (a * scale(j)).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        };
-        let delta = 1e-10;
-        let mut u: Vec<f64> = (0..d)
-            .map(|j| ((j as f64 + 1.0) * 12.9898).sin() / scale(j))
-            .collect();
-        let nu = norm(&u);
-        u.iter_mut().for_each(|a| *a /= nu);
-        let mut base = x.clone();
-        let mut logs = Vec::new();
-        for k in 0..6 {
-            let mut pert: Vec<f64> = base.iter().zip(&u).map(|(a, b)| a + delta * b).collect();
-            flow.flow(v, &mut base, per, steps, &token, None).unwrap();
-            flow.flow(v, &mut pert, per, steps, &token, None).unwrap();
-            let diff: Vec<f64> = pert.iter().zip(&base).map(|(a, b)| a - b).collect();
-            let g = norm(&diff) / delta;
-            // The first period turns the arbitrary direction into the growing one.
-            if k > 0 {
-                logs.push(g.ln());
-            }
-            u = diff.iter().map(|a| a / (g * delta)).collect();
-        }
+        // The first period turns the arbitrary direction into the growing one.
+        let (growths, _) = period_growth(&flow, v, &x, per, steps, n, 1e-10, 6);
+        let logs: Vec<f64> = growths[1..].iter().map(|g| g.ln()).collect();
         let growth = (logs.iter().sum::<f64>() / logs.len() as f64).exp();
         assert!(growth > 4.0, "growth per period {growth}");
         let mut largest = Vec::new();
