@@ -396,6 +396,27 @@ fn wheel_rail_forces(
     law.forces_at(state, speed, inputs, out)
 }
 
+/// Whether the values `y` have exactly the bits `key` (equal lengths): four at a time, without a
+/// branch inside a group (a hit compares them all; a miss usually ends in the first group).
+#[inline(always)]
+fn same_bits(key: &[u64], y: &[f64]) -> bool {
+    if key.len() != y.len() {
+        return false;
+    }
+    let (kc, kr) = key.split_at(key.len() - key.len() % 4);
+    let (yc, yr) = y.split_at(kc.len());
+    for (k, v) in kc.chunks_exact(4).zip(yc.chunks_exact(4)) {
+        let diff = (k[0] ^ v[0].to_bits())
+            | (k[1] ^ v[1].to_bits())
+            | (k[2] ^ v[2].to_bits())
+            | (k[3] ^ v[3].to_bits());
+        if diff != 0 {
+            return false;
+        }
+    }
+    kr.iter().zip(yr).fold(0, |d, (k, v)| d | (k ^ v.to_bits())) == 0
+}
+
 /// a·b of two equal-length dense rows.
 #[inline]
 fn dense_dot(a: &[f64], b: &[f64]) -> f64 {
@@ -1266,7 +1287,7 @@ impl<'a> ModelSystem<'a> {
         s.cached
             && s.key_version == self.version
             && s.key_t == t.to_bits()
-            && s.key_y.iter().zip(y).all(|(k, v)| *k == v.to_bits())
+            && same_bits(&s.key_y, y)
     }
 
     /// Accelerations (into `s.acc`) and holding forces of the stuck sliders (into `s.hold`, by
@@ -1883,6 +1904,30 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn same_bits_is_the_elementwise_bit_comparison() {
+        // Against the plain definition: every length 0..=11, every position changed to another
+        // value, to −0.0 (equal to 0.0 as a number, not in bits) and to NaN, and the lengths apart.
+        for len in 0..=11usize {
+            let y: Vec<f64> = (0..len).map(|i| 0.25 * i as f64 - 1.0).collect();
+            let key: Vec<u64> = y.iter().map(|v| v.to_bits()).collect();
+            assert!(same_bits(&key, &y));
+            for i in 0..len {
+                for other in [y[i] + 1.0, -0.0, f64::NAN] {
+                    let mut z = y.clone();
+                    z[i] = other;
+                    let plain = key.iter().zip(&z).all(|(k, v)| *k == v.to_bits());
+                    assert_eq!(same_bits(&key, &z), plain, "len {len}, position {i}");
+                }
+            }
+            if len > 0 {
+                assert!(!same_bits(&key[..len - 1], &y));
+            }
+        }
+        let zero = [0.0f64.to_bits()];
+        assert!(!same_bits(&zero, &[-0.0]));
     }
 
     #[test]
