@@ -417,6 +417,20 @@ fn same_bits(key: &[u64], y: &[f64]) -> bool {
     kr.iter().zip(yr).fold(0, |d, (k, v)| d | (k ^ v.to_bits())) == 0
 }
 
+/// A Jenkins element's force `f` \[N\] or \[N·m\] capped at ±`cap` (`cap` ≥ 0): the selections
+/// of `f.clamp(-cap, cap)` (the same result for every such `cap`), without its check of the
+/// bounds' order (a branch and a panic path in the inner loop).
+#[inline(always)]
+fn capped(f: f64, cap: f64) -> f64 {
+    let lo = -cap;
+    let f = if f < lo { lo } else { f };
+    if f > cap {
+        cap
+    } else {
+        f
+    }
+}
+
 /// a·b of two equal-length dense rows.
 #[inline]
 fn dense_dot(a: &[f64], b: &[f64]) -> f64 {
@@ -1111,7 +1125,7 @@ impl<'a> ModelSystem<'a> {
             .zip(&jt.ks)
             .zip(prod.iter().zip(&self.jenkins_z).zip(caps))
         {
-            u[slot] = (ks * (d - z)).clamp(-cap, cap);
+            u[slot] = capped(ks * (d - z), cap);
         }
     }
 
@@ -1160,7 +1174,7 @@ impl<'a> ModelSystem<'a> {
                         ScalarLaw::Jenkins(ks, _) => {
                             let j = self.jenkins_of[scalar];
                             let cap = s.jenkins_cap[j];
-                            (ks * (s.jenkins_prod[j] - self.jenkins_z[j])).clamp(-cap, cap)
+                            capped(ks * (s.jenkins_prod[j] - self.jenkins_z[j]), cap)
                         }
                         _ => {
                             let cap = law.friction().map_or(0.0, |sf| sf.at(q)) * dither;
@@ -1535,8 +1549,10 @@ impl<'a> ModelSystem<'a> {
             if j != usize::MAX {
                 // A Jenkins element from its flat terms: f = k_s·(d − z) capped at ±F.
                 let cap = s.jenkins_cap[j];
-                let f = (self.jenkins_terms.ks[j] * (s.jenkins_prod[j] - self.jenkins_z[j]))
-                    .clamp(-cap, cap);
+                let f = capped(
+                    self.jenkins_terms.ks[j] * (s.jenkins_prod[j] - self.jenkins_z[j]),
+                    cap,
+                );
                 for &(i, c) in self.scalar[e].0.iter() {
                     qf[i] -= c * f;
                 }
