@@ -609,6 +609,16 @@ mod tests {
         4.0 / (PI * u) * (t0.sin() + tail)
     }
 
+    /// Largest |G_ij − expected_ij| of a gain's force block, row by row \[-\].
+    fn force_gain_error(g: &WheelCreepGain, expected: [f64; 4]) -> f64 {
+        g.force
+            .iter()
+            .flatten()
+            .zip(expected)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    }
+
     fn vj_gain(f: &CreepCoefficients, c: [C64; 3]) -> WheelCreepGain {
         wheel_gain(f, c, DF_NODES, |cr| {
             Ok(vermeulen_johnson(f, cr, 66_820.0, 0.15))
@@ -652,13 +662,8 @@ mod tests {
             C64::new(0.01, 0.002),
         ];
         let g = wheel_gain(&f, c, 64, |cr| Ok(linear_forces(&f, cr))).unwrap();
-        let e = g
-            .force
-            .iter()
-            .flatten()
-            .zip([1.0, 0.0, 0.0, 1.0])
-            .map(|(a, b)| (a - b).abs());
-        assert!(e.fold(0.0, f64::max) < 1e-13, "{g:?}");
+        let e = force_gain_error(&g, [1.0, 0.0, 0.0, 1.0]);
+        assert!(e < 1e-13, "{g:?}");
         assert!((g.moment - 1.0).abs() < 1e-13);
     }
 
@@ -701,14 +706,9 @@ mod tests {
             C64::new(0.0, 0.0),
         ];
         let g = vj_gain(&f, c);
-        let e = g
-            .force
-            .iter()
-            .flatten()
-            .zip([1.0, 0.0, 0.0, 1.0])
-            .map(|(a, b)| (a - b).abs());
+        let e = force_gain_error(&g, [1.0, 0.0, 0.0, 1.0]);
         // G − I = O(u), u ≈ 1e-12 here.
-        assert!(e.fold(0.0, f64::max) < 1e-11, "{g:?}");
+        assert!(e < 1e-11, "{g:?}");
     }
 
     #[test]
@@ -723,13 +723,8 @@ mod tests {
             ];
             let g = vj_gain(&f, c);
             let s = vj_s(u) / u;
-            let e = g
-                .force
-                .iter()
-                .flatten()
-                .zip([s, 0.0, 0.0, s])
-                .map(|(a, b)| (a - b).abs());
-            assert!(e.fold(0.0, f64::max) < 1e-12, "U = {u}: {g:?} vs {s}");
+            let e = force_gain_error(&g, [s, 0.0, 0.0, s]);
+            assert!(e < 1e-12, "U = {u}: {g:?} vs {s}");
         }
     }
 
@@ -787,16 +782,9 @@ mod tests {
         for eps in [1e-7, 1e-5, 1e-4] {
             let c = [base[0], base[1] + C64::new(0.0, eps * 5e-4), base[2]];
             let g = vj_gain(&f, c);
-            let d = g
-                .force
-                .iter()
-                .flatten()
-                .zip(g0.force.iter().flatten())
-                .map(|(a, b)| (a - b).abs());
-            assert!(
-                d.fold(0.0, f64::max) < 1e-3 + 50.0 * eps,
-                "eps {eps}: {g:?} vs {g0:?}"
-            );
+            let [[g11, g12], [g21, g22]] = g0.force;
+            let d = force_gain_error(&g, [g11, g12, g21, g22]);
+            assert!(d < 1e-3 + 50.0 * eps, "eps {eps}: {g:?} vs {g0:?}");
         }
     }
 
@@ -885,13 +873,8 @@ mod tests {
                 [0.0, (sigma / f.f22).powi(2)],
             ];
             let g = vj_gauss(&f, cov);
-            let d = g
-                .force
-                .iter()
-                .flatten()
-                .zip([expect, 0.0, 0.0, expect])
-                .map(|(a, b)| (a - b).abs());
-            assert!(d.fold(0.0, f64::max) < 1e-8, "U = {u}: {g:?} vs {expect}");
+            let d = force_gain_error(&g, [expect, 0.0, 0.0, expect]);
+            assert!(d < 1e-8, "U = {u}: {g:?} vs {expect}");
         }
     }
 
@@ -899,13 +882,8 @@ mod tests {
     fn gaussian_small_rms_gives_the_linear_coefficients_and_bad_input_is_refused() {
         let f = coeffs(6.73e6, 6.12e6, 0.0, 0.0);
         let g = vj_gauss(&f, [[1e-30, 3e-31], [3e-31, 2e-30]]);
-        let d = g
-            .force
-            .iter()
-            .flatten()
-            .zip([1.0, 0.0, 0.0, 1.0])
-            .map(|(a, b)| (a - b).abs());
-        assert!(d.fold(0.0, f64::max) < 1e-10, "{g:?}");
+        let d = force_gain_error(&g, [1.0, 0.0, 0.0, 1.0]);
+        assert!(d < 1e-10, "{g:?}");
         let lin = |c: &Creepage| Ok(linear_forces(&f, c));
         assert!(wheel_gain_gaussian(&f, [[1.0, 2.0], [2.0, 1.0]], 600, 64, lin).is_err());
         assert!(wheel_gain_gaussian(&f, [[1.0, 0.0], [0.0, 1.0]], 7, 64, lin).is_err());
