@@ -19,6 +19,7 @@ from freightdyn.errors import InvalidInputError
 from freightdyn.models import Model, vehicles
 from freightdyn.simulation import SimulationResult, simulate, stable_step
 from freightdyn.units import MPH
+from track_start import start_on_track
 
 SPEED = 25.0 * MPH  # [m/s]
 
@@ -54,15 +55,7 @@ def _run(model: Model, step: float) -> SimulationResult:
     tr = track.synthesize(
         track.spectrum("fra-class-4"), ["alignment"], length=length, step=0.25, seed=1, wavelength_band=band
     )
-    md = model.to_dict()
-    wr = [e for e in md["elements"] if e["type"] == "wheel_rail"]
-    lead = max(e["position"] for e in wr)
-    spread = lead - min(e["position"] for e in wr)
-    init: dict[str, float] = {}
-    for truck in ("front_truck", "rear_truck"):
-        centre = float(np.mean([e["position"] for e in wr if e["name"].startswith(truck)]))
-        init[f"{truck}.lateral"] = float(np.interp(spread - (lead - centre), tr.distance, tr["alignment"]))
-    init["body.lateral"] = float(np.interp(spread - lead, tr.distance, tr["alignment"]))
+    init, spread, _ = start_on_track(model.to_dict(), tr)
     return simulate(
         model,
         SPEED,

@@ -21,6 +21,7 @@ from freightdyn.analysis.statlin import RandomResponse, statistical_linearizatio
 from freightdyn.models import vehicles
 from freightdyn.simulation import SimulationResult, simulate
 from freightdyn.units import MPH
+from track_start import start_on_track
 
 pytestmark = pytest.mark.slow
 
@@ -37,15 +38,8 @@ def case() -> dict[str, Any]:
     md = model.to_dict()
     spec = track.spectrum("fra-class-4")
     tr = track.synthesize(spec, ["alignment"], length=LENGTH, step=0.25, seed=1, wavelength_band=BAND)
-    wr = [e for e in md["elements"] if e["type"] == "wheel_rail"]
-    lead = max(e["position"] for e in wr)
-    spread = lead - min(e["position"] for e in wr)
     # start on the track: each truck at the alignment under its centre, the body under the car's
-    init: dict[str, float] = {}
-    for truck in ("front_truck", "rear_truck"):
-        centre = float(np.mean([e["position"] for e in wr if e["name"].startswith(truck)]))
-        init[f"{truck}.lateral"] = float(np.interp(spread - (lead - centre), tr.distance, tr["alignment"]))
-    init["body.lateral"] = float(np.interp(spread - lead, tr.distance, tr["alignment"]))
+    init, spread, lead = start_on_track(md, tr)
     res = simulate(
         model,
         SPEED,
